@@ -1,0 +1,9 @@
+//! trackcheck: vertical train–track–bridge dynamics of elevated railway tracks, checked
+//! against design rules.
+//!
+//! Data flows one way: YAML → [`input`] → [`model::Design`] → [`solve`] → metrics → rules →
+//! report → emitter.
+#![warn(missing_docs)]
+
+pub mod model;
+pub mod solve;

@@ -1,0 +1,392 @@
+//! The validated design model: plain, unit-explicit structural data in SI units.
+//!
+//! Everything here has passed validation (`crate::input`): stiffnesses, masses and lengths are
+//! positive, loss factors lie in `[0, 2)`, the fastener bays tile the span, slabs fit their bays,
+//! supports and fasteners lie on their slab, bearings lie on the girder, wheel offsets are sorted
+//! (leading wheel first, offsets `≤ 0`), and irregularity harmonics are `L`-periodic. The solver
+//! relies on these invariants and does not re-check them.
+//!
+//! This module owns no I/O, no serde spans and no defaults policy beyond documented constants.
+
+use serde::Serialize;
+
+/// Kind of track, which decides the layers of the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrackKind {
+    /// Rail fastened directly to the girder (the paper's double-block ballastless track): the
+    /// slab's bending stiffness and mass, if given, are merged into the girder.
+    DirectFixation,
+    /// Rail on fasteners on discontinuous slabs on discrete supports on the girder.
+    FloatingSlab,
+    /// Verification kind of Sheng et al. 2007: sleepers as short rigid slabs on ballast springs,
+    /// usually on rigid ground, with a cell of one sleeper bay.
+    Sleeper,
+}
+
+impl TrackKind {
+    /// The kebab-case name used in design files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TrackKind::DirectFixation => "direct-fixation",
+            TrackKind::FloatingSlab => "floating-slab",
+            TrackKind::Sleeper => "sleeper",
+        }
+    }
+}
+
+/// An Euler–Bernoulli beam's section properties.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Beam {
+    /// Bending stiffness `EI`, N·m².
+    pub bending_stiffness: f64,
+    /// Mass per unit length, kg/m.
+    pub mass_per_length: f64,
+    /// Loss factor η (hysteretic) or the loss factor matched at the reference frequency
+    /// (viscous), dimensionless.
+    pub loss_factor: f64,
+}
+
+/// Rail fasteners (rail pads). Values are for the merged two-rail model: one "fastener" is the
+/// pair of rail seats at one sleeper position.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fastener {
+    /// Vertical stiffness of the pair of rail seats, N/m.
+    pub stiffness: f64,
+    /// Loss factor, dimensionless.
+    pub loss_factor: f64,
+    /// Spacing `d_rp`, m.
+    pub spacing: f64,
+    /// Fasteners per slab bay `n_rp` (for direct fixation: per span, `L/d_rp`).
+    pub per_slab: usize,
+    /// Fastener type name, for reports (for example `WJ-7B`).
+    pub type_name: String,
+    /// Minimum clip installation (toe) force per rail seat, N, if known.
+    pub clip_force_per_seat: Option<f64>,
+}
+
+/// Slabs (floating slab track) or sleepers (sleeper kind); for direct fixation the slab whose
+/// properties are merged into the girder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Slab {
+    /// Section properties of one slab.
+    pub beam: Beam,
+    /// Slab length `l_s`, m (may be shorter than its bay `n_rp·d_rp`).
+    pub length: f64,
+    /// Slabs per span `n_s`.
+    pub count: usize,
+}
+
+/// Discrete supports under each slab (rubber pads, steel springs, ballast).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SlabSupport {
+    /// Stiffness of one support (summed across the track), N/m.
+    pub stiffness: f64,
+    /// Loss factor, dimensionless.
+    pub loss_factor: f64,
+    /// Spacing `d_sp`, m.
+    pub spacing: f64,
+    /// Supports per slab `n_sp`, placed symmetrically about the slab centre.
+    pub per_slab: usize,
+}
+
+/// Elastic bearings, two per girder, on rigid ground.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bearing {
+    /// Stiffness of one bearing, N/m.
+    pub stiffness: f64,
+    /// Loss factor, dimensionless.
+    pub loss_factor: f64,
+    /// Distance of each bearing from its girder end `d_bp`, m.
+    pub offset: f64,
+}
+
+/// A simply supported girder of one span on two bearings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Girder {
+    /// Girder section (without the slab; see [`Design::effective_girder`]).
+    pub beam: Beam,
+    /// Its bearings.
+    pub bearing: Bearing,
+}
+
+/// One moving wheel of the merged two-rail model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Wheel {
+    /// Offset behind the leading wheel, m (`0` for the leading wheel, negative behind it).
+    pub offset: f64,
+    /// Static load carried by this wheel position in the merged model (the axle load), N.
+    pub load: f64,
+}
+
+/// The train: wheels, contact, speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Train {
+    /// Train preset name, if the wheels came from one.
+    pub name: Option<String>,
+    /// Wheels, leading first, offsets strictly decreasing.
+    pub wheels: Vec<Wheel>,
+    /// Unsprung mass of one wheel position `m_w`, kg.
+    pub wheel_mass: f64,
+    /// Linearised Hertz contact stiffness `k_H`, N/m.
+    pub contact_stiffness: f64,
+    /// Speed `c`, m/s.
+    pub speed: f64,
+}
+
+/// One `L`-periodic harmonic of the rail-head irregularity,
+/// `z(x) = amplitude · cos(2π·order·x/L + phase)` (upward bump positive, `x` from the left end
+/// of the girder).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Harmonic {
+    /// Number of wavelengths per span, `L/λ` (≥ 1).
+    pub order: u32,
+    /// Cosine amplitude, m.
+    pub amplitude: f64,
+    /// Phase, rad.
+    pub phase: f64,
+}
+
+/// Rail-head irregularity as a Fourier series over one span (empty: smooth rail).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Irregularity {
+    /// The harmonics.
+    pub harmonics: Vec<Harmonic>,
+}
+
+/// Reference frequencies (Hz) of the viscous damping model, per component; `None` takes the
+/// documented default (girder: first bending mode; slab: bounce on its supports; rail,
+/// fasteners, supports and bearings: `c/λ` of the dominant irregularity, or the fastener passing
+/// frequency `c/d_rp` for a smooth rail).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct ViscousReferences {
+    /// Rail, Hz.
+    pub rail: Option<f64>,
+    /// Fasteners, Hz.
+    pub fastener: Option<f64>,
+    /// Slabs, Hz.
+    pub slab: Option<f64>,
+    /// Slab supports, Hz.
+    pub support: Option<f64>,
+    /// Girder, Hz.
+    pub girder: Option<f64>,
+    /// Bearings, Hz.
+    pub bearing: Option<f64>,
+}
+
+/// Damping model applied to every stiffness and bending stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[serde(rename_all = "kebab-case", tag = "model")]
+pub enum Damping {
+    /// `k(1 + iη·sgn ω)`: the paper's, frequency independent, not causal.
+    #[default]
+    Hysteretic,
+    /// `k(1 + iωη/ω_ref)`: causal, matched to η at the reference frequency.
+    Viscous(ViscousReferences),
+}
+
+/// What to observe besides the standard results.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Observe {
+    /// Position in the span of the fastener whose history is reported, m; `None`: the first
+    /// fastener at or past mid-span.
+    pub fastener_position: Option<f64>,
+}
+
+/// Numerical settings of the periodic solver. Defaults are documented on each field and chosen
+/// so that doubling any of them changes no reported maximum by more than 0.5 %.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolverSettings {
+    /// Ring size `n_B` (spans in the equivalent ring; the ω grid step is `Ω₀/n_B`).
+    /// `None`: chosen from the slowest modal decay of the lower structure (default).
+    pub ring_spans: Option<usize>,
+    /// Highest wheel/rail force harmonic, Hz (default 300).
+    pub max_frequency: f64,
+    /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp` (default 6).
+    pub wavenumber_factor: f64,
+    /// Extra subdivision of every beam element of the lower structure (default 1: nodes only at
+    /// fasteners, supports, bearings and ends; the exact dynamic stiffness needs no more).
+    pub beam_subdivision: usize,
+    /// Relative residual at which the iterative wheel-force solve stops (default 1e-9).
+    pub tolerance: f64,
+    /// Iteration limit of the wheel-force solve (default 300).
+    pub max_iterations: usize,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            ring_spans: None,
+            max_frequency: 300.0,
+            wavenumber_factor: 6.0,
+            beam_subdivision: 1,
+            tolerance: 1e-9,
+            max_iterations: 300,
+        }
+    }
+}
+
+/// A validated design: one candidate track on one bridge, with its train.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// Design name (the file's `name:`, else the file stem).
+    pub name: String,
+    /// Free-text description for reports.
+    pub description: Option<String>,
+    /// Track kind.
+    pub kind: TrackKind,
+    /// Length of one periodic cell `L` (the girder span, or one sleeper bay on rigid ground), m.
+    pub span: f64,
+    /// Both rails merged.
+    pub rail: Beam,
+    /// Fasteners.
+    pub fastener: Fastener,
+    /// Slabs or sleepers (`None` for direct fixation without slab data).
+    pub slab: Option<Slab>,
+    /// Supports under the slabs (`None` for direct fixation).
+    pub support: Option<SlabSupport>,
+    /// The girder on bearings; `None`: rigid ground in their place.
+    pub girder: Option<Girder>,
+    /// The train.
+    pub train: Train,
+    /// Rail-head irregularity.
+    pub irregularity: Irregularity,
+    /// Damping model.
+    pub damping: Damping,
+    /// Observation settings.
+    pub observe: Observe,
+    /// Solver settings.
+    pub solver: SolverSettings,
+}
+
+impl Design {
+    /// Number of fasteners per cell, `N = L/d_rp`.
+    pub fn fasteners_per_cell(&self) -> usize {
+        match (self.kind, self.slab) {
+            (TrackKind::DirectFixation, _) | (_, None) => self.fastener.per_slab,
+            (_, Some(s)) => s.count * self.fastener.per_slab,
+        }
+    }
+
+    /// Fastener positions in the cell, m: `(i + ½)·d_rp`.
+    pub fn fastener_positions(&self) -> Vec<f64> {
+        (0..self.fasteners_per_cell())
+            .map(|i| (i as f64 + 0.5) * self.fastener.spacing)
+            .collect()
+    }
+
+    /// Whether the slab layer is modelled (floating slab and sleeper kinds).
+    pub fn has_slab_layer(&self) -> bool {
+        self.kind != TrackKind::DirectFixation && self.slab.is_some() && self.support.is_some()
+    }
+
+    /// The girder as the solver sees it: for direct fixation the slab's bending stiffness and
+    /// mass per length are added to the girder's (paper §2.2).
+    pub fn effective_girder(&self) -> Option<Girder> {
+        let mut g = self.girder?;
+        if self.kind == TrackKind::DirectFixation
+            && let Some(s) = self.slab
+        {
+            g.beam.bending_stiffness += s.beam.bending_stiffness;
+            // The slab's mass is smeared over the span by its coverage.
+            let coverage = s.length * s.count as f64 / self.span;
+            g.beam.mass_per_length += s.beam.mass_per_length * coverage;
+        }
+        Some(g)
+    }
+
+    /// Dead load per unit length of everything the girder carries plus its own weight, N/m
+    /// (rail, slabs smeared over the span, girder), with `g = 9.81 m/s²`.
+    pub fn dead_load_per_length(&self) -> f64 {
+        let mut m = self.rail.mass_per_length;
+        if let Some(s) = self.slab {
+            m += s.beam.mass_per_length * s.length * s.count as f64 / self.span;
+        }
+        if let Some(g) = self.girder {
+            m += g.beam.mass_per_length;
+        }
+        m * GRAVITY
+    }
+}
+
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// Viscous reference frequencies with every default resolved, Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResolvedReferences {
+    /// Rail, Hz.
+    pub rail: f64,
+    /// Fasteners, Hz.
+    pub fastener: f64,
+    /// Slabs, Hz.
+    pub slab: f64,
+    /// Slab supports, Hz.
+    pub support: f64,
+    /// Girder, Hz.
+    pub girder: f64,
+    /// Bearings, Hz.
+    pub bearing: f64,
+}
+
+impl Design {
+    /// The excitation frequency the track components are damped at by default in the viscous
+    /// model: `c/λ` of the largest irregularity harmonic, or the fastener passing frequency
+    /// `c/d_rp` for a smooth rail, Hz.
+    pub fn excitation_frequency(&self) -> f64 {
+        let c = self.train.speed;
+        match self
+            .irregularity
+            .harmonics
+            .iter()
+            .filter(|h| h.amplitude > 0.0)
+            .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+        {
+            Some(h) => c * h.order as f64 / self.span,
+            None => c / self.fastener.spacing,
+        }
+    }
+
+    /// First bending frequency of the girder, simply supported on the bearing span
+    /// `L_b = L − 2·d_bp`, carrying the rails and slabs as smeared mass, Hz.
+    pub fn girder_first_mode(&self) -> Option<f64> {
+        let g = self.effective_girder()?;
+        let lb = self.span - 2.0 * g.bearing.offset;
+        let mut m = g.beam.mass_per_length + self.rail.mass_per_length;
+        if self.has_slab_layer()
+            && let Some(s) = self.slab
+        {
+            m += s.beam.mass_per_length * s.length * s.count as f64 / self.span;
+        }
+        let w = (std::f64::consts::PI / lb).powi(2) * (g.beam.bending_stiffness / m).sqrt();
+        Some(w / (2.0 * std::f64::consts::PI))
+    }
+
+    /// Bounce frequency of one slab (rigid) on its supports, Hz.
+    pub fn slab_bounce_frequency(&self) -> Option<f64> {
+        if !self.has_slab_layer() {
+            return None;
+        }
+        let (s, sp) = (self.slab?, self.support?);
+        let k = sp.stiffness * sp.per_slab as f64;
+        let m = s.beam.mass_per_length * s.length;
+        Some((k / m).sqrt() / (2.0 * std::f64::consts::PI))
+    }
+
+    /// Viscous reference frequencies with defaults filled in (see [`ViscousReferences`]);
+    /// `None` for hysteretic damping.
+    pub fn viscous_references(&self) -> Option<ResolvedReferences> {
+        let Damping::Viscous(r) = self.damping else {
+            return None;
+        };
+        let fe = self.excitation_frequency();
+        Some(ResolvedReferences {
+            rail: r.rail.unwrap_or(fe),
+            fastener: r.fastener.unwrap_or(fe),
+            slab: r.slab.or(self.slab_bounce_frequency()).unwrap_or(fe),
+            support: r.support.unwrap_or(fe),
+            girder: r.girder.or(self.girder_first_mode()).unwrap_or(fe),
+            bearing: r.bearing.unwrap_or(fe),
+        })
+    }
+}

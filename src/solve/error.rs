@@ -1,0 +1,43 @@
+//! Failures of the solver. A singular or non-finite solve names the frequency; it never turns
+//! into a NaN in a report.
+
+/// Why a solve could not produce a result.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum SolveError {
+    /// A cell or lower-structure system was singular at one frequency.
+    #[error("the {what} system is singular at {freq_hz:.4} Hz")]
+    #[diagnostic(
+        code(trackcheck::solve::singular),
+        help("an undamped resonance falls on the frequency grid: give every component a non-zero loss factor, or change solver.ring-spans")
+    )]
+    Singular {
+        /// Which system.
+        what: &'static str,
+        /// Frequency, Hz.
+        freq_hz: f64,
+    },
+    /// A result was NaN or infinite.
+    #[error("non-finite {what} at {freq_hz:.4} Hz")]
+    #[diagnostic(
+        code(trackcheck::solve::non_finite),
+        help("check the design for extreme parameter values (stiffness or mass ratios beyond 1e12)")
+    )]
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// Frequency, Hz.
+        freq_hz: f64,
+    },
+    /// The iterative wheel-force solve did not converge.
+    #[error("the wheel/rail force solve did not converge: relative residual {residual:.2e} after {iterations} iterations")]
+    #[diagnostic(
+        code(trackcheck::solve::not_converged),
+        help("raise solver.max-iterations or loosen solver.tolerance")
+    )]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Residual reached.
+        residual: f64,
+    },
+}

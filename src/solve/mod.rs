@@ -1,9 +1,456 @@
 //! The periodic frequency-domain solver (method.md): lower-structure receptances, the Floquet
 //! cell equation, moving-point receptances and the multi-wheel harmonic system.
+//!
+//! Entry point: [`solve`]. The work is one parallel sweep over the ω grid that factors the cell
+//! system once per ω (`setup`), a GMRES solve for the wheel/rail force harmonics of all wheels
+//! with their full dynamic coupling (each operator application is one pass over the stored
+//! factorisations), and a final pass for the fastener, slab, girder and bearing histories.
 #![allow(non_snake_case)]
 
+mod beam;
+mod cell;
+mod damping;
 mod error;
+mod gmres;
+mod lower;
+mod rail;
 mod solution;
+
+use std::f64::consts::PI;
+
+use num_complex::Complex64 as c64;
+use rayon::prelude::*;
 
 pub use error::SolveError;
 pub use solution::*;
+
+use crate::model::Design;
+use cell::{Grid, Point, Scratch, Tables};
+use damping::{DampingLaw, Part};
+use lower::LowerStructure;
+
+/// Grid points per parallel work item (fixed, so results do not depend on the thread count).
+const CHUNK: usize = 16;
+/// Decay the ring period must cover, dB (method.md §3).
+const RING_DECAY_DB: f64 = 40.0;
+/// Minimum ring length beyond twice the train length, m.
+const RING_MARGIN_M: f64 = 30.0;
+/// Minimum ring size.
+const RING_MIN: usize = 4;
+/// GMRES restart length.
+const RESTART: usize = 60;
+
+const ZERO: c64 = c64::new(0.0, 0.0);
+
+/// Solves one design: wheel/rail forces of all wheels, rail displacements, fastener forces over
+/// the passage and the lower structure's responses.
+///
+/// # Errors
+/// [`SolveError::Singular`] or [`SolveError::NonFinite`] naming the frequency when a system at
+/// one grid frequency cannot be solved; [`SolveError::NotConverged`] when the wheel-force
+/// iteration stalls.
+pub fn solve(design: &Design) -> Result<Solution, SolveError> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let law = DampingLaw::new(design);
+    let (grid, ring_reason) = make_grid(design, &law);
+    let offsets: Vec<f64> = design.train.wheels.iter().map(|w| w.offset).collect();
+    let loads: Vec<f64> = design.train.wheels.iter().map(|w| w.load).collect();
+    let tables = Tables::new(&grid, &offsets);
+    let lower = LowerStructure::new(design, law);
+
+    let points: Vec<Point> = (0..grid.n_omega)
+        .into_par_iter()
+        .map(|nu| cell::setup_point(design, &grid, &law, &lower, &tables, nu))
+        .collect::<Result<_, _>>()?;
+
+    let (j_n, k_n, slots) = (tables.wheels(), grid.k_max, grid.slots());
+    let kk = k_n as i64;
+    // Preconditioner: the mean self-receptance of every harmonic.
+    let mut self_acc = vec![ZERO; slots];
+    for pt in &points {
+        cell::self_receptance(&grid, pt, &mut self_acc);
+    }
+    let m_w = design.train.wheel_mass;
+    let k_h = design.train.contact_stiffness;
+    let g_k = |k: usize| -> f64 { -1.0 / (m_w * (k as f64 * grid.omega0).powi(2)) };
+    let diag: Vec<c64> = (1..=k_n)
+        .map(|k| {
+            let r0 = self_acc[kk as usize + k] + self_acc[kk as usize - k].conj();
+            g_k(k) + 1.0 / k_h + r0
+        })
+        .collect();
+
+    let full = |x: &[c64], with_static: bool| -> Vec<c64> {
+        let mut p = vec![ZERO; j_n * slots];
+        for j in 0..j_n {
+            for k in 1..=k_n {
+                let v = x[j * k_n + k - 1];
+                p[j * slots + kk as usize + k] = v;
+                p[j * slots + kk as usize - k] = v.conj();
+            }
+            if with_static {
+                p[j * slots + kk as usize] = c64::new(loads[j], 0.0);
+            }
+        }
+        p
+    };
+    let product = |p: &[c64]| -> Vec<c64> { rail_product(&grid, &tables, &points, p) };
+
+    // Right side: irregularity minus the parametric excitation of the static loads.
+    let y_static = product(&full(&vec![ZERO; j_n * k_n], true));
+    let beta0 = 2.0 * PI / grid.span;
+    let mut rhs = vec![ZERO; j_n * k_n];
+    for j in 0..j_n {
+        for k in 1..=k_n {
+            let mut z = ZERO;
+            for h in &design.irregularity.harmonics {
+                if h.order as usize == k {
+                    z += c64::from_polar(0.5 * h.amplitude, h.phase);
+                }
+            }
+            let phase = c64::from_polar(1.0, k as f64 * beta0 * offsets[j]);
+            rhs[j * k_n + k - 1] = z * phase - y_static[j * slots + kk as usize + k];
+        }
+    }
+    let mut apply = |x: &[c64]| -> Vec<c64> {
+        let y = product(&full(x, false));
+        let mut out = vec![ZERO; j_n * k_n];
+        for j in 0..j_n {
+            for k in 1..=k_n {
+                let i = j * k_n + k - 1;
+                out[i] = (g_k(k) + 1.0 / k_h) * x[i] + y[j * slots + kk as usize + k];
+            }
+        }
+        out
+    };
+    let precond = |x: &[c64]| -> Vec<c64> {
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| v / diag[i % k_n])
+            .collect()
+    };
+    let res = gmres::gmres(
+        &mut apply,
+        &precond,
+        &rhs,
+        design.solver.tolerance,
+        design.solver.max_iterations,
+        RESTART,
+    );
+    if !(res.residual <= design.solver.tolerance) {
+        if !res.residual.is_finite() {
+            return Err(SolveError::NonFinite { what: "wheel/rail force", freq_hz: 0.0 });
+        }
+        return Err(SolveError::NotConverged {
+            iterations: res.iterations,
+            residual: res.residual,
+        });
+    }
+    let p = full(&res.x, true);
+    let u = product(&p);
+
+    let wheels = wheel_results(design, &grid, &p, &u);
+    let passage = passage_results(design, &grid, &tables, &points, &lower, &p)?;
+    let info = SolveInfo {
+        ring_spans: grid.ring,
+        ring_reason,
+        harmonics: grid.k_max,
+        span_frequency: grid.omega0 / (2.0 * PI),
+        wavenumber_cutoff: grid.beta_max,
+        frequency_points: grid.n_omega,
+        iterations: res.iterations,
+        residual: res.residual,
+        damping: law.name().to_string(),
+    };
+    Ok(Solution {
+        design: design.name.clone(),
+        speed: design.train.speed,
+        span: design.span,
+        wheels,
+        passage,
+        info,
+    })
+}
+
+/// The rail displacement harmonics under every wheel produced by the moving loads `p`
+/// (`J × (2K+1)`), symmetrised over `±ω`.
+fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Vec<c64> {
+    let slots = grid.slots();
+    let j_n = tables.wheels();
+    let partial: Vec<Vec<c64>> = points
+        .par_chunks(CHUNK)
+        .map_init(
+            || Scratch::new(grid, j_n),
+            |sc, chunk| {
+                let mut out = vec![ZERO; j_n * slots];
+                for pt in chunk {
+                    cell::apply_point(grid, tables, pt, p, &mut out, sc);
+                }
+                out
+            },
+        )
+        .collect();
+    let mut acc = vec![ZERO; j_n * slots];
+    for part in partial {
+        for (a, v) in acc.iter_mut().zip(part) {
+            *a += v;
+        }
+    }
+    let kk = grid.k_max;
+    let mut y = vec![ZERO; j_n * slots];
+    for j in 0..j_n {
+        for s in 0..slots {
+            let mirror = 2 * kk - s;
+            y[j * slots + s] = acc[j * slots + s] + acc[j * slots + mirror].conj();
+        }
+    }
+    y
+}
+
+/// Chooses `K`, `β_max` and the ring size `n_B` (method.md §3), with the reason for `n_B`.
+fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
+    let c = design.train.speed;
+    let span = design.span;
+    let f0 = c / span;
+    let omega0 = 2.0 * PI * f0;
+    let max_order = design.irregularity.harmonics.iter().map(|h| h.order as usize).max().unwrap_or(0);
+    let k_max = ((design.solver.max_frequency / f0).ceil() as usize).max(max_order).max(1);
+    let d = design.fastener.spacing;
+    let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
+    let period = span / c;
+    let (ring, reason) = match design.solver.ring_spans {
+        Some(n) => (n, "set in the design file".to_string()),
+        None => {
+            let train_len = -design.train.wheels.iter().map(|w| w.offset).fold(0.0, f64::min);
+            let by_len = ((2.0 * train_len + RING_MARGIN_M) / span).ceil() as usize;
+            let mut slowest: Option<(f64, &str, f64, f64)> = None; // (time, name, f, eta)
+            let mut consider = |f: Option<f64>, eta: f64, part: Part, name: &'static str| {
+                if let Some(f) = f {
+                    let w = 2.0 * PI * f;
+                    let eta_eff = law.effective_loss(eta, part, w).max(1e-6);
+                    let t = (RING_DECAY_DB / 20.0 * std::f64::consts::LN_10) / (0.5 * eta_eff * w);
+                    if slowest.is_none_or(|s| t > s.0) {
+                        slowest = Some((t, name, f, eta_eff));
+                    }
+                }
+            };
+            if let Some(g) = design.effective_girder() {
+                consider(design.girder_first_mode(), g.beam.loss_factor, Part::Girder, "girder first mode");
+            }
+            if let Some(sp) = design.support {
+                consider(design.slab_bounce_frequency(), sp.loss_factor, Part::Support, "slab bounce");
+            }
+            let by_decay = slowest.map_or(0, |s| (s.0 / period).ceil() as usize);
+            let ring = by_decay.max(by_len).max(RING_MIN);
+            let reason = match slowest {
+                Some((t, name, f, eta)) if by_decay >= by_len && by_decay >= RING_MIN => format!(
+                    "{name} {f:.2} Hz, loss factor {eta:.3}: {RING_DECAY_DB:.0} dB decay in {t:.2} s"
+                ),
+                _ if by_len >= RING_MIN => format!(
+                    "ring length at least twice the train length plus {RING_MARGIN_M:.0} m"
+                ),
+                _ => "minimum ring size".to_string(),
+            };
+            (ring, reason)
+        }
+    };
+    let d_omega = omega0 / ring as f64;
+    let omega_max = k_max as f64 * omega0 + c * beta_max;
+    let n_omega = (omega_max / d_omega - 0.5).floor() as usize + 1;
+    let grid = Grid {
+        ring,
+        omega0,
+        d_omega,
+        k_max,
+        beta_max,
+        n_omega,
+        c,
+        span,
+        n: design.fasteners_per_cell(),
+        d,
+    };
+    (grid, reason)
+}
+
+/// Samples `Σ_{k=−K}^{K} X_k e^{ikΩ₀t}` (with `X_{−k} = conj X_k`) at `m` points over one period.
+fn periodic_history(harmonics: &[c64], m: usize) -> Vec<f64> {
+    let mut buf = vec![ZERO; m];
+    for (k, h) in harmonics.iter().enumerate().skip(1) {
+        buf[k % m] += h;
+    }
+    let mut planner = rustfft::FftPlanner::new();
+    planner.plan_fft_inverse(m).process(&mut buf);
+    buf.iter().map(|v| harmonics[0].re + 2.0 * v.re).collect()
+}
+
+fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64]) -> Vec<WheelResult> {
+    let (k_n, slots) = (grid.k_max, grid.slots());
+    let period = grid.span / grid.c;
+    let m = (8 * k_n).next_power_of_two().max(256);
+    let f0 = grid.omega0 / (2.0 * PI);
+    design
+        .train
+        .wheels
+        .iter()
+        .enumerate()
+        .map(|(j, w)| {
+            let ph: Vec<c64> = (0..=k_n).map(|k| p[j * slots + k_n + k]).collect();
+            let uh: Vec<c64> = (0..=k_n).map(|k| u[j * slots + k_n + k]).collect();
+            let series = |v: Vec<f64>| Series { start: 0.0, step: period / m as f64, values: v };
+            WheelResult {
+                offset: w.offset,
+                static_load: w.load,
+                force_spectrum: Spectrum {
+                    first_hz: 0.0,
+                    step_hz: f0,
+                    values: ph.iter().map(|v| v.norm()).collect(),
+                },
+                force: series(periodic_history(&ph, m)),
+                rail_displacement: series(periodic_history(&uh, m)),
+                force_harmonics: ph,
+            }
+        })
+        .collect()
+}
+
+/// Time history on the passage window from the positive half of the ω grid:
+/// `x(t) = (Δω/2π)·2 Re Σ_ν X_ν e^{iω_ν t}`.
+fn passage_history(grid: &Grid, spectrum: &[c64], t_start: f64, m: usize, fft: &dyn rustfft::Fft<f64>) -> Series {
+    let mut buf = vec![ZERO; m];
+    for (nu, x) in spectrum.iter().enumerate() {
+        buf[nu % m] += x * c64::from_polar(1.0, nu as f64 * grid.d_omega * t_start);
+    }
+    fft.process(&mut buf);
+    let window = 2.0 * PI / grid.d_omega;
+    let dt = window / m as f64;
+    let scale = grid.d_omega / PI;
+    let values = buf
+        .iter()
+        .enumerate()
+        .map(|(n, v)| {
+            let t = t_start + n as f64 * dt;
+            scale * (v * c64::from_polar(1.0, 0.5 * grid.d_omega * t)).re
+        })
+        .collect();
+    Series { start: t_start, step: dt, values }
+}
+
+fn passage_results(
+    design: &Design,
+    grid: &Grid,
+    tables: &Tables,
+    points: &[Point],
+    lower: &LowerStructure,
+    p: &[c64],
+) -> Result<PassageResult, SolveError> {
+    let n = grid.n;
+    let j_n = tables.wheels();
+    let responses: Vec<cell::PointResponse> = points
+        .par_chunks(CHUNK)
+        .map_init(
+            || Scratch::new(grid, j_n),
+            |sc, chunk| {
+                chunk
+                    .iter()
+                    .map(|pt| cell::respond_point(grid, tables, pt, p, sc))
+                    .collect::<Vec<_>>()
+            },
+        )
+        .flatten_iter()
+        .collect();
+    for (nu, r) in responses.iter().enumerate() {
+        if r.fastener.iter().chain(&r.under_fastener).chain(&r.observed).any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite {
+                what: "fastener force",
+                freq_hz: grid.omega(nu) / (2.0 * PI),
+            });
+        }
+    }
+    let train_len = -tables.offsets.iter().copied().fold(0.0, f64::min);
+    let window = 2.0 * PI / grid.d_omega;
+    let t_start = 0.5 * (grid.span + train_len) / grid.c - 0.5 * window;
+    let m = (4 * grid.n_omega).next_power_of_two();
+    let fft = rustfft::FftPlanner::new().plan_fft_inverse(m);
+    let spectrum_of = |x: &[c64]| Spectrum {
+        first_hz: 0.5 * grid.d_omega / (2.0 * PI),
+        step_hz: grid.d_omega / (2.0 * PI),
+        values: x.iter().map(|v| v.norm()).collect(),
+    };
+    let signal = |x: Vec<c64>| Signal {
+        history: passage_history(grid, &x, t_start, m, fft.as_ref()),
+        spectrum: spectrum_of(&x),
+    };
+    let positions = design.fastener_positions();
+    let observed = match design.observe.fastener_position {
+        Some(x) => (0..n)
+            .min_by(|&a, &b| (positions[a] - x).abs().total_cmp(&(positions[b] - x).abs()))
+            .unwrap_or(0),
+        None => positions.iter().position(|&x| x >= 0.5 * grid.span - 1e-9).unwrap_or(0),
+    };
+    let histories: Vec<Series> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let x: Vec<c64> = responses.iter().map(|r| r.fastener[i]).collect();
+            passage_history(grid, &x, t_start, m, fft.as_ref())
+        })
+        .collect();
+    let fastener_envelopes = histories
+        .iter()
+        .zip(&positions)
+        .map(|(h, &x)| {
+            let (imax, imin) = (h.argmax(), h.argmin());
+            FastenerEnvelope {
+                position: x,
+                max_compression: h.values[imax].max(0.0),
+                time_of_max_compression: h.abscissa(imax),
+                max_uplift: (-h.values[imin]).max(0.0),
+                time_of_max_uplift: h.abscissa(imin),
+            }
+        })
+        .collect();
+    let fastener_force = Signal {
+        history: histories[observed].clone(),
+        spectrum: spectrum_of(&responses.iter().map(|r| r.fastener[observed]).collect::<Vec<_>>()),
+    };
+    let (slab_displacement, slab_displacement_envelope) = if design.has_slab_layer() {
+        let env = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
+                passage_history(grid, &x, t_start, m, fft.as_ref()).max_abs()
+            })
+            .collect::<Vec<f64>>()
+            .into_iter()
+            .fold(0.0, f64::max);
+        (
+            Some(signal(responses.iter().map(|r| r.under_fastener[observed]).collect())),
+            Some(env),
+        )
+    } else {
+        (None, None)
+    };
+    let obs = |o: usize| -> Vec<c64> { responses.iter().map(|r| r.observed[o]).collect() };
+    let has_girder = lower.has_girder();
+    let girder_displacement = has_girder.then(|| signal(obs(0)));
+    let girder_acceleration = has_girder.then(|| {
+        signal(
+            obs(0)
+                .iter()
+                .enumerate()
+                .map(|(nu, w)| -w * grid.omega(nu).powi(2))
+                .collect(),
+        )
+    });
+    Ok(PassageResult {
+        observed_fastener: observed,
+        observed_fastener_position: positions[observed],
+        fastener_force,
+        fastener_envelopes,
+        slab_displacement,
+        slab_displacement_envelope,
+        girder_displacement,
+        girder_acceleration,
+        bearing_left: has_girder.then(|| signal(obs(1))),
+        bearing_right: has_girder.then(|| signal(obs(2))),
+    })
+}

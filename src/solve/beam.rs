@@ -1,0 +1,260 @@
+//! Exact dynamic stiffness of Euler–Bernoulli beams and a block-tridiagonal solver for a free
+//! beam with grounded springs, giving receptances between its nodes.
+//!
+//! Nodes carry two degrees of freedom (downward displacement `w`, rotation `θ = dw/dx`). The
+//! element matrix comes from the four solutions `cos λx, sin λx, cosh λx, sinh λx` with
+//! `λ⁴ = mω²/EI*`; near `λℓ → 0` it falls back to the static stiffness minus `ω²` times the
+//! consistent mass, which it equals to `O((λℓ)⁸)`.
+
+use num_complex::Complex64 as c64;
+
+/// Below this `|λℓ|` the element uses `K₀ − ω²M` (the exact formula loses digits as `(λℓ)⁻⁴`).
+const SMALL_ARGUMENT: f64 = 0.05;
+
+/// 4×4 dynamic stiffness of a beam element of length `l` (DOFs `w₁, θ₁, w₂, θ₂`).
+pub(crate) fn element_stiffness(ei: c64, mass: f64, omega: f64, l: f64) -> [[c64; 4]; 4] {
+    let lam4 = mass * omega * omega / ei;
+    let lam = lam4.powf(0.25);
+    let a = lam * l;
+    if a.norm() < SMALL_ARGUMENT {
+        let k = ei / (l * l * l);
+        let s = [
+            [12.0, 6.0 * l, -12.0, 6.0 * l],
+            [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
+            [-12.0, -6.0 * l, 12.0, -6.0 * l],
+            [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
+        ];
+        let mm = mass * l / 420.0 * omega * omega;
+        let m = [
+            [156.0, 22.0 * l, 54.0, -13.0 * l],
+            [22.0 * l, 4.0 * l * l, 13.0 * l, -3.0 * l * l],
+            [54.0, 13.0 * l, 156.0, -22.0 * l],
+            [-13.0 * l, -3.0 * l * l, -22.0 * l, 4.0 * l * l],
+        ];
+        let mut out = [[c64::new(0.0, 0.0); 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                out[i][j] = k * s[i][j] - mm * m[i][j];
+            }
+        }
+        return out;
+    }
+    let (c, s, ch, sh) = (a.cos(), a.sin(), a.cosh(), a.sinh());
+    let delta = 1.0 - c * ch;
+    let f = ei / delta;
+    let l1 = lam;
+    let l2 = lam * lam;
+    let l3 = l2 * lam;
+    let k11 = f * l3 * (c * sh + s * ch);
+    let k12 = f * l2 * s * sh;
+    let k13 = -f * l3 * (s + sh);
+    let k14 = f * l2 * (ch - c);
+    let k22 = f * l1 * (s * ch - c * sh);
+    let k24 = f * l1 * (sh - s);
+    [
+        [k11, k12, k13, k14],
+        [k12, k22, -k14, k24],
+        [k13, -k14, k11, -k12],
+        [k14, k24, -k12, k22],
+    ]
+}
+
+type B2 = [[c64; 2]; 2];
+
+const Z: c64 = c64::new(0.0, 0.0);
+
+fn inv2(m: &B2) -> Option<B2> {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    if !(det.norm() > 0.0) || !det.is_finite() {
+        return None;
+    }
+    let d = 1.0 / det;
+    Some([[m[1][1] * d, -m[0][1] * d], [-m[1][0] * d, m[0][0] * d]])
+}
+
+fn mul2(a: &B2, b: &B2) -> B2 {
+    let mut o = [[Z; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            o[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
+        }
+    }
+    o
+}
+
+fn mulv(a: &B2, v: [c64; 2]) -> [c64; 2] {
+    [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
+}
+
+fn transpose(a: &B2) -> B2 {
+    [[a[0][0], a[1][0]], [a[0][1], a[1][1]]]
+}
+
+/// A free beam with nodes at fixed positions.
+#[derive(Debug, Clone)]
+pub(crate) struct BeamLine {
+    /// Node positions, strictly increasing.
+    pub(crate) x: Vec<f64>,
+}
+
+impl BeamLine {
+    /// A beam with nodes at the given points (merged within 1 µm), each element subdivided into
+    /// `subdivision` equal parts.
+    pub(crate) fn new(points: &[f64], subdivision: usize) -> Self {
+        let mut p: Vec<f64> = points.to_vec();
+        p.sort_by(f64::total_cmp);
+        let mut x: Vec<f64> = Vec::with_capacity(p.len());
+        for v in p {
+            if x.last().is_none_or(|&l| v - l > 1e-6) {
+                x.push(v);
+            }
+        }
+        let sub = subdivision.max(1);
+        if sub > 1 {
+            let mut y = Vec::with_capacity(x.len() * sub);
+            for w in x.windows(2) {
+                for s in 0..sub {
+                    y.push(w[0] + (w[1] - w[0]) * s as f64 / sub as f64);
+                }
+            }
+            y.push(*x.last().expect("a beam has nodes"));
+            x = y;
+        }
+        BeamLine { x }
+    }
+
+    /// Index of the node at position `p` (within 1 µm).
+    pub(crate) fn node(&self, p: f64) -> usize {
+        let i = self.x.partition_point(|&v| v < p - 1e-6);
+        debug_assert!((self.x[i] - p).abs() <= 1e-6, "no node at {p}");
+        i
+    }
+
+    /// Receptances `H[o][l]`: downward displacement at node `obs[o]` per unit downward force at
+    /// node `loads[l]`, with grounded springs `ground` (node, complex stiffness).
+    ///
+    /// Returns `None` when the dynamic stiffness is singular (an undamped resonance exactly on
+    /// `omega`).
+    pub(crate) fn receptance(
+        &self,
+        ei: c64,
+        mass: f64,
+        omega: f64,
+        ground: &[(usize, c64)],
+        loads: &[usize],
+        obs: &[usize],
+    ) -> Option<Vec<Vec<c64>>> {
+        let n = self.x.len();
+        let mut d: Vec<B2> = vec![[[Z; 2]; 2]; n];
+        let mut b: Vec<B2> = vec![[[Z; 2]; 2]; n.saturating_sub(1)];
+        for e in 0..n - 1 {
+            let k = element_stiffness(ei, mass, omega, self.x[e + 1] - self.x[e]);
+            for i in 0..2 {
+                for j in 0..2 {
+                    d[e][i][j] += k[i][j];
+                    d[e + 1][i][j] += k[i + 2][j + 2];
+                    b[e][i][j] = k[i][j + 2];
+                }
+            }
+        }
+        for &(node, k) in ground {
+            d[node][0][0] += k;
+        }
+        // Block LDLᵀ-style forward elimination (the matrix is complex symmetric).
+        let mut dinv: Vec<B2> = Vec::with_capacity(n);
+        let mut lmul: Vec<B2> = Vec::with_capacity(n);
+        let mut dp = d[0];
+        dinv.push(inv2(&dp)?);
+        lmul.push([[Z; 2]; 2]);
+        for i in 1..n {
+            let l = mul2(&transpose(&b[i - 1]), &dinv[i - 1]);
+            let lb = mul2(&l, &b[i - 1]);
+            dp = d[i];
+            for r in 0..2 {
+                for c in 0..2 {
+                    dp[r][c] -= lb[r][c];
+                }
+            }
+            dinv.push(inv2(&dp)?);
+            lmul.push(l);
+        }
+        let mut out = vec![vec![Z; loads.len()]; obs.len()];
+        let mut rhs = vec![[Z; 2]; n];
+        for (li, &load) in loads.iter().enumerate() {
+            rhs.iter_mut().for_each(|v| *v = [Z; 2]);
+            rhs[load][0] = c64::new(1.0, 0.0);
+            for i in 1..n {
+                let t = mulv(&lmul[i], rhs[i - 1]);
+                rhs[i][0] -= t[0];
+                rhs[i][1] -= t[1];
+            }
+            rhs[n - 1] = mulv(&dinv[n - 1], rhs[n - 1]);
+            for i in (0..n - 1).rev() {
+                let t = mulv(&b[i], rhs[i + 1]);
+                let v = [rhs[i][0] - t[0], rhs[i][1] - t[1]];
+                rhs[i] = mulv(&dinv[i], v);
+            }
+            for (oi, &o) in obs.iter().enumerate() {
+                out[oi][li] = rhs[o][0];
+            }
+        }
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact element tends to the static stiffness minus ω² times the consistent mass
+    /// across the switch-over argument: both branches agree there to O((λℓ)⁸).
+    #[test]
+    fn exact_element_matches_consistent_mass_near_switch() {
+        let (ei, m, l) = (c64::new(2.34e8, 0.0), 2323.2, 0.58);
+        // λℓ slightly above the switch: compare exact with K0 − ω²M computed by hand.
+        let omega = {
+            let a: f64 = 0.06;
+            let lam = a / l;
+            (lam.powi(4) * ei.re / m).sqrt()
+        };
+        let k = element_stiffness(ei, m, omega, l);
+        let kk = ei.re / (l * l * l);
+        let k11 = kk * 12.0 - m * l / 420.0 * omega * omega * 156.0;
+        assert!((k[0][0].re - k11).abs() / k11.abs() < 1e-6, "{} vs {}", k[0][0].re, k11);
+        let k24 = kk * 2.0 * l * l + m * l / 420.0 * omega * omega * 3.0 * l * l;
+        assert!((k[1][3].re - k24).abs() / k24.abs() < 1e-6);
+    }
+
+    /// A simply supported beam on stiff springs under a static-ish central load deflects
+    /// `W·L³/(48·EI)`.
+    #[test]
+    fn stiff_supported_beam_static_deflection() {
+        let (ei, m, len): (f64, f64, f64) = (1.0e9, 1000.0, 10.0);
+        let beam = BeamLine::new(&[0.0, 2.5, 5.0, 7.5, 10.0], 1);
+        let ground = [(0, c64::new(1e14, 0.0)), (4, c64::new(1e14, 0.0))];
+        let mid = beam.node(5.0);
+        let h = beam
+            .receptance(c64::new(ei, 0.0), m, 1e-3, &ground, &[mid], &[mid])
+            .unwrap();
+        let expect = len.powi(3) / (48.0 * ei);
+        assert!((h[0][0].re - expect).abs() / expect < 1e-6);
+    }
+
+    /// Receptances are symmetric (reciprocity) at any frequency, with damping.
+    #[test]
+    fn receptance_is_symmetric() {
+        let beam = BeamLine::new(&[0.0, 0.3, 1.1, 2.0, 3.3, 5.0], 1);
+        let ei = c64::new(2.0e8, 2.0e8 * 0.05);
+        let ground = [(1, c64::new(1e8, 2e7)), (4, c64::new(1e8, 2e7))];
+        let nodes: Vec<usize> = (0..beam.x.len()).collect();
+        for omega in [1.0, 100.0, 900.0] {
+            let h = beam.receptance(ei, 2000.0, omega, &ground, &nodes, &nodes).unwrap();
+            for i in 0..nodes.len() {
+                for j in 0..nodes.len() {
+                    let d = (h[i][j] - h[j][i]).norm() / h[i][i].norm().max(1e-30);
+                    assert!(d < 1e-8, "H[{i}][{j}] asymmetric at ω = {omega}: {d}");
+                }
+            }
+        }
+    }
+}

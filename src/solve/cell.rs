@@ -1,0 +1,331 @@
+//! The Floquet cell equation on the ω grid and the moving-load products built on it
+//! (method.md §3–4).
+//!
+//! For uniformly spaced fasteners `x_i = (i+½)·d` the phase vectors `e^{−iβ_m x_i}` of all
+//! harmonics at one ω are DFT columns, so the cell system is solved once per ω in the DFT basis:
+//! with `E = diag(e^{−iβ*x_i})`, `β* = ω/c`, `U = W/√N` the unitary DFT,
+//! `Â = U^H E^H (I/k* + R + G_per) E U = diag(1/k* + Λ) + U^H E^H R E U`, where `Λ` are the
+//! eigenvalues of the circulant `E^H G_per E`, and `Ã = N·Â⁻¹` maps the folded load vector to the
+//! DFT of the fastener forces. A product over all wheels and harmonics then costs one `N×N`
+//! matrix–vector product per ω.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use faer::Mat;
+use faer::linalg::solvers::DenseSolveCore;
+use num_complex::Complex64 as c64;
+use rustfft::Fft;
+
+use super::SolveError;
+use super::damping::{DampingLaw, Part};
+use super::lower::{LowerStructure, N_OBS};
+use super::rail::FreeRail;
+use crate::model::Design;
+
+const ZERO: c64 = c64::new(0.0, 0.0);
+
+/// The frequency grid and the problem's fixed dimensions.
+#[derive(Debug, Clone)]
+pub(crate) struct Grid {
+    /// Ring size `n_B`.
+    pub(crate) ring: usize,
+    /// Span passing angular frequency `Ω₀ = 2πc/L`.
+    pub(crate) omega0: f64,
+    /// Grid step `Δω = Ω₀/n_B`.
+    pub(crate) d_omega: f64,
+    /// Highest harmonic `K`.
+    pub(crate) k_max: usize,
+    /// Wavenumber cut-off.
+    pub(crate) beta_max: f64,
+    /// Number of ω > 0 grid points.
+    pub(crate) n_omega: usize,
+    /// Speed, span, fastener count and spacing.
+    pub(crate) c: f64,
+    pub(crate) span: f64,
+    pub(crate) n: usize,
+    pub(crate) d: f64,
+}
+
+impl Grid {
+    /// `ω_ν = (ν + ½)·Δω`.
+    pub(crate) fn omega(&self, nu: usize) -> f64 {
+        (nu as f64 + 0.5) * self.d_omega
+    }
+    /// Number of harmonic slots `2K + 1`.
+    pub(crate) fn slots(&self) -> usize {
+        2 * self.k_max + 1
+    }
+}
+
+/// Everything stored for one ω of the grid.
+pub(crate) struct Point {
+    pub(crate) omega: f64,
+    pub(crate) rail: FreeRail,
+    /// `Ã = N·Â⁻¹`.
+    a_tilde: Mat<c64>,
+    /// Circulant eigenvalues `Λ`.
+    lambda: Vec<c64>,
+    /// `1/k_rp*`.
+    kf_inv: c64,
+    /// `N_OBS×N` transfer receptances (empty on rigid ground).
+    transfer: Vec<c64>,
+    /// Harmonics `m` with `|β_m| ≤ β_max`, clipped to `[−K, K]` (empty if `lo > hi`).
+    pub(crate) m_lo: i64,
+    pub(crate) m_hi: i64,
+}
+
+/// Per-design constant tables shared by all products.
+pub(crate) struct Tables {
+    /// Wheel offsets `s_l`.
+    pub(crate) offsets: Vec<f64>,
+    /// `e^{−i2πm·s_l/L}`, `J × (2K+1)`, slot `m + K`.
+    wheel_phase: Vec<c64>,
+    /// `e^{iπm/N}`, slot `m + K`.
+    half_phase: Vec<c64>,
+    fft_fwd: Arc<dyn Fft<f64>>,
+    fft_inv: Arc<dyn Fft<f64>>,
+}
+
+impl Tables {
+    pub(crate) fn new(grid: &Grid, offsets: &[f64]) -> Self {
+        let k = grid.k_max as i64;
+        let mut wheel_phase = Vec::with_capacity(offsets.len() * grid.slots());
+        for &s in offsets {
+            for m in -k..=k {
+                wheel_phase.push(c64::from_polar(1.0, -2.0 * PI * m as f64 * s / grid.span));
+            }
+        }
+        let half_phase = (-k..=k)
+            .map(|m| c64::from_polar(1.0, PI * m as f64 / grid.n as f64))
+            .collect();
+        let mut planner = rustfft::FftPlanner::new();
+        Tables {
+            offsets: offsets.to_vec(),
+            wheel_phase,
+            half_phase,
+            fft_fwd: planner.plan_fft_forward(grid.n),
+            fft_inv: planner.plan_fft_inverse(grid.n),
+        }
+    }
+
+    pub(crate) fn wheels(&self) -> usize {
+        self.offsets.len()
+    }
+}
+
+/// Builds the stored data of grid point `nu`.
+pub(crate) fn setup_point(
+    design: &Design,
+    grid: &Grid,
+    law: &DampingLaw,
+    lower: &LowerStructure,
+    tables: &Tables,
+    nu: usize,
+) -> Result<Point, SolveError> {
+    let omega = grid.omega(nu);
+    let freq_hz = omega / (2.0 * PI);
+    let n = grid.n;
+    let rail_ei = law.complex(design.rail.bending_stiffness, design.rail.loss_factor, Part::Rail, omega);
+    let rail = FreeRail::new(rail_ei, design.rail.mass_per_length, omega);
+    let kf = law.complex(design.fastener.stiffness, design.fastener.loss_factor, Part::Fastener, omega);
+    let beta_star = omega / grid.c;
+    let mu = c64::from_polar(1.0, -beta_star * grid.span);
+    // Circulant E^H G_per E: first column c_n = e^{iβ* n d}·G_per(n d).
+    let mut lambda: Vec<c64> = (0..n)
+        .map(|j| {
+            let xi = j as f64 * grid.d;
+            c64::from_polar(1.0, beta_star * xi) * rail.g_periodic(xi, grid.span, mu)
+        })
+        .collect();
+    tables.fft_fwd.process(&mut lambda);
+    let resp = lower.response(omega).ok_or(SolveError::Singular {
+        what: "lower-structure",
+        freq_hz,
+    })?;
+    // R̂ = (1/N)·W^H (E^H R E) W.
+    let x: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * grid.d).collect();
+    let ph: Vec<c64> = x.iter().map(|&xi| c64::from_polar(1.0, beta_star * xi)).collect();
+    let mut a = Mat::<c64>::zeros(n, n);
+    let mut row = vec![ZERO; n];
+    for i in 0..n {
+        for j in 0..n {
+            row[j] = ph[i] * resp.r[(i, j)] * ph[j].conj();
+        }
+        tables.fft_inv.process(&mut row);
+        for j in 0..n {
+            a[(i, j)] = row[j];
+        }
+    }
+    let mut col = vec![ZERO; n];
+    let inv_n = 1.0 / n as f64;
+    for j in 0..n {
+        for i in 0..n {
+            col[i] = a[(i, j)];
+        }
+        tables.fft_fwd.process(&mut col);
+        for i in 0..n {
+            a[(i, j)] = col[i] * inv_n;
+        }
+    }
+    for r in 0..n {
+        a[(r, r)] += 1.0 / kf + lambda[r];
+    }
+    let mut a_tilde = a.partial_piv_lu().inverse();
+    for j in 0..n {
+        for i in 0..n {
+            let v = a_tilde[(i, j)] * n as f64;
+            if !v.is_finite() {
+                return Err(SolveError::Singular { what: "cell", freq_hz });
+            }
+            a_tilde[(i, j)] = v;
+        }
+    }
+    let k = grid.k_max as i64;
+    let span_w = grid.c * grid.beta_max / grid.omega0;
+    let m_lo = (((omega / grid.omega0) - span_w).ceil() as i64).max(-k);
+    let m_hi = (((omega / grid.omega0) + span_w).floor() as i64).min(k);
+    Ok(Point {
+        omega,
+        rail,
+        a_tilde,
+        lambda,
+        kf_inv: 1.0 / kf,
+        transfer: resp.transfer,
+        m_lo,
+        m_hi,
+    })
+}
+
+/// Scratch buffers of one worker.
+pub(crate) struct Scratch {
+    s: Vec<c64>,
+    g: Vec<c64>,
+    b: Vec<c64>,
+    d: Vec<c64>,
+    a: Vec<c64>,
+}
+
+impl Scratch {
+    pub(crate) fn new(grid: &Grid, wheels: usize) -> Self {
+        Scratch {
+            s: vec![ZERO; grid.slots()],
+            g: vec![ZERO; grid.slots()],
+            b: vec![ZERO; grid.n],
+            d: vec![ZERO; grid.n],
+            a: vec![ZERO; wheels],
+        }
+    }
+}
+
+/// Folds the moving loads `p` (`J × (2K+1)`, slot `m + K`) at one ω into `B` and solves the
+/// cell: leaves `S_m`, `Ĝ(β_m)` in `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
+fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) {
+    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n);
+    let beta_star = pt.omega / grid.c;
+    for (l, a) in sc.a.iter_mut().enumerate() {
+        *a = c64::from_polar(1.0, beta_star * tables.offsets[l]);
+    }
+    sc.b.iter_mut().for_each(|v| *v = ZERO);
+    for m in pt.m_lo..=pt.m_hi {
+        let slot = (m + kk) as usize;
+        let beta = beta_star - 2.0 * PI * m as f64 / grid.span;
+        let mut s = ZERO;
+        for (l, a) in sc.a.iter().enumerate() {
+            s += p[l * slots + slot] * a * tables.wheel_phase[l * slots + slot];
+        }
+        let g = pt.rail.g_hat(beta);
+        sc.s[slot] = s;
+        sc.g[slot] = g;
+        sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
+    }
+    let inv_c = 1.0 / grid.c;
+    for i in 0..n {
+        let mut acc = ZERO;
+        for j in 0..n {
+            acc += pt.a_tilde[(i, j)] * sc.b[j];
+        }
+        sc.d[i] = acc * inv_c;
+    }
+}
+
+/// Adds the rail displacement under every wheel, harmonic `k` (slot `k + K`), produced at this
+/// ω by the loads `p` to `out` (`J × (2K+1)`), before the `ω ↔ −ω` symmetrisation.
+pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], out: &mut [c64], sc: &mut Scratch) {
+    if pt.m_lo > pt.m_hi {
+        return;
+    }
+    load_and_solve(grid, tables, pt, p, sc);
+    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n as i64);
+    let w = grid.d_omega / (2.0 * PI);
+    let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
+    for k in pt.m_lo..=pt.m_hi {
+        let slot = (k + kk) as usize;
+        let bracket = sc.g[slot]
+            * (sc.s[slot] * inv_c - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
+            * w;
+        for (j, a) in sc.a.iter().enumerate() {
+            out[j * slots + slot] += bracket * (a * tables.wheel_phase[j * slots + slot]).conj();
+        }
+    }
+}
+
+/// The self-receptance contribution `(Δω/2π)·(Ĝ/c)·(1 − Ĝ·Ã_rr/L)` of this ω to every
+/// harmonic slot in its band (the diagonal of the wheel system, used as preconditioner).
+pub(crate) fn self_receptance(grid: &Grid, pt: &Point, out: &mut [c64]) {
+    let (kk, n) = (grid.k_max as i64, grid.n as i64);
+    let w = grid.d_omega / (2.0 * PI);
+    let beta_star = pt.omega / grid.c;
+    for k in pt.m_lo..=pt.m_hi {
+        let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
+        let r = k.rem_euclid(n) as usize;
+        out[(k + kk) as usize] += w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
+    }
+}
+
+/// Responses of the lower structure at this ω to the loads `p`.
+pub(crate) struct PointResponse {
+    /// Fastener forces `F_i(ω)`.
+    pub(crate) fastener: Vec<c64>,
+    /// Lower-structure displacement under each fastener.
+    pub(crate) under_fastener: Vec<c64>,
+    /// Observed quantities (girder mid-span displacement, bearing reactions).
+    pub(crate) observed: [c64; N_OBS],
+}
+
+/// Fastener forces, lower-structure displacements and observed quantities at this ω.
+pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) -> PointResponse {
+    let n = grid.n;
+    let mut observed = [ZERO; N_OBS];
+    if pt.m_lo > pt.m_hi {
+        return PointResponse {
+            fastener: vec![ZERO; n],
+            under_fastener: vec![ZERO; n],
+            observed,
+        };
+    }
+    load_and_solve(grid, tables, pt, p, sc);
+    let inv_n = 1.0 / n as f64;
+    let beta_star = pt.omega / grid.c;
+    let mut f: Vec<c64> = sc.d.iter().map(|d| d * inv_n).collect();
+    let mut ws: Vec<c64> = (0..n)
+        .map(|r| sc.b[r] / grid.c - (pt.kf_inv + pt.lambda[r]) * sc.d[r] * inv_n)
+        .collect();
+    tables.fft_inv.process(&mut f);
+    tables.fft_inv.process(&mut ws);
+    for i in 0..n {
+        let e = c64::from_polar(1.0, -beta_star * (i as f64 + 0.5) * grid.d);
+        f[i] *= e;
+        ws[i] *= e;
+    }
+    if !pt.transfer.is_empty() {
+        for (o, v) in observed.iter_mut().enumerate() {
+            *v = (0..n).map(|i| pt.transfer[o * n + i] * f[i]).sum();
+        }
+    }
+    PointResponse {
+        fastener: f,
+        under_fastener: ws,
+        observed,
+    }
+}

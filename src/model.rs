@@ -200,9 +200,9 @@ pub struct SolverSettings {
     /// Ring size `n_B` (spans in the equivalent ring; the ω grid step is `Ω₀/n_B`).
     /// `None`: chosen from the slowest modal decay of the lower structure (default).
     pub ring_spans: Option<usize>,
-    /// Highest wheel/rail force harmonic, Hz (default 300).
+    /// Highest wheel/rail force harmonic, Hz (default 200).
     pub max_frequency: f64,
-    /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp` (default 6).
+    /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp` (default 3).
     pub wavenumber_factor: f64,
     /// Extra subdivision of every beam element of the lower structure (default 1: nodes only at
     /// fasteners, supports, bearings and ends; the exact dynamic stiffness needs no more).
@@ -217,8 +217,8 @@ impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings {
             ring_spans: None,
-            max_frequency: 300.0,
-            wavenumber_factor: 6.0,
+            max_frequency: 200.0,
+            wavenumber_factor: 3.0,
             beam_subdivision: 1,
             tolerance: 1e-9,
             max_iterations: 300,

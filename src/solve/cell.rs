@@ -112,6 +112,18 @@ impl Tables {
     pub(crate) fn wheels(&self) -> usize {
         self.offsets.len()
     }
+
+    /// `P_{l,m}·e^{−i2πm·s_l/L}`: the loads with the ω-independent part of their phase.
+    pub(crate) fn premultiply(&self, p: &[c64]) -> Vec<c64> {
+        p.iter().zip(&self.wheel_phase).map(|(a, b)| a * b).collect()
+    }
+
+    /// Applies the ω-independent output phase `e^{i2πk·s_j/L}` in place.
+    pub(crate) fn postmultiply(&self, y: &mut [c64]) {
+        for (a, b) in y.iter_mut().zip(&self.wheel_phase) {
+            *a *= b.conj();
+        }
+    }
 }
 
 /// Builds the stored data of grid point `nu`.
@@ -218,9 +230,12 @@ impl Scratch {
     }
 }
 
-/// Folds the moving loads `p` (`J × (2K+1)`, slot `m + K`) at one ω into `B` and solves the
-/// cell: leaves `S_m`, `Ĝ(β_m)` in `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
-fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) {
+/// Folds the moving loads at one ω into `B` and solves the cell: leaves `S_m`, `Ĝ(β_m)` in
+/// `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
+///
+/// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
+/// of each load's phase, applied once per product by [`Tables::premultiply`].
+fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
     let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n);
     let beta_star = pt.omega / grid.c;
     for (l, a) in sc.a.iter_mut().enumerate() {
@@ -232,7 +247,7 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut 
         let beta = beta_star - 2.0 * PI * m as f64 / grid.span;
         let mut s = ZERO;
         for (l, a) in sc.a.iter().enumerate() {
-            s += p[l * slots + slot] * a * tables.wheel_phase[l * slots + slot];
+            s += pt_in[l * slots + slot] * a;
         }
         let g = pt.rail.g_hat(beta);
         sc.s[slot] = s;
@@ -249,13 +264,14 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut 
     }
 }
 
-/// Adds the rail displacement under every wheel, harmonic `k` (slot `k + K`), produced at this
-/// ω by the loads `p` to `out` (`J × (2K+1)`), before the `ω ↔ −ω` symmetrisation.
-pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], out: &mut [c64], sc: &mut Scratch) {
+/// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
+/// `k + K`), before the `ω ↔ −ω` symmetrisation and without the ω-independent output phase
+/// `e^{i2πk·s_j/L}` (applied once by [`Tables::postmultiply`]).
+pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], out: &mut [c64], sc: &mut Scratch) {
     if pt.m_lo > pt.m_hi {
         return;
     }
-    load_and_solve(grid, tables, pt, p, sc);
+    load_and_solve(grid, tables, pt, pt_in, sc);
     let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n as i64);
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
@@ -265,21 +281,22 @@ pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], o
             * (sc.s[slot] * inv_c - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
             * w;
         for (j, a) in sc.a.iter().enumerate() {
-            out[j * slots + slot] += bracket * (a * tables.wheel_phase[j * slots + slot]).conj();
+            out[j * slots + slot] += bracket * a.conj();
         }
     }
 }
 
-/// The self-receptance contribution `(Δω/2π)·(Ĝ/c)·(1 − Ĝ·Ã_rr/L)` of this ω to every
-/// harmonic slot in its band (the diagonal of the wheel system, used as preconditioner).
-pub(crate) fn self_receptance(grid: &Grid, pt: &Point, out: &mut [c64]) {
+/// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every
+/// harmonic slot in its band: a load at harmonic `k` seen at its own harmonic, before the wheel
+/// phases `e^{iβ_k(s_l − s_j)}`.
+pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
     let w = grid.d_omega / (2.0 * PI);
     let beta_star = pt.omega / grid.c;
     for k in pt.m_lo..=pt.m_hi {
         let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
         let r = k.rem_euclid(n) as usize;
-        out[(k + kk) as usize] += w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
+        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
     }
 }
 
@@ -294,7 +311,7 @@ pub(crate) struct PointResponse {
 }
 
 /// Fastener forces, lower-structure displacements and observed quantities at this ω.
-pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) -> PointResponse {
+pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) -> PointResponse {
     let n = grid.n;
     let mut observed = [ZERO; N_OBS];
     if pt.m_lo > pt.m_hi {
@@ -304,7 +321,7 @@ pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64],
             observed,
         };
     }
-    load_and_solve(grid, tables, pt, p, sc);
+    load_and_solve(grid, tables, pt, pt_in, sc);
     let inv_n = 1.0 / n as f64;
     let beta_star = pt.omega / grid.c;
     let mut f: Vec<c64> = sc.d.iter().map(|d| d * inv_n).collect();

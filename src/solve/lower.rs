@@ -13,9 +13,12 @@ use super::beam::BeamLine;
 use super::damping::{DampingLaw, Part};
 use crate::model::{Beam, Design};
 
+/// Girder displacement profile points per span (`x = L·q/(PROFILE−1)`), used to find the girder
+/// displacement under each moving wheel.
+pub(crate) const PROFILE: usize = 17;
 /// Number of observed lower-structure quantities in [`LowerResponse::transfer`]: girder
-/// mid-span displacement, left and right bearing reactions.
-pub(crate) const N_OBS: usize = 3;
+/// mid-span displacement, left and right bearing reactions, then the girder profile points.
+pub(crate) const N_OBS: usize = 3 + PROFILE;
 
 #[derive(Debug, Clone)]
 struct SlabPart {
@@ -38,6 +41,7 @@ struct GirderPart {
     loads: Vec<usize>,
     mid: usize,
     bearings: [usize; 2],
+    profile: Vec<usize>,
     bearing_k: f64,
     bearing_eta: f64,
 }
@@ -108,13 +112,16 @@ impl LowerStructure {
                 design.fastener_positions()
             };
             let (b0, b1) = (g.bearing.offset, l - g.bearing.offset);
+            let profile_x: Vec<f64> = (0..PROFILE).map(|q| l * q as f64 / (PROFILE - 1) as f64).collect();
             let mut pts = vec![0.0, l, 0.5 * l, b0, b1];
             pts.extend(&load_x);
+            pts.extend(&profile_x);
             let line = BeamLine::new(&pts, sub);
             GirderPart {
                 loads: load_x.iter().map(|&x| line.node(x)).collect(),
                 mid: line.node(0.5 * l),
                 bearings: [line.node(b0), line.node(b1)],
+                profile: profile_x.iter().map(|&x| line.node(x)).collect(),
                 line,
                 beam: g.beam,
                 bearing_k: g.bearing.stiffness,
@@ -141,6 +148,7 @@ impl LowerStructure {
                 let ground = [(g.bearings[0], kb), (g.bearings[1], kb)];
                 let mut obs = g.loads.clone();
                 obs.extend([g.mid, g.bearings[0], g.bearings[1]]);
+                obs.extend(&g.profile);
                 let h = g.line.receptance(ei, g.beam.mass_per_length, omega, &ground, &g.loads, &obs)?;
                 Some((h, kb))
             }
@@ -157,10 +165,11 @@ impl LowerStructure {
                         }
                     }
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
-                    for j in 0..n {
-                        transfer[j] = h[n][j];
-                        transfer[n + j] = kb * h[n + 1][j];
-                        transfer[2 * n + j] = kb * h[n + 2][j];
+                    for o in 0..N_OBS {
+                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
+                        for j in 0..n {
+                            transfer[o * n + j] = scale * h[n + o][j];
+                        }
                     }
                 }
             }
@@ -223,7 +232,7 @@ impl LowerStructure {
                 if let Some((h, kb)) = &girder {
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
                     for o in 0..N_OBS {
-                        let scale = if o == 0 { c64::new(1.0, 0.0) } else { *kb };
+                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
                         for col in 0..n {
                             let mut acc = c64::new(0.0, 0.0);
                             for a in 0..n_a {

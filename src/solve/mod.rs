@@ -13,6 +13,7 @@ mod damping;
 mod error;
 mod gmres;
 mod lower;
+mod precond;
 mod rail;
 mod solution;
 
@@ -32,7 +33,7 @@ use lower::LowerStructure;
 /// Grid points per parallel work item (fixed, so results do not depend on the thread count).
 const CHUNK: usize = 16;
 /// Decay the ring period must cover, dB (method.md §3).
-const RING_DECAY_DB: f64 = 40.0;
+const RING_DECAY_DB: f64 = 60.0;
 /// Minimum ring length beyond twice the train length, m.
 const RING_MARGIN_M: f64 = 30.0;
 /// Minimum ring size.
@@ -51,6 +52,8 @@ const ZERO: c64 = c64::new(0.0, 0.0);
 /// iteration stalls.
 pub fn solve(design: &Design) -> Result<Solution, SolveError> {
     faer::set_global_parallelism(faer::Par::Seq);
+    let clock = std::time::Instant::now();
+    let timing = std::env::var_os("TRACKCHECK_TIMING").is_some();
     let law = DampingLaw::new(design);
     let (grid, ring_reason) = make_grid(design, &law);
     let offsets: Vec<f64> = design.train.wheels.iter().map(|w| w.offset).collect();
@@ -62,23 +65,17 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         .into_par_iter()
         .map(|nu| cell::setup_point(design, &grid, &law, &lower, &tables, nu))
         .collect::<Result<_, _>>()?;
+    if timing {
+        eprintln!("[timing] {}: setup of {} points {:.3} s", design.name, points.len(), clock.elapsed().as_secs_f64());
+    }
 
     let (j_n, k_n, slots) = (tables.wheels(), grid.k_max, grid.slots());
     let kk = k_n as i64;
-    // Preconditioner: the mean self-receptance of every harmonic.
-    let mut self_acc = vec![ZERO; slots];
-    for pt in &points {
-        cell::self_receptance(&grid, pt, &mut self_acc);
-    }
     let m_w = design.train.wheel_mass;
     let k_h = design.train.contact_stiffness;
     let g_k = |k: usize| -> f64 { -1.0 / (m_w * (k as f64 * grid.omega0).powi(2)) };
-    let diag: Vec<c64> = (1..=k_n)
-        .map(|k| {
-            let r0 = self_acc[kk as usize + k] + self_acc[kk as usize - k].conj();
-            g_k(k) + 1.0 / k_h + r0
-        })
-        .collect();
+    let compliance = |k: usize| g_k(k) + 1.0 / k_h;
+    let pre = precond::BlockPreconditioner::new(&grid, &tables, &points, &compliance);
 
     let full = |x: &[c64], with_static: bool| -> Vec<c64> {
         let mut p = vec![ZERO; j_n * slots];
@@ -123,12 +120,7 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         }
         out
     };
-    let precond = |x: &[c64]| -> Vec<c64> {
-        x.iter()
-            .enumerate()
-            .map(|(i, v)| v / diag[i % k_n])
-            .collect()
-    };
+    let precond = |x: &[c64]| pre.apply(x);
     let res = gmres::gmres(
         &mut apply,
         &precond,
@@ -146,11 +138,17 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
             residual: res.residual,
         });
     }
+    if timing {
+        eprintln!("[timing] {}: wheel solve {} iterations, at {:.3} s", design.name, res.iterations, clock.elapsed().as_secs_f64());
+    }
     let p = full(&res.x, true);
     let u = product(&p);
 
-    let wheels = wheel_results(design, &grid, &p, &u);
-    let passage = passage_results(design, &grid, &tables, &points, &lower, &p)?;
+    let (passage, profile) = passage_results(design, &grid, &tables, &points, &lower, &p)?;
+    let wheels = wheel_results(design, &grid, &p, &u, profile.as_deref());
+    if timing {
+        eprintln!("[timing] {}: passage done at {:.3} s", design.name, clock.elapsed().as_secs_f64());
+    }
     let info = SolveInfo {
         ring_spans: grid.ring,
         ring_reason,
@@ -177,6 +175,7 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
 fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Vec<c64> {
     let slots = grid.slots();
     let j_n = tables.wheels();
+    let pt_in = tables.premultiply(p);
     let partial: Vec<Vec<c64>> = points
         .par_chunks(CHUNK)
         .map_init(
@@ -184,7 +183,7 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Ve
             |sc, chunk| {
                 let mut out = vec![ZERO; j_n * slots];
                 for pt in chunk {
-                    cell::apply_point(grid, tables, pt, p, &mut out, sc);
+                    cell::apply_point(grid, tables, pt, &pt_in, &mut out, sc);
                 }
                 out
             },
@@ -196,6 +195,7 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Ve
             *a += v;
         }
     }
+    tables.postmultiply(&mut acc);
     let kk = grid.k_max;
     let mut y = vec![ZERO; j_n * slots];
     for j in 0..j_n {
@@ -283,7 +283,37 @@ fn periodic_history(harmonics: &[c64], m: usize) -> Vec<f64> {
     buf.iter().map(|v| harmonics[0].re + 2.0 * v.re).collect()
 }
 
-fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64]) -> Vec<WheelResult> {
+/// Value at time `t` of a history (linear interpolation).
+fn sample(h: &Series, t: f64) -> f64 {
+    let f = (t - h.start) / h.step;
+    let i = (f.floor().max(0.0) as usize).min(h.values.len() - 2);
+    let a = (f - i as f64).clamp(0.0, 1.0);
+    h.values[i] * (1.0 - a) + h.values[i + 1] * a
+}
+
+/// Girder displacement at `x` in the cell at time `t` from the profile histories at
+/// `x_q = L·q/(PROFILE−1)` (Catmull–Rom in space, linear in time).
+fn profile_at(profile: &[Series], span: f64, x: f64, t: f64) -> f64 {
+    let h = span / (profile.len() - 1) as f64;
+    let f = (x / h).clamp(0.0, (profile.len() - 1) as f64);
+    let i = (f.floor() as usize).min(profile.len() - 2);
+    let u = f - i as f64;
+    let v = |q: isize| -> f64 {
+        let q = q.clamp(0, profile.len() as isize - 1) as usize;
+        sample(&profile[q], t)
+    };
+    let (p0, p1, p2, p3) = (v(i as isize - 1), v(i as isize), v(i as isize + 1), v(i as isize + 2));
+    // At the girder ends use the linear form (no neighbour beyond the end).
+    if i == 0 || i + 2 >= profile.len() {
+        return p1 * (1.0 - u) + p2 * u;
+    }
+    0.5 * ((2.0 * p1)
+        + (-p0 + p2) * u
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u * u
+        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * u * u * u)
+}
+
+fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64], profile: Option<&[Series]>) -> Vec<WheelResult> {
     let (k_n, slots) = (grid.k_max, grid.slots());
     let period = grid.span / grid.c;
     let m = (8 * k_n).next_power_of_two().max(256);
@@ -307,6 +337,20 @@ fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64]) -> Vec<Whee
                 },
                 force: series(periodic_history(&ph, m)),
                 rail_displacement: series(periodic_history(&uh, m)),
+                girder_displacement: profile.map(|prof| {
+                    // Steady state: w_g(x + L, t + T) = w_g(x, t), so the wheel's crossing of any
+                    // span is read from span 0 at the shifted time.
+                    series(
+                        (0..m)
+                            .map(|n| {
+                                let t = n as f64 * period / m as f64;
+                                let x = w.offset + grid.c * t;
+                                let q = (x / grid.span).floor();
+                                profile_at(prof, grid.span, x - q * grid.span, t - q * period)
+                            })
+                            .collect(),
+                    )
+                }),
                 force_harmonics: ph,
             }
         })
@@ -342,9 +386,10 @@ fn passage_results(
     points: &[Point],
     lower: &LowerStructure,
     p: &[c64],
-) -> Result<PassageResult, SolveError> {
+) -> Result<(PassageResult, Option<Vec<Series>>), SolveError> {
     let n = grid.n;
     let j_n = tables.wheels();
+    let pt_in = tables.premultiply(p);
     let responses: Vec<cell::PointResponse> = points
         .par_chunks(CHUNK)
         .map_init(
@@ -352,7 +397,7 @@ fn passage_results(
             |sc, chunk| {
                 chunk
                     .iter()
-                    .map(|pt| cell::respond_point(grid, tables, pt, p, sc))
+                    .map(|pt| cell::respond_point(grid, tables, pt, &pt_in, sc))
                     .collect::<Vec<_>>()
             },
         )
@@ -441,7 +486,13 @@ fn passage_results(
                 .collect(),
         )
     });
-    Ok(PassageResult {
+    let profile = has_girder.then(|| {
+        (0..lower::PROFILE)
+            .into_par_iter()
+            .map(|q| passage_history(grid, &obs(3 + q), t_start, m, fft.as_ref()))
+            .collect::<Vec<_>>()
+    });
+    let result = PassageResult {
         observed_fastener: observed,
         observed_fastener_position: positions[observed],
         fastener_force,
@@ -452,5 +503,6 @@ fn passage_results(
         girder_acceleration,
         bearing_left: has_girder.then(|| signal(obs(1))),
         bearing_right: has_girder.then(|| signal(obs(2))),
-    })
+    };
+    Ok((result, profile))
 }

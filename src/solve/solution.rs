@@ -95,6 +95,23 @@ pub struct WheelResult {
     pub force: Series,
     /// Rail displacement under the wheel over one period, m (downward positive).
     pub rail_displacement: Series,
+    /// Girder displacement under the wheel over one period, m (`None` on rigid ground); the
+    /// track's own deflection is `rail_displacement − girder_displacement`.
+    pub girder_displacement: Option<Series>,
+}
+
+impl WheelResult {
+    /// Rail displacement relative to the girder under the wheel (the deflection of the track
+    /// itself: fastener, slab and support), m; the absolute rail displacement on rigid ground.
+    pub fn track_deflection(&self) -> Series {
+        match &self.girder_displacement {
+            None => self.rail_displacement.clone(),
+            Some(g) => Series {
+                values: self.rail_displacement.values.iter().zip(&g.values).map(|(r, g)| r - g).collect(),
+                ..self.rail_displacement.clone()
+            },
+        }
+    }
 }
 
 impl WheelResult {

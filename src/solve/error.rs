@@ -8,7 +8,9 @@ pub enum SolveError {
     #[error("the {what} system is singular at {freq_hz:.4} Hz")]
     #[diagnostic(
         code(trackcheck::solve::singular),
-        help("an undamped resonance falls on the frequency grid: give every component a non-zero loss factor, or change solver.ring-spans")
+        help(
+            "an undamped resonance falls on the frequency grid: give every component a non-zero loss factor, or change solver.ring-spans"
+        )
     )]
     Singular {
         /// Which system.
@@ -20,7 +22,9 @@ pub enum SolveError {
     #[error("non-finite {what} at {freq_hz:.4} Hz")]
     #[diagnostic(
         code(trackcheck::solve::non_finite),
-        help("check the design for extreme parameter values (stiffness or mass ratios beyond 1e12)")
+        help(
+            "check the design for extreme parameter values (stiffness or mass ratios beyond 1e12)"
+        )
     )]
     NonFinite {
         /// Which quantity.
@@ -29,7 +33,9 @@ pub enum SolveError {
         freq_hz: f64,
     },
     /// The iterative wheel-force solve did not converge.
-    #[error("the wheel/rail force solve did not converge: relative residual {residual:.2e} after {iterations} iterations")]
+    #[error(
+        "the wheel/rail force solve did not converge: relative residual {residual:.2e} after {iterations} iterations"
+    )]
     #[diagnostic(
         code(trackcheck::solve::not_converged),
         help("raise solver.max-iterations or loosen solver.tolerance")

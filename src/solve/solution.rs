@@ -22,7 +22,10 @@ pub struct Series {
 impl Series {
     /// Largest sample (−∞ for an empty series).
     pub fn max(&self) -> f64 {
-        self.values.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        self.values
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
     }
     /// Smallest sample (+∞ for an empty series).
     pub fn min(&self) -> f64 {

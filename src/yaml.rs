@@ -1,0 +1,1322 @@
+//! YAML with spans: the one module that touches the YAML crate (serde-saphyr).
+//!
+//! A file is read in two steps. First [`parse_tree`] turns the text into a [`Node`] tree in
+//! which every key and value knows its byte span and its source file (a [`SrcId`] in a
+//! [`SourceMap`]). Trees can be merged key by key ([`Node::merge_from`]), which is how a design
+//! `extends:` a preset while every value keeps pointing into the file it came from. Then
+//! [`from_tree`] deserializes the tree into any serde type. Fields declared as [`Spanned<T>`]
+//! receive their value's span (and the span of its key), so later validation can point at the
+//! user's bytes.
+//!
+//! [`from_tree`] collects every structural problem instead of stopping at the first: when serde
+//! reports an unknown key, a wrong type or a bad unit, the offending entry is recorded as a
+//! [`Problem`], removed from the tree, and deserialization is repeated. Types whose fields are
+//! all `Option` therefore get every such problem of a file in one pass.
+//!
+//! Every problem is a [`Problem`]: a miette diagnostic with a stable code
+//! (`trackcheck::yaml::unknown_key`, …), a label at the value, and a help line. [`Problems`]
+//! bundles the problems of one file into one diagnostic.
+
+use std::cell::Cell;
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{Diagnostic, LabeledSpan, NamedSource, Severity, SourceCode, SourceSpan};
+use serde::de::{self, DeserializeOwned, Error as _, IntoDeserializer, Visitor};
+use serde::{Deserialize, Deserializer};
+
+use crate::units::HELP_SEPARATOR;
+
+/// Index of a source file in a [`SourceMap`].
+pub type SrcId = u16;
+
+/// A byte range in one source file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Span {
+    /// The file.
+    pub src: SrcId,
+    /// Byte offset of the first byte.
+    pub offset: usize,
+    /// Length in bytes.
+    pub len: usize,
+}
+
+impl Span {
+    /// The miette span (without the file).
+    pub fn source_span(self) -> SourceSpan {
+        SourceSpan::new(self.offset.into(), self.len)
+    }
+}
+
+/// The source files diagnostics can point into, by [`SrcId`].
+#[derive(Debug, Clone, Default)]
+pub struct SourceMap {
+    files: Vec<(String, Arc<str>)>,
+}
+
+impl SourceMap {
+    /// An empty map.
+    pub fn new() -> Self {
+        SourceMap::default()
+    }
+
+    /// Adds a file (its display name, usually the path as the user wrote it) and returns its id.
+    pub fn add(&mut self, name: &str, text: &str) -> SrcId {
+        self.files.push((name.to_string(), Arc::from(text)));
+        SrcId::try_from(self.files.len() - 1).expect("fewer than 65536 source files")
+    }
+
+    /// The display name of a file.
+    pub fn name(&self, id: SrcId) -> &str {
+        &self.files[id as usize].0
+    }
+
+    /// The text of a file.
+    pub fn text(&self, id: SrcId) -> &Arc<str> {
+        &self.files[id as usize].1
+    }
+
+    /// The miette source of a file, for a diagnostic's `source_code`.
+    pub fn named_source(&self, id: SrcId) -> NamedSource<Arc<str>> {
+        let (name, text) = &self.files[id as usize];
+        NamedSource::new(name.clone(), text.clone()).with_language("yaml")
+    }
+
+    /// The text a span covers (empty if the span is out of range).
+    pub fn slice(&self, span: Span) -> &str {
+        let text = self.text(span.src);
+        text.get(span.offset..span.offset + span.len).unwrap_or("")
+    }
+}
+
+/// One problem in an input file: a miette diagnostic with a code, a message, labels into one
+/// source file, and an optional help line.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// Error (the file cannot be used) or warning (it can, but read this).
+    pub severity: Severity,
+    /// Stable code, `trackcheck::<area>::<name>`.
+    pub code: String,
+    /// What is wrong, in one sentence.
+    pub message: String,
+    /// Labels; the first is the primary one.
+    pub labels: Vec<LabeledSpan>,
+    /// How to fix it.
+    pub help: Option<String>,
+    /// The file the labels point into.
+    pub source: Option<NamedSource<Arc<str>>>,
+    /// The file of the primary label, to decide whether further labels fit.
+    pub src: Option<SrcId>,
+    /// Primary byte offset, for sorting.
+    pub offset: usize,
+}
+
+impl Problem {
+    /// A new error with a code and message, pointing nowhere yet.
+    pub fn error(code: &str, message: impl Into<String>) -> Problem {
+        Problem {
+            severity: Severity::Error,
+            code: code.to_string(),
+            message: message.into(),
+            labels: Vec::new(),
+            help: None,
+            source: None,
+            src: None,
+            offset: 0,
+        }
+    }
+
+    /// A new warning with a code and message.
+    pub fn warning(code: &str, message: impl Into<String>) -> Problem {
+        Problem {
+            severity: Severity::Warning,
+            ..Problem::error(code, message)
+        }
+    }
+
+    /// Whether this is an error.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// Points the problem at `span` with a label (the primary label; sets the source file).
+    pub fn at(mut self, sources: &SourceMap, span: Span, label: impl Into<String>) -> Problem {
+        self.source = Some(sources.named_source(span.src));
+        self.src = Some(span.src);
+        self.offset = span.offset;
+        self.labels.insert(
+            0,
+            LabeledSpan::new_primary_with_span(Some(label.into()), span.source_span()),
+        );
+        self
+    }
+
+    /// Adds a secondary label, if `span` is in the same file as the primary label.
+    pub fn also(mut self, span: Span, label: impl Into<String>) -> Problem {
+        if self.src == Some(span.src) {
+            self.labels.push(LabeledSpan::new_with_span(
+                Some(label.into()),
+                span.source_span(),
+            ));
+        }
+        self
+    }
+
+    /// Sets the help line.
+    pub fn help(mut self, help: impl Into<String>) -> Problem {
+        self.help = Some(help.into());
+        self
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Problem {}
+
+impl Diagnostic for Problem {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(&self.code))
+    }
+    fn severity(&self) -> Option<Severity> {
+        Some(self.severity)
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        self.source.as_ref().map(|s| s as &dyn SourceCode)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if self.labels.is_empty() {
+            None
+        } else {
+            Some(Box::new(self.labels.iter().cloned()))
+        }
+    }
+}
+
+/// All problems of one file, rendered together as one diagnostic with the problems as
+/// related diagnostics.
+#[derive(Debug, Clone)]
+pub struct Problems {
+    /// The file's display name.
+    pub name: String,
+    /// The problems, errors and warnings, in file order.
+    pub problems: Vec<Problem>,
+}
+
+impl Problems {
+    /// Number of errors (not warnings).
+    pub fn error_count(&self) -> usize {
+        self.problems.iter().filter(|p| p.is_error()).count()
+    }
+}
+
+/// "1 error", "2 errors and 1 warning": the summary line of a file's problems.
+pub fn summary(problems: &[Problem]) -> String {
+    let e = problems.iter().filter(|p| p.is_error()).count();
+    let w = problems.len() - e;
+    let plural = |n: usize, s: &str| format!("{n} {s}{}", if n == 1 { "" } else { "s" });
+    match (e, w) {
+        (e, 0) => plural(e, "error"),
+        (0, w) => plural(w, "warning"),
+        (e, w) => format!("{} and {}", plural(e, "error"), plural(w, "warning")),
+    }
+}
+
+impl fmt::Display for Problems {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.name, summary(&self.problems))
+    }
+}
+
+impl std::error::Error for Problems {}
+
+impl Diagnostic for Problems {
+    fn severity(&self) -> Option<Severity> {
+        Some(if self.error_count() > 0 {
+            Severity::Error
+        } else {
+            Severity::Warning
+        })
+    }
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn Diagnostic> + 'a>> {
+        Some(Box::new(self.problems.iter().map(|p| p as &dyn Diagnostic)))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tree.
+
+/// A YAML node with its span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    /// What the node holds.
+    pub kind: NodeKind,
+    /// Where it is.
+    pub span: Span,
+}
+
+/// The content of a [`Node`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum NodeKind {
+    /// `~`, `null` or nothing.
+    Null,
+    /// `true`, `false`.
+    Bool(bool),
+    /// An integer.
+    Int(i128),
+    /// A float.
+    Float(f64),
+    /// A string.
+    Str(String),
+    /// A sequence.
+    Seq(Vec<Node>),
+    /// A mapping, in file order: (key, value).
+    Map(Vec<(Node, Node)>),
+    /// Removed after a problem was reported for it; skipped by deserialization.
+    Removed,
+}
+
+impl Node {
+    /// The value of `key` if this is a mapping that has it.
+    pub fn get(&self, key: &str) -> Option<&Node> {
+        self.entry(key).map(|(_, v)| v)
+    }
+
+    /// The (key, value) entry of `key` if this is a mapping that has it.
+    pub fn entry(&self, key: &str) -> Option<(&Node, &Node)> {
+        match &self.kind {
+            NodeKind::Map(entries) => entries
+                .iter()
+                .find(|(k, v)| k.as_str() == Some(key) && v.kind != NodeKind::Removed)
+                .map(|(k, v)| (k, v)),
+            _ => None,
+        }
+    }
+
+    /// Removes `key` from this mapping and returns its (key, value), if present.
+    pub fn remove(&mut self, key: &str) -> Option<(Node, Node)> {
+        match &mut self.kind {
+            NodeKind::Map(entries) => {
+                let i = entries.iter().position(|(k, _)| k.as_str() == Some(key))?;
+                Some(entries.remove(i))
+            }
+            _ => None,
+        }
+    }
+
+    /// The string, if this is a string scalar.
+    pub fn as_str(&self) -> Option<&str> {
+        match &self.kind {
+            NodeKind::Str(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// Merges `self` (the overriding file) over `base`: mappings merge key by key,
+    /// recursively; anything else in `self` replaces `base`. `exclusive` lists groups of keys
+    /// of which a mapping may hold only one (for example `["sine", "harmonics"]` under
+    /// `irregularity`): when `self` sets one key of a group, `base`'s others are dropped.
+    /// Each group is given with the dotted path of its mapping (`""` for the top level).
+    pub fn merge_from(self, base: Node, exclusive: &[(&str, &[&str])]) -> Node {
+        merge(self, base, "", exclusive)
+    }
+
+    fn describe(&self) -> &'static str {
+        match self.kind {
+            NodeKind::Null => "nothing",
+            NodeKind::Bool(_) => "a boolean",
+            NodeKind::Int(_) => "an integer",
+            NodeKind::Float(_) => "a number",
+            NodeKind::Str(_) => "a string",
+            NodeKind::Seq(_) => "a list",
+            NodeKind::Map(_) => "a mapping",
+            NodeKind::Removed => "nothing",
+        }
+    }
+}
+
+fn merge(over: Node, base: Node, path: &str, exclusive: &[(&str, &[&str])]) -> Node {
+    match (over.kind, base.kind) {
+        (NodeKind::Map(over_entries), NodeKind::Map(mut base_entries)) => {
+            // Drop the base's alternatives of every exclusive key the override sets.
+            for (p, group) in exclusive {
+                if *p != path {
+                    continue;
+                }
+                let set_here = over_entries
+                    .iter()
+                    .any(|(k, _)| k.as_str().is_some_and(|k| group.contains(&k)));
+                if set_here {
+                    base_entries.retain(|(k, _)| !k.as_str().is_some_and(|k| group.contains(&k)));
+                }
+            }
+            for (k, v) in over_entries {
+                let name = k.as_str().map(str::to_string);
+                let pos = name.as_deref().and_then(|n| {
+                    base_entries
+                        .iter()
+                        .position(|(bk, _)| bk.as_str() == Some(n))
+                });
+                match pos {
+                    Some(i) => {
+                        let (_, bv) = base_entries.remove(i);
+                        let child = match name.as_deref() {
+                            Some(n) if path.is_empty() => n.to_string(),
+                            Some(n) => format!("{path}.{n}"),
+                            None => path.to_string(),
+                        };
+                        let merged = merge(v, bv, &child, exclusive);
+                        base_entries.insert(i, (k, merged));
+                    }
+                    None => base_entries.push((k, v)),
+                }
+            }
+            Node {
+                kind: NodeKind::Map(base_entries),
+                span: over.span,
+            }
+        }
+        (kind, _) => Node {
+            kind,
+            span: over.span,
+        },
+    }
+}
+
+/// A raw node as serde-saphyr produces it (its span type is not ours).
+struct RawNode(serde_saphyr::Spanned<RawKind>);
+
+enum RawKind {
+    Null,
+    Bool(bool),
+    Int(i128),
+    Float(f64),
+    Str(String),
+    Seq(Vec<RawNode>),
+    Map(Vec<(RawNode, RawNode)>),
+}
+
+impl<'de> Deserialize<'de> for RawNode {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        serde_saphyr::Spanned::<RawKind>::deserialize(d).map(RawNode)
+    }
+}
+
+impl<'de> Deserialize<'de> for RawKind {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawKind;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("any YAML value")
+            }
+            fn visit_unit<E>(self) -> Result<RawKind, E> {
+                Ok(RawKind::Null)
+            }
+            fn visit_none<E>(self) -> Result<RawKind, E> {
+                Ok(RawKind::Null)
+            }
+            fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<RawKind, D::Error> {
+                RawKind::deserialize(d)
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<RawKind, E> {
+                Ok(RawKind::Bool(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<RawKind, E> {
+                Ok(RawKind::Int(v.into()))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<RawKind, E> {
+                Ok(RawKind::Int(v.into()))
+            }
+            fn visit_i128<E>(self, v: i128) -> Result<RawKind, E> {
+                Ok(RawKind::Int(v))
+            }
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<RawKind, E> {
+                i128::try_from(v)
+                    .map(RawKind::Int)
+                    .map_err(|_| E::custom("integer too large"))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<RawKind, E> {
+                Ok(RawKind::Float(v))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<RawKind, E> {
+                Ok(RawKind::Str(v.to_string()))
+            }
+            fn visit_string<E>(self, v: String) -> Result<RawKind, E> {
+                Ok(RawKind::Str(v))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<RawKind, A::Error> {
+                let mut out = Vec::new();
+                while let Some(n) = a.next_element::<RawNode>()? {
+                    out.push(n);
+                }
+                Ok(RawKind::Seq(out))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, mut a: A) -> Result<RawKind, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = a.next_entry::<RawNode, RawNode>()? {
+                    out.push((k, v));
+                }
+                Ok(RawKind::Map(out))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// Converts serde-saphyr's character-based location into a byte span of `text`.
+fn location_span(loc: &serde_saphyr::Location, src: SrcId, text: &str) -> Span {
+    let sp = loc.span();
+    if let (Some(off), Some(len)) = (sp.byte_offset(), sp.byte_len()) {
+        let off = (off as usize).min(text.len());
+        let len = (len as usize).min(text.len() - off);
+        return Span {
+            src,
+            offset: off,
+            len,
+        };
+    }
+    // Fall back to line and column (1-based, in characters).
+    let (line, col) = (loc.line() as usize, loc.column() as usize);
+    let mut offset = text.len();
+    if line >= 1 {
+        if let Some(start) = text
+            .split_inclusive('\n')
+            .scan(0usize, |acc, l| {
+                let s = *acc;
+                *acc += l.len();
+                Some(s)
+            })
+            .nth(line - 1)
+        {
+            let rest = &text[start..];
+            offset = start
+                + rest
+                    .char_indices()
+                    .nth(col.saturating_sub(1))
+                    .map(|(i, _)| i)
+                    .unwrap_or(rest.len());
+        }
+    }
+    Span {
+        src,
+        offset: offset.min(text.len()),
+        len: 0,
+    }
+}
+
+fn convert(raw: RawNode, src: SrcId, text: &str) -> Node {
+    let span = location_span(&raw.0.referenced, src, text);
+    let kind = match raw.0.value {
+        RawKind::Null => NodeKind::Null,
+        RawKind::Bool(b) => NodeKind::Bool(b),
+        RawKind::Int(i) => NodeKind::Int(i),
+        RawKind::Float(f) => NodeKind::Float(f),
+        RawKind::Str(s) => NodeKind::Str(s),
+        RawKind::Seq(v) => NodeKind::Seq(v.into_iter().map(|n| convert(n, src, text)).collect()),
+        RawKind::Map(v) => NodeKind::Map(
+            v.into_iter()
+                .map(|(k, v)| (convert(k, src, text), convert(v, src, text)))
+                .collect(),
+        ),
+    };
+    Node { kind, span }
+}
+
+/// Parses the text of source `src` of `sources` into a tree. An empty document is an empty
+/// mapping. A syntax error is returned as a [`Problem`] at its location.
+pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
+    let text = sources.text(src).clone();
+    let opts = serde_saphyr::options! { with_snippet: false, strict_booleans: true };
+    match serde_saphyr::from_str_with_options::<Option<RawNode>>(&text, opts) {
+        Ok(Some(raw)) => {
+            let mut n = convert(raw, src, &text);
+            if n.kind == NodeKind::Null {
+                n.kind = NodeKind::Map(Vec::new());
+            }
+            Ok(n)
+        }
+        Ok(None) => Ok(Node {
+            kind: NodeKind::Map(Vec::new()),
+            span: Span {
+                src,
+                offset: 0,
+                len: 0,
+            },
+        }),
+        Err(e) => {
+            let span = e
+                .location()
+                .map(|l| location_span(&l, src, &text))
+                .unwrap_or(Span {
+                    src,
+                    offset: 0,
+                    len: 0,
+                });
+            let msg = e.without_snippet().to_string();
+            // serde-saphyr appends " at line L column C"; the label shows that already.
+            let msg = match msg.find(" at line ") {
+                Some(i) => msg[..i].to_string(),
+                None => msg,
+            };
+            Err(Problem::error("trackcheck::yaml::syntax", format!("invalid YAML: {msg}"))
+                .at(sources, span, "here")
+                .help("check the indentation and quoting around this point; values with `:` or `#` need quotes"))
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Spanned values.
+
+const SPANNED_MARKER: &str = "__trackcheck_spanned";
+
+thread_local! {
+    /// The span of the node a `Spanned<T>` is being deserialized from, handed from the
+    /// deserializer to `Spanned`'s visitor (serde has no side channel for this).
+    static NEXT_SPAN: Cell<Option<(Span, Option<Span>)>> = const { Cell::new(None) };
+}
+
+/// A value with the span of its YAML node (and of its key, inside a mapping).
+///
+/// Deserialized by [`from_tree`], the spans point into the file the value came from; any
+/// other deserializer leaves them at their default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spanned<T> {
+    /// The value.
+    pub value: T,
+    /// Where the value is.
+    pub span: Span,
+    /// Where its key is, when the value is a mapping entry.
+    pub key: Option<Span>,
+}
+
+impl<T> Spanned<T> {
+    /// The key's span if known, else the value's: where to point for "this entry".
+    pub fn key_or_value(&self) -> Span {
+        self.key.unwrap_or(self.span)
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Spanned<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = Spanned<T>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a value")
+            }
+            fn visit_newtype_struct<D: Deserializer<'de>>(
+                self,
+                d: D,
+            ) -> Result<Self::Value, D::Error> {
+                // Take the span before deserializing the value, which may set it again for
+                // nested spanned values.
+                let (span, key) = NEXT_SPAN.take().unwrap_or_default();
+                let value = T::deserialize(d)?;
+                Ok(Spanned { value, span, key })
+            }
+        }
+        d.deserialize_newtype_struct(SPANNED_MARKER, V(std::marker::PhantomData))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Deserializing from the tree.
+
+/// One step of a path into the tree.
+#[derive(Debug, Clone, PartialEq)]
+enum Seg {
+    /// The i-th entry of a mapping, with its key.
+    Entry(usize, String),
+    /// The i-th element of a sequence.
+    Index(usize),
+}
+
+#[derive(Debug, Clone)]
+enum ErrKind {
+    UnknownField {
+        field: String,
+        expected: &'static [&'static str],
+    },
+    UnknownVariant {
+        variant: String,
+        expected: &'static [&'static str],
+    },
+    Missing(&'static str),
+    Other,
+}
+
+#[derive(Debug, Clone)]
+struct Loc {
+    path: Vec<Seg>,
+    span: Span,
+    key: Option<Span>,
+    at_key: bool,
+}
+
+/// Error raised while deserializing from a [`Node`]; becomes a [`Problem`].
+#[derive(Debug, Clone)]
+pub struct DeError {
+    msg: String,
+    kind: ErrKind,
+    loc: Option<Loc>,
+}
+
+impl fmt::Display for DeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.msg)
+    }
+}
+
+impl std::error::Error for DeError {}
+
+impl de::Error for DeError {
+    fn custom<T: fmt::Display>(msg: T) -> Self {
+        DeError {
+            msg: msg.to_string(),
+            kind: ErrKind::Other,
+            loc: None,
+        }
+    }
+    fn unknown_field(field: &str, expected: &'static [&'static str]) -> Self {
+        DeError {
+            msg: format!("unknown key `{field}`"),
+            kind: ErrKind::UnknownField {
+                field: field.to_string(),
+                expected,
+            },
+            loc: None,
+        }
+    }
+    fn unknown_variant(variant: &str, expected: &'static [&'static str]) -> Self {
+        DeError {
+            msg: format!("unknown value `{variant}`"),
+            kind: ErrKind::UnknownVariant {
+                variant: variant.to_string(),
+                expected,
+            },
+            loc: None,
+        }
+    }
+    fn missing_field(field: &'static str) -> Self {
+        DeError {
+            msg: format!("missing key `{field}`"),
+            kind: ErrKind::Missing(field),
+            loc: None,
+        }
+    }
+    fn invalid_type(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
+        DeError::custom(format!(
+            "expected {exp}, found {}",
+            describe_unexpected(&unexp)
+        ))
+    }
+    fn invalid_value(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
+        DeError::custom(format!(
+            "expected {exp}, found {}",
+            describe_unexpected(&unexp)
+        ))
+    }
+}
+
+fn describe_unexpected(u: &de::Unexpected<'_>) -> String {
+    match u {
+        de::Unexpected::Str(s) => format!("the string `{s}`"),
+        de::Unexpected::Float(f) => format!("the number {f}"),
+        de::Unexpected::Signed(i) => format!("the integer {i}"),
+        de::Unexpected::Unsigned(i) => format!("the integer {i}"),
+        de::Unexpected::Seq => "a list".to_string(),
+        de::Unexpected::Map => "a mapping".to_string(),
+        de::Unexpected::Unit => "nothing".to_string(),
+        other => other.to_string(),
+    }
+}
+
+impl DeError {
+    fn at(mut self, path: &[Seg], span: Span, key: Option<Span>, at_key: bool) -> Self {
+        if self.loc.is_none() {
+            self.loc = Some(Loc {
+                path: path.to_vec(),
+                span,
+                key,
+                at_key,
+            });
+        }
+        self
+    }
+}
+
+struct NodeDe<'a> {
+    node: &'a Node,
+    path: Vec<Seg>,
+    key: Option<Span>,
+}
+
+impl<'a> NodeDe<'a> {
+    fn child(&self, node: &'a Node, seg: Seg, key: Option<Span>) -> NodeDe<'a> {
+        let mut path = self.path.clone();
+        path.push(seg);
+        NodeDe { node, path, key }
+    }
+}
+
+fn int_visit<'de, V: Visitor<'de>>(i: i128, v: V) -> Result<V::Value, DeError> {
+    if let Ok(u) = u64::try_from(i) {
+        v.visit_u64(u)
+    } else if let Ok(s) = i64::try_from(i) {
+        v.visit_i64(s)
+    } else {
+        v.visit_i128(i)
+    }
+}
+
+impl<'de, 'a> Deserializer<'de> for NodeDe<'a> {
+    type Error = DeError;
+
+    fn deserialize_any<V: Visitor<'de>>(self, v: V) -> Result<V::Value, DeError> {
+        match &self.node.kind {
+            NodeKind::Null | NodeKind::Removed => v.visit_unit(),
+            NodeKind::Bool(b) => v.visit_bool(*b),
+            NodeKind::Int(i) => int_visit(*i, v),
+            NodeKind::Float(f) => v.visit_f64(*f),
+            NodeKind::Str(s) => v.visit_str(s),
+            NodeKind::Seq(items) => v.visit_seq(SeqAcc {
+                de: &self,
+                items,
+                i: 0,
+            }),
+            NodeKind::Map(entries) => v.visit_map(MapAcc {
+                de: &self,
+                entries,
+                i: 0,
+                value: None,
+            }),
+        }
+    }
+
+    fn deserialize_option<V: Visitor<'de>>(self, v: V) -> Result<V::Value, DeError> {
+        match self.node.kind {
+            NodeKind::Null | NodeKind::Removed => v.visit_none(),
+            _ => v.visit_some(self),
+        }
+    }
+
+    fn deserialize_newtype_struct<V: Visitor<'de>>(
+        self,
+        name: &'static str,
+        v: V,
+    ) -> Result<V::Value, DeError> {
+        if name == SPANNED_MARKER {
+            NEXT_SPAN.set(Some((self.node.span, self.key)));
+        }
+        v.visit_newtype_struct(self)
+    }
+
+    fn deserialize_enum<V: Visitor<'de>>(
+        self,
+        _name: &'static str,
+        _variants: &'static [&'static str],
+        v: V,
+    ) -> Result<V::Value, DeError> {
+        match &self.node.kind {
+            NodeKind::Str(s) => v.visit_enum(s.as_str().into_deserializer()),
+            NodeKind::Map(entries) if entries.len() == 1 => {
+                let (k, val) = &entries[0];
+                match &k.kind {
+                    NodeKind::Str(name) => v.visit_enum(EnumAcc {
+                        name,
+                        value: self.child(val, Seg::Entry(0, name.clone()), Some(k.span)),
+                    }),
+                    _ => Err(DeError::custom("expected a name as the key")),
+                }
+            }
+            _ => Err(DeError::custom(format!(
+                "expected a name or a mapping with one key, found {}",
+                self.node.describe()
+            ))),
+        }
+    }
+
+    fn deserialize_ignored_any<V: Visitor<'de>>(self, v: V) -> Result<V::Value, DeError> {
+        v.visit_unit()
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+        bytes byte_buf unit unit_struct seq tuple tuple_struct map struct identifier
+    }
+}
+
+struct SeqAcc<'s, 'a> {
+    de: &'s NodeDe<'a>,
+    items: &'a [Node],
+    i: usize,
+}
+
+impl<'de> de::SeqAccess<'de> for SeqAcc<'_, '_> {
+    type Error = DeError;
+    fn next_element_seed<T: de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: T,
+    ) -> Result<Option<T::Value>, DeError> {
+        while self.i < self.items.len() && self.items[self.i].kind == NodeKind::Removed {
+            self.i += 1;
+        }
+        let Some(item) = self.items.get(self.i) else {
+            return Ok(None);
+        };
+        let child = self.de.child(item, Seg::Index(self.i), None);
+        self.i += 1;
+        let path = child.path.clone();
+        seed.deserialize(child)
+            .map(Some)
+            .map_err(|e| e.at(&path, item.span, None, false))
+    }
+}
+
+struct MapAcc<'s, 'a> {
+    de: &'s NodeDe<'a>,
+    entries: &'a [(Node, Node)],
+    i: usize,
+    value: Option<usize>,
+}
+
+fn key_text(k: &Node) -> String {
+    match &k.kind {
+        NodeKind::Str(s) => s.clone(),
+        NodeKind::Int(i) => i.to_string(),
+        NodeKind::Float(f) => f.to_string(),
+        NodeKind::Bool(b) => b.to_string(),
+        _ => String::from("?"),
+    }
+}
+
+impl<'de> de::MapAccess<'de> for MapAcc<'_, '_> {
+    type Error = DeError;
+    fn next_key_seed<K: de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, DeError> {
+        while self.i < self.entries.len() && self.entries[self.i].1.kind == NodeKind::Removed {
+            self.i += 1;
+        }
+        let Some((k, _)) = self.entries.get(self.i) else {
+            return Ok(None);
+        };
+        let i = self.i;
+        self.value = Some(i);
+        self.i += 1;
+        let name = key_text(k);
+        let mut path = self.de.path.clone();
+        path.push(Seg::Entry(i, name.clone()));
+        let de: de::value::StringDeserializer<DeError> = name.into_deserializer();
+        seed.deserialize(de)
+            .map(Some)
+            .map_err(|e| e.at(&path, k.span, Some(k.span), true))
+    }
+
+    fn next_value_seed<V: de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: V,
+    ) -> Result<V::Value, DeError> {
+        let i = self.value.take().expect("value after key");
+        let (k, val) = &self.entries[i];
+        let child = self.de.child(val, Seg::Entry(i, key_text(k)), Some(k.span));
+        let path = child.path.clone();
+        seed.deserialize(child)
+            .map_err(|e| e.at(&path, val.span, Some(k.span), false))
+    }
+}
+
+struct EnumAcc<'a> {
+    name: &'a str,
+    value: NodeDe<'a>,
+}
+
+impl<'de, 'a> de::EnumAccess<'de> for EnumAcc<'a> {
+    type Error = DeError;
+    type Variant = NodeDe<'a>;
+    fn variant_seed<V: de::DeserializeSeed<'de>>(
+        self,
+        seed: V,
+    ) -> Result<(V::Value, NodeDe<'a>), DeError> {
+        let d: de::value::StrDeserializer<DeError> = self.name.into_deserializer();
+        let key = self.value.key;
+        let path = self.value.path.clone();
+        let span = key.unwrap_or(self.value.node.span);
+        let v = seed
+            .deserialize(d)
+            .map_err(|e| e.at(&path, span, key, true))?;
+        Ok((v, self.value))
+    }
+}
+
+impl<'de> de::VariantAccess<'de> for NodeDe<'_> {
+    type Error = DeError;
+    fn unit_variant(self) -> Result<(), DeError> {
+        match self.node.kind {
+            NodeKind::Null => Ok(()),
+            _ => Err(DeError::custom(format!(
+                "expected nothing after this name, found {}",
+                self.node.describe()
+            ))),
+        }
+    }
+    fn newtype_variant_seed<T: de::DeserializeSeed<'de>>(
+        self,
+        seed: T,
+    ) -> Result<T::Value, DeError> {
+        seed.deserialize(self)
+    }
+    fn tuple_variant<V: Visitor<'de>>(self, _len: usize, v: V) -> Result<V::Value, DeError> {
+        self.deserialize_any(v)
+    }
+    fn struct_variant<V: Visitor<'de>>(
+        self,
+        _fields: &'static [&'static str],
+        v: V,
+    ) -> Result<V::Value, DeError> {
+        self.deserialize_any(v)
+    }
+}
+
+/// The dotted path of a tree location: `train.wheels[3].offset`.
+fn dotted(path: &[Seg]) -> String {
+    let mut s = String::new();
+    for seg in path {
+        match seg {
+            Seg::Entry(_, k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            Seg::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+/// The closest of `candidates` to `word`, if it is close enough to be a likely typo.
+pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .into_iter()
+        .map(|c| (strsim::jaro_winkler(word, c), c))
+        .filter(|(s, _)| *s >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c)
+}
+
+fn backticked(list: &[&str]) -> String {
+    list.iter()
+        .map(|s| format!("`{s}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn to_problem(e: &DeError, sources: &SourceMap, root: &Node) -> Problem {
+    let Some(loc) = &e.loc else {
+        return Problem::error("trackcheck::yaml::wrong_type", e.msg.clone()).at(
+            sources,
+            root.span,
+            "in this document",
+        );
+    };
+    let here = dotted(&loc.path);
+    let parent = if loc.path.is_empty() {
+        String::new()
+    } else {
+        dotted(&loc.path[..loc.path.len() - 1])
+    };
+    let (msg, help) = match e.msg.split_once(HELP_SEPARATOR) {
+        Some((m, h)) => (m.to_string(), Some(h.to_string())),
+        None => (e.msg.clone(), None),
+    };
+    match &e.kind {
+        ErrKind::UnknownField { field, expected } => {
+            let place = if parent.is_empty() {
+                "at the top level".to_string()
+            } else {
+                format!("in `{parent}`")
+            };
+            let mut help = match suggest(field, expected.iter().copied()) {
+                Some(s) => format!("did you mean `{s}`? "),
+                None => String::new(),
+            };
+            if expected.is_empty() {
+                help.push_str("no keys are allowed here");
+            } else {
+                help.push_str(&format!("keys allowed here: {}", backticked(expected)));
+            }
+            Problem::error(
+                "trackcheck::yaml::unknown_key",
+                format!("unknown key `{field}` {place}"),
+            )
+            .at(sources, loc.span, "unknown key")
+            .help(help)
+        }
+        ErrKind::UnknownVariant { variant, expected } => {
+            let mut help = match suggest(variant, expected.iter().copied()) {
+                Some(s) => format!("did you mean `{s}`? "),
+                None => String::new(),
+            };
+            help.push_str(&format!("expected one of {}", backticked(expected)));
+            let what = if here.is_empty() {
+                String::new()
+            } else {
+                format!(" for `{here}`")
+            };
+            Problem::error(
+                "trackcheck::yaml::unknown_value",
+                format!("unknown value `{variant}`{what}"),
+            )
+            .at(sources, loc.span, "not an accepted value")
+            .help(help)
+        }
+        ErrKind::Missing(field) => {
+            let place = if here.is_empty() {
+                "at the top level".to_string()
+            } else {
+                format!("in `{here}`")
+            };
+            Problem::error(
+                "trackcheck::yaml::missing_key",
+                format!("missing key `{field}` {place}"),
+            )
+            .at(
+                sources,
+                loc.key.unwrap_or(loc.span),
+                format!("`{field}` is required here"),
+            )
+            .help(format!("add `{field}:` to this mapping"))
+        }
+        ErrKind::Other => {
+            let is_unit = help.is_some();
+            let code = if is_unit {
+                "trackcheck::yaml::unit"
+            } else {
+                "trackcheck::yaml::wrong_type"
+            };
+            let message = if here.is_empty() {
+                msg.clone()
+            } else {
+                format!("`{here}`: {msg}")
+            };
+            let label = if is_unit {
+                "wrong unit or number"
+            } else {
+                "wrong type"
+            };
+            let span = if loc.at_key {
+                loc.key.unwrap_or(loc.span)
+            } else {
+                loc.span
+            };
+            let mut p = Problem::error(code, message).at(sources, span, label);
+            if let Some(h) = help {
+                p = p.help(h);
+            }
+            p
+        }
+    }
+}
+
+fn mark_removed(node: &mut Node, path: &[Seg]) -> bool {
+    let Some((first, rest)) = path.split_first() else {
+        if node.kind == NodeKind::Removed {
+            return false;
+        }
+        node.kind = NodeKind::Removed;
+        return true;
+    };
+    let child = match (first, &mut node.kind) {
+        (Seg::Entry(i, _), NodeKind::Map(e)) if *i < e.len() => &mut e[*i].1,
+        (Seg::Index(i), NodeKind::Seq(v)) if *i < v.len() => &mut v[*i],
+        _ => return false,
+    };
+    mark_removed(child, rest)
+}
+
+/// What [`from_tree`] produced: the value (unless a problem made the whole document
+/// unusable), every problem found, and the dotted paths of the entries removed because of a
+/// problem (so that later "missing key" checks can stay quiet about them).
+#[derive(Debug)]
+pub struct FromTree<T> {
+    /// The value, deserialized from what was left after removing every bad entry.
+    pub value: Option<T>,
+    /// Every problem, in the order found.
+    pub problems: Vec<Problem>,
+    /// Dotted paths of removed entries (`fastener.stiffness`, `train.wheels[2]`).
+    pub removed: Vec<String>,
+}
+
+/// Deserializes `root` into `T`, collecting every problem (see the module docs).
+pub fn from_tree<T: DeserializeOwned>(mut root: Node, sources: &SourceMap) -> FromTree<T> {
+    let mut problems = Vec::new();
+    let mut removed = Vec::new();
+    // Each round removes one entry, so this terminates; the cap bounds pathological files.
+    for _ in 0..200 {
+        let de = NodeDe {
+            node: &root,
+            path: Vec::new(),
+            key: None,
+        };
+        match T::deserialize(de) {
+            Ok(v) => {
+                return FromTree {
+                    value: Some(v),
+                    problems,
+                    removed,
+                };
+            }
+            Err(e) => {
+                problems.push(to_problem(&e, sources, &root));
+                let path = e.loc.map(|l| l.path).unwrap_or_default();
+                removed.push(dotted(&path));
+                if path.is_empty() || !mark_removed(&mut root, &path) {
+                    break;
+                }
+            }
+        }
+    }
+    FromTree {
+        value: None,
+        problems,
+        removed,
+    }
+}
+
+/// Parses one YAML file into `T`: syntax errors, unknown keys, wrong types and wrong units
+/// become [`Problems`] naming the file (`name`) and pointing at the values. Spans in the
+/// result refer to source 0 of `sources` on return.
+pub fn parse<T: DeserializeOwned>(name: &str, src: &str) -> Result<(T, SourceMap), Problems> {
+    let mut sources = SourceMap::new();
+    let id = sources.add(name, src);
+    let fail = |problems| Problems {
+        name: name.to_string(),
+        problems,
+    };
+    let root = parse_tree(&sources, id).map_err(|p| fail(vec![p]))?;
+    let r = from_tree::<T>(root, &sources);
+    match r.value {
+        Some(v) if r.problems.is_empty() => Ok((v, sources)),
+        _ => Err(fail(r.problems)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::{Quantity, dim};
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    struct Doc {
+        speed: Option<Spanned<Quantity<dim::Speed>>>,
+        inner: Option<Spanned<Inner>>,
+        list: Option<Vec<Spanned<f64>>>,
+    }
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    struct Inner {
+        span_length: Option<Spanned<Quantity<dim::Length>>>,
+        kind: Option<Spanned<Kind>>,
+    }
+
+    #[derive(Debug, Deserialize)]
+    #[serde(rename_all = "kebab-case")]
+    enum Kind {
+        FloatingSlab,
+        DirectFixation,
+    }
+
+    /// Spans cover exactly the value's bytes, with the key's span alongside.
+    #[test]
+    fn spans_point_at_values() {
+        let src = "speed: 120 km/h\ninner:\n  span-length: \"34.8 m\"\n  kind: floating-slab\nlist: [1.0, 2.5]\n";
+        let (doc, sources) = parse::<Doc>("t.yaml", src).unwrap();
+        let s = doc.speed.unwrap();
+        assert!((s.value.si - 120.0 / 3.6).abs() < 1e-12);
+        assert_eq!(sources.slice(s.span), "120 km/h");
+        assert_eq!(sources.slice(s.key.unwrap()), "speed");
+        let inner = doc.inner.unwrap();
+        let l = inner.value.span_length.unwrap();
+        assert_eq!(sources.slice(l.span), "\"34.8 m\"");
+        let k = inner.value.kind.unwrap();
+        assert!(matches!(k.value, Kind::FloatingSlab));
+        assert_eq!(sources.slice(k.span), "floating-slab");
+        let list = doc.list.unwrap();
+        assert_eq!(sources.slice(list[1].span), "2.5");
+    }
+
+    /// Every structural problem of a file is reported, not just the first.
+    #[test]
+    fn collects_all_problems() {
+        let src = "sped: 1\ninner:\n  span-length: 5 kg\n  kind: floating-slabb\n  extra: 1\nlist: [1, x]\n";
+        let err = parse::<Doc>("t.yaml", src).unwrap_err();
+        let codes: Vec<&str> = err.problems.iter().map(|p| p.code.as_str()).collect();
+        assert_eq!(
+            codes,
+            [
+                "trackcheck::yaml::unknown_key",
+                "trackcheck::yaml::unit",
+                "trackcheck::yaml::unknown_value",
+                "trackcheck::yaml::unknown_key",
+                "trackcheck::yaml::wrong_type",
+            ]
+        );
+        assert!(
+            err.problems[0]
+                .help
+                .as_deref()
+                .unwrap()
+                .contains("did you mean `speed`")
+        );
+        assert!(
+            err.problems[2]
+                .help
+                .as_deref()
+                .unwrap()
+                .contains("`floating-slab`")
+        );
+    }
+
+    /// Syntax errors carry a location inside the file.
+    #[test]
+    fn syntax_error_located() {
+        let err = parse::<Doc>("t.yaml", "speed: 1\n inner: [\n").unwrap_err();
+        assert_eq!(err.problems.len(), 1);
+        assert_eq!(err.problems[0].code, "trackcheck::yaml::syntax");
+        assert!(err.problems[0].offset > 0);
+    }
+
+    /// Merging keeps the override's values and the base's other keys; exclusive groups drop
+    /// the base's alternatives.
+    #[test]
+    fn merge_key_by_key() {
+        let mut sources = SourceMap::new();
+        let b = sources.add("base", "a: 1\nm: {x: 1, y: 2}\ng: {sine: 1}\n");
+        let o = sources.add("over", "m: {y: 3}\ng: {harmonics: []}\n");
+        let base = parse_tree(&sources, b).unwrap();
+        let over = parse_tree(&sources, o).unwrap();
+        let merged = over.merge_from(base, &[("g", &["sine", "harmonics"])]);
+        assert_eq!(merged.get("a").unwrap().kind, NodeKind::Int(1));
+        let m = merged.get("m").unwrap();
+        assert_eq!(m.get("x").unwrap().kind, NodeKind::Int(1));
+        assert_eq!(m.get("y").unwrap().kind, NodeKind::Int(3));
+        assert_eq!(m.get("y").unwrap().span.src, o);
+        let g = merged.get("g").unwrap();
+        assert!(g.get("sine").is_none());
+        assert!(g.get("harmonics").is_some());
+    }
+}

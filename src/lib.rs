@@ -5,6 +5,8 @@
 //! report → emitter.
 #![warn(missing_docs)]
 
+pub mod cli;
+pub mod input;
 pub mod model;
 pub mod solve;
 pub mod units;

@@ -251,6 +251,25 @@ impl Diagnostic for Problems {
     }
 }
 
+/// Renders a diagnostic as text: miette's graphical report, Unicode, `width` columns, with
+/// or without colour. Tests use `color = false` and width 80 for stable snapshots.
+pub fn render(diagnostic: &dyn Diagnostic, color: bool, width: usize) -> String {
+    use miette::{GraphicalReportHandler, GraphicalTheme};
+    let theme = if color {
+        GraphicalTheme::unicode()
+    } else {
+        GraphicalTheme::unicode_nocolor()
+    };
+    let mut out = String::new();
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(width)
+        .with_links(false);
+    if handler.render_report(&mut out, diagnostic).is_err() {
+        out = format!("{diagnostic}\n");
+    }
+    out
+}
+
 // ---------------------------------------------------------------------------------------------
 // The tree.
 
@@ -323,7 +342,8 @@ impl Node {
     /// Merges `self` (the overriding file) over `base`: mappings merge key by key,
     /// recursively; anything else in `self` replaces `base`. `exclusive` lists groups of keys
     /// of which a mapping may hold only one (for example `["sine", "harmonics"]` under
-    /// `irregularity`): when `self` sets one key of a group, `base`'s others are dropped.
+    /// `irregularity`): when `self` sets some keys of a group, `base`'s other keys of that
+    /// group are dropped.
     /// Each group is given with the dotted path of its mapping (`""` for the top level).
     pub fn merge_from(self, base: Node, exclusive: &[(&str, &[&str])]) -> Node {
         merge(self, base, "", exclusive)
@@ -351,11 +371,17 @@ fn merge(over: Node, base: Node, path: &str, exclusive: &[(&str, &[&str])]) -> N
                 if *p != path {
                     continue;
                 }
-                let set_here = over_entries
+                let set: Vec<&str> = over_entries
                     .iter()
-                    .any(|(k, _)| k.as_str().is_some_and(|k| group.contains(&k)));
-                if set_here {
-                    base_entries.retain(|(k, _)| !k.as_str().is_some_and(|k| group.contains(&k)));
+                    .filter_map(|(k, _)| k.as_str())
+                    .filter(|k| group.contains(k))
+                    .collect();
+                if !set.is_empty() {
+                    // Keys the override sets itself are merged below; the others go.
+                    base_entries.retain(|(k, _)| {
+                        !k.as_str()
+                            .is_some_and(|k| group.contains(&k) && !set.contains(&k))
+                    });
                 }
             }
             for (k, v) in over_entries {

@@ -1,0 +1,92 @@
+//! `trackcheck init --preset NAME`: write an annotated design file to start from.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
+use crate::input::preset::{self, PresetKind};
+
+/// Arguments of `trackcheck init`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Write a complete, commented design file copied from a preset, to edit.\n\n\
+The file is the preset with every key present and a comment on its meaning and unit; its \
+`name:` is left out, so the design takes the name of the file. Check your edits with \
+`trackcheck validate FILE`. To keep a design short instead, write `extends: NAME` and only \
+the keys you change.",
+    after_help = "Exit codes:\n  0  written\n  2  unknown preset, or the output file exists (use --force) or cannot be written\n\nExamples:\n  trackcheck init --preset rpfs > viaduct-k12.yaml\n  trackcheck init --preset ssfs --output designs/ssfs-variant.yaml"
+)]
+pub struct InitArgs {
+    /// The preset to start from (see `trackcheck presets`).
+    #[arg(long, value_name = "NAME")]
+    pub preset: String,
+
+    /// Write to this file instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Overwrite the output file if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The annotated design file for preset `name`, or `None` if there is no such preset.
+pub fn annotated(name: &str) -> Option<String> {
+    let p = preset::find(name)?;
+    let mut text = format!(
+        "# trackcheck {} file, started from the `{}` preset (`trackcheck init --preset {}`).\n\
+         # Edit the values, then check the file with `trackcheck validate FILE`.\n\
+         # Plain numbers are SI; strings with a unit (\"120 km/h\", \"50 um\") are converted.\n\
+         # Every key is described in docs/input-reference.md.\n#\n",
+        match p.kind {
+            PresetKind::Design => "design",
+            PresetKind::Train => "train preset",
+        },
+        p.name,
+        p.name
+    );
+    for line in p.text.lines() {
+        // The design is named after its file unless it says otherwise.
+        if p.kind == PresetKind::Design && line.starts_with("name:") {
+            continue;
+        }
+        text.push_str(line);
+        text.push('\n');
+    }
+    Some(text)
+}
+
+/// Runs `trackcheck init`.
+pub fn run(args: &InitArgs, _ui: &Ui) -> ExitCode {
+    let Some(text) = annotated(&args.preset) else {
+        super::presets::unknown(&args.preset);
+        return ExitCode::from(EXIT_INPUT);
+    };
+    match &args.output {
+        None => {
+            out(&text);
+        }
+        Some(path) => {
+            if path.exists() && !args.force {
+                eprintln!(
+                    "error: {} exists; use --force to overwrite it",
+                    path.display()
+                );
+                return ExitCode::from(EXIT_INPUT);
+            }
+            if let Err(e) = std::fs::write(path, &text) {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::from(EXIT_INPUT);
+            }
+            eprintln!(
+                "wrote {} (from preset `{}`); check it with `trackcheck validate {}`",
+                path.display(),
+                args.preset,
+                path.display()
+            );
+        }
+    }
+    ExitCode::from(EXIT_PASS)
+}

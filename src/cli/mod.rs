@@ -1,0 +1,132 @@
+//! The command line: argument parsing (clap derive) and dispatch to one file per command.
+//!
+//! Only this module (and `main.rs`) knows clap or writes to stdout/stderr. Each command
+//! lives in its own file with its `…Args` struct and a `run(args, &Ui) -> ExitCode`.
+
+use std::io::IsTerminal;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use miette::Diagnostic;
+
+pub mod init;
+pub mod presets;
+pub mod validate;
+
+/// Exit code: everything passed.
+pub const EXIT_PASS: u8 = 0;
+/// Exit code: at least one design fails a `deny` rule.
+pub const EXIT_FAIL: u8 = 1;
+/// Exit code: an input file is broken, or the tool could not do its job.
+pub const EXIT_INPUT: u8 = 2;
+
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  success: every file is valid and every checked design passes its rules
+  1  at least one design fails a deny rule (commands that check rules)
+  2  input or tool error: a design, preset or rule file is invalid (every problem is
+     printed, pointing at the value), or a file cannot be read";
+
+/// trackcheck: vertical train–track–bridge dynamics of elevated railway tracks, checked
+/// against design rules.
+#[derive(Debug, Parser)]
+#[command(
+    name = "trackcheck",
+    version,
+    about = "Train–track–bridge dynamics of elevated railway tracks, checked against design rules",
+    long_about = "trackcheck solves the vertical dynamics of a train running over an elevated \
+railway track (rail, fasteners, floating or direct-fixed slabs, girder, bearings) with a \
+periodic frequency-domain method, and checks the results against design rules.\n\n\
+Designs are YAML files; start one with `trackcheck init --preset rpfs > my-design.yaml` and \
+check it with `trackcheck validate my-design.yaml`. `trackcheck presets` lists the shipped \
+presets.",
+    after_help = EXIT_CODES
+)]
+pub struct Cli {
+    /// When to colour diagnostics.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto, global = true)]
+    pub color: ColorChoice,
+
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// When to use colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorChoice {
+    /// When stderr is a terminal and `NO_COLOR` is not set.
+    Auto,
+    /// Always.
+    Always,
+    /// Never.
+    Never,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check design and preset files, printing every problem of every file.
+    Validate(validate::ValidateArgs),
+    /// List the shipped presets, or print one.
+    Presets(presets::PresetsArgs),
+    /// Write an annotated design file, started from a preset, to edit.
+    Init(init::InitArgs),
+}
+
+/// Output settings shared by the commands.
+#[derive(Debug, Clone, Copy)]
+pub struct Ui {
+    /// Colour diagnostics.
+    pub color: bool,
+    /// Width for wrapping diagnostics.
+    pub width: usize,
+}
+
+impl Ui {
+    fn new(choice: ColorChoice) -> Ui {
+        let color = match choice {
+            ColorChoice::Always => true,
+            ColorChoice::Never => false,
+            ColorChoice::Auto => {
+                std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+            }
+        };
+        Ui { color, width: 100 }
+    }
+
+    /// Prints a diagnostic to stderr.
+    pub fn report(&self, diagnostic: &dyn Diagnostic) {
+        eprint!(
+            "{}",
+            crate::yaml::render(diagnostic, self.color, self.width)
+        );
+    }
+}
+
+/// Runs the parsed command line and returns the process exit code.
+pub fn run(cli: Cli) -> ExitCode {
+    let ui = Ui::new(cli.color);
+    match cli.command {
+        Command::Validate(args) => validate::run(&args, &ui),
+        Command::Presets(args) => presets::run(&args, &ui),
+        Command::Init(args) => init::run(&args, &ui),
+    }
+}
+
+/// Writes to stdout, treating a closed pipe (`trackcheck presets | head`) as success.
+pub(crate) fn out(text: &str) -> bool {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|_| stdout.flush())
+    {
+        Ok(()) => true,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => true,
+        Err(e) => {
+            eprintln!("error: cannot write to stdout: {e}");
+            false
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! `trackcheck presets [NAME]`: list the shipped presets, or print one.
+
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
+use crate::input::preset::{self, PRESETS, PresetKind};
+
+/// Arguments of `trackcheck presets`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "List the presets built into trackcheck, or print one.\n\n\
+Design presets are complete design files; a design can start from one with `extends: NAME` \
+and change only some keys. Train presets give the wheels of a train and are used as \
+`train: { preset: NAME }`.",
+    after_help = "Exit codes:\n  0  listed or printed\n  2  no preset of that name\n\nExamples:\n  trackcheck presets\n  trackcheck presets ssfs > my-ssfs.yaml"
+)]
+pub struct PresetsArgs {
+    /// Print this preset's file instead of the list.
+    #[arg(value_name = "NAME")]
+    pub name: Option<String>,
+}
+
+/// Runs `trackcheck presets`.
+pub fn run(args: &PresetsArgs, _ui: &Ui) -> ExitCode {
+    match &args.name {
+        None => {
+            let width = PRESETS.iter().map(|p| p.name.len()).max().unwrap_or(0);
+            let mut text = String::new();
+            for (kind, title) in [
+                (
+                    PresetKind::Design,
+                    "Design presets (use with `extends: NAME`):",
+                ),
+                (
+                    PresetKind::Train,
+                    "Train presets (use with `train: { preset: NAME }`):",
+                ),
+            ] {
+                text.push_str(title);
+                text.push('\n');
+                for p in PRESETS.iter().filter(|p| p.kind == kind) {
+                    text.push_str(&format!("  {:width$}  {}\n", p.name, p.description()));
+                }
+                text.push('\n');
+            }
+            text.push_str("Print one with `trackcheck presets NAME`; start a design with `trackcheck init --preset NAME`.\n");
+            out(&text);
+            ExitCode::from(EXIT_PASS)
+        }
+        Some(name) => match preset::find(name) {
+            Some(p) => {
+                out(p.text);
+                ExitCode::from(EXIT_PASS)
+            }
+            None => {
+                unknown(name);
+                ExitCode::from(EXIT_INPUT)
+            }
+        },
+    }
+}
+
+/// Reports an unknown preset name on stderr, with a suggestion.
+pub(crate) fn unknown(name: &str) {
+    let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+    let hint = match crate::yaml::suggest(name, names.iter().copied()) {
+        Some(s) => format!(" (did you mean `{s}`?)"),
+        None => String::new(),
+    };
+    eprintln!(
+        "error: no preset named `{name}`{hint}; presets: {}",
+        names.join(", ")
+    );
+}

@@ -1,0 +1,79 @@
+//! `trackcheck validate FILE...`: check design and train preset files.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
+use crate::input::{self, FileKind};
+
+/// Arguments of `trackcheck validate`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Check design files (and train preset files) without solving them.\n\n\
+Every file is read completely and every problem is printed, each pointing at the value in \
+the file: YAML syntax, unknown keys (with a suggestion), wrong types and units, values out \
+of range, inconsistent geometry (fastener bays that do not tile the span, slabs longer \
+than their bay, supports or fasteners outside their slab, bearings outside the girder), \
+unsorted wheels and unknown presets. Warnings (for example an irregularity wavelength \
+snapped to span/integer) are printed but do not fail the check.",
+    after_help = "Exit codes:\n  0  every file is valid (warnings allowed)\n  2  at least one file has an error, or cannot be read\n\nExample:\n  trackcheck validate presets/*.yaml designs/viaduct-k12.yaml"
+)]
+pub struct ValidateArgs {
+    /// Design files (or train preset files) to check.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+
+    /// Treat warnings as errors (exit 2 if any file has a warning).
+    #[arg(long)]
+    pub deny_warnings: bool,
+}
+
+/// Runs `trackcheck validate`.
+pub fn run(args: &ValidateArgs, ui: &Ui) -> ExitCode {
+    let mut failed = 0usize;
+    for path in &args.files {
+        match input::check_file(path) {
+            Ok(checked) => {
+                let kind = match checked.kind {
+                    FileKind::Design => "design",
+                    FileKind::TrainPreset => "train preset",
+                };
+                for w in &checked.warnings {
+                    ui.report(w);
+                }
+                let warned = !checked.warnings.is_empty();
+                if warned && args.deny_warnings {
+                    failed += 1;
+                    eprintln!(
+                        "error: {}: {} (denied by --deny-warnings)",
+                        path.display(),
+                        crate::yaml::summary(&checked.warnings)
+                    );
+                } else {
+                    let note = if warned {
+                        format!(" ({})", crate::yaml::summary(&checked.warnings))
+                    } else {
+                        String::new()
+                    };
+                    out(&format!("ok: {}: valid {kind}{note}\n", path.display()));
+                }
+            }
+            Err(invalid) => {
+                failed += 1;
+                ui.report(&invalid);
+            }
+        }
+    }
+    let n = args.files.len();
+    if failed > 0 {
+        eprintln!(
+            "{failed} of {n} file{} invalid",
+            if n == 1 { "" } else { "s" }
+        );
+        ExitCode::from(EXIT_INPUT)
+    } else {
+        ExitCode::from(EXIT_PASS)
+    }
+}

@@ -1,0 +1,399 @@
+//! The design file as written: serde types with spans, every field optional.
+//!
+//! Every field is `Option` so that a design can `extends:` a preset and set only what it
+//! changes, and so that [`crate::yaml::from_tree`] can drop a bad entry and keep reading.
+//! Which fields are required is decided in [`super::validate`], which also checks values.
+//! Field documentation (meaning, unit, default) lives in `docs/input-reference.md`.
+
+use std::fmt;
+
+use serde::Deserialize;
+use serde::de::{self, Deserializer, Visitor};
+
+use crate::units::{Quantity, dim};
+use crate::yaml::Spanned;
+
+/// An optional spanned value.
+pub type S<T> = Option<Spanned<T>>;
+/// An optional spanned quantity of dimension `D`.
+pub type Q<D> = Option<Spanned<Quantity<D>>>;
+
+/// A whole number (counts, orders, iteration limits). Integral floats such as `6.0` are
+/// accepted; anything else is a type error that says "a whole number".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Count(pub i64);
+
+impl<'de> Deserialize<'de> for Count {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Count;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a whole number")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Count, E> {
+                Ok(Count(v))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Count, E> {
+                i64::try_from(v)
+                    .map(Count)
+                    .map_err(|_| E::invalid_value(de::Unexpected::Unsigned(v), &self))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Count, E> {
+                if v.fract() == 0.0 && v.abs() < 1e15 {
+                    Ok(Count(v as i64))
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Float(v), &self))
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `ring-spans: auto` or a whole number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AutoOr {
+    /// Chosen by the solver.
+    Auto,
+    /// Given.
+    Value(i64),
+}
+
+impl<'de> Deserialize<'de> for AutoOr {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = AutoOr;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("`auto` or a whole number")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<AutoOr, E> {
+                Ok(AutoOr::Value(v))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<AutoOr, E> {
+                Count::deserialize(de::value::U64Deserializer::<E>::new(v))
+                    .map(|c| AutoOr::Value(c.0))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<AutoOr, E> {
+                Count::deserialize(de::value::F64Deserializer::<E>::new(v))
+                    .map(|c| AutoOr::Value(c.0))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<AutoOr, E> {
+                if v == "auto" {
+                    Ok(AutoOr::Auto)
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `kind:`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// Rail fastened to the girder, slab merged into the girder.
+    DirectFixation,
+    /// Floating slab track.
+    FloatingSlab,
+    /// Sleepers as short slabs (Sheng et al. 2007).
+    Sleeper,
+}
+
+/// `ground:`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ground {
+    /// The girder on its bearings (the default when `girder:` is given).
+    Girder,
+    /// Rigid ground under the slab supports; the cell is `cell-length` long.
+    Rigid,
+}
+
+/// `damping.model:`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DampingModel {
+    /// `k(1 + iη sgn ω)`.
+    Hysteretic,
+    /// `k(1 + iωη/ω_ref)`.
+    Viscous,
+}
+
+/// A design file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawDesign {
+    /// Preset to start from.
+    pub extends: S<String>,
+    /// Design name.
+    pub name: S<String>,
+    /// Free text.
+    pub description: S<String>,
+    /// Track kind.
+    pub kind: S<Kind>,
+    /// Both rails.
+    pub rail: S<RawBeam>,
+    /// Rail fasteners.
+    pub fastener: S<RawFastener>,
+    /// Slabs or sleepers.
+    pub slab: S<RawSlab>,
+    /// Supports under the slabs.
+    pub support: S<RawSupport>,
+    /// The girder and its bearings.
+    pub girder: S<RawGirder>,
+    /// `girder` (default when a girder is given) or `rigid`.
+    pub ground: S<Ground>,
+    /// Cell length on rigid ground, m.
+    pub cell_length: Q<dim::Length>,
+    /// The train.
+    pub train: S<RawTrain>,
+    /// Rail-head irregularity.
+    pub irregularity: S<RawIrregularity>,
+    /// Damping model.
+    pub damping: S<RawDamping>,
+    /// What to observe.
+    pub observe: S<RawObserve>,
+    /// Solver settings.
+    pub solver: S<RawSolver>,
+}
+
+/// Rail section (both rails merged).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawBeam {
+    /// EI, N·m².
+    pub bending_stiffness: Q<dim::BendingStiffness>,
+    /// kg/m.
+    pub mass: Q<dim::MassPerLength>,
+    /// η.
+    pub loss_factor: S<f64>,
+}
+
+/// Rail fasteners.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawFastener {
+    /// Type name.
+    #[serde(rename = "type")]
+    pub type_name: S<String>,
+    /// N/m per pair of rail seats.
+    pub stiffness: Q<dim::Stiffness>,
+    /// η.
+    pub loss_factor: S<f64>,
+    /// d_rp, m.
+    pub spacing: Q<dim::Length>,
+    /// n_rp (per span for direct fixation).
+    pub per_slab: S<Count>,
+    /// Minimum clip installation force per rail seat, N.
+    pub clip_force: Q<dim::Force>,
+}
+
+/// Slabs or sleepers.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawSlab {
+    /// EI, N·m².
+    pub bending_stiffness: Q<dim::BendingStiffness>,
+    /// kg/m.
+    pub mass: Q<dim::MassPerLength>,
+    /// η.
+    pub loss_factor: S<f64>,
+    /// l_s, m.
+    pub length: Q<dim::Length>,
+    /// n_s per span.
+    pub count: S<Count>,
+}
+
+/// Supports under each slab.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawSupport {
+    /// N/m per support.
+    pub stiffness: Q<dim::Stiffness>,
+    /// η.
+    pub loss_factor: S<f64>,
+    /// d_sp, m.
+    pub spacing: Q<dim::Length>,
+    /// n_sp.
+    pub per_slab: S<Count>,
+}
+
+/// Girder.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawGirder {
+    /// L, m.
+    pub span: Q<dim::Length>,
+    /// EI, N·m².
+    pub bending_stiffness: Q<dim::BendingStiffness>,
+    /// kg/m.
+    pub mass: Q<dim::MassPerLength>,
+    /// η.
+    pub loss_factor: S<f64>,
+    /// Bearings.
+    pub bearing: S<RawBearing>,
+}
+
+/// Bearings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawBearing {
+    /// N/m each.
+    pub stiffness: Q<dim::Stiffness>,
+    /// η.
+    pub loss_factor: S<f64>,
+    /// d_bp, m.
+    pub offset: Q<dim::Length>,
+}
+
+/// Train.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawTrain {
+    /// Train preset name.
+    pub preset: S<String>,
+    /// Explicit wheels.
+    pub wheels: S<Vec<Spanned<RawWheel>>>,
+    /// Wheels from a car pattern.
+    pub consist: S<RawConsist>,
+    /// m_w, kg.
+    pub wheel_mass: Q<dim::Mass>,
+    /// k_H, N/m.
+    pub contact_stiffness: Q<dim::Stiffness>,
+    /// c, m/s.
+    pub speed: Q<dim::Speed>,
+}
+
+/// One wheel.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawWheel {
+    /// Offset behind the leading wheel (≤ 0), m.
+    pub offset: Q<dim::Length>,
+    /// Axle load, N.
+    pub load: Q<dim::Force>,
+}
+
+/// Identical cars with two two-axle bogies each.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawConsist {
+    /// Number of cars.
+    pub cars: S<Count>,
+    /// Car length (distance between the leading axles of consecutive cars), m.
+    pub car_length: Q<dim::Length>,
+    /// Bogie centre distance, m.
+    pub bogie_spacing: Q<dim::Length>,
+    /// Bogie wheelbase, m.
+    pub wheelbase: Q<dim::Length>,
+    /// Axle load, N.
+    pub axle_load: Q<dim::Force>,
+}
+
+/// Irregularity.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawIrregularity {
+    /// One cosine.
+    pub sine: S<RawSine>,
+    /// A Fourier series.
+    pub harmonics: S<Vec<Spanned<RawHarmonic>>>,
+}
+
+/// A single cosine irregularity.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawSine {
+    /// A, m.
+    pub amplitude: Q<dim::Length>,
+    /// λ, m.
+    pub wavelength: Q<dim::Length>,
+    /// Phase, rad.
+    pub phase: Q<dim::Angle>,
+}
+
+/// One harmonic.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawHarmonic {
+    /// λ, m (or `order`).
+    pub wavelength: Q<dim::Length>,
+    /// L/λ (or `wavelength`).
+    pub order: S<Count>,
+    /// m.
+    pub amplitude: Q<dim::Length>,
+    /// rad.
+    pub phase: Q<dim::Angle>,
+}
+
+/// Damping.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawDamping {
+    /// Model.
+    pub model: S<DampingModel>,
+    /// Viscous reference frequencies.
+    pub reference_frequencies: S<RawReferences>,
+}
+
+/// Viscous reference frequencies, Hz.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawReferences {
+    /// Rail.
+    pub rail: Q<dim::Frequency>,
+    /// Fasteners.
+    pub fastener: Q<dim::Frequency>,
+    /// Slabs.
+    pub slab: Q<dim::Frequency>,
+    /// Supports.
+    pub support: Q<dim::Frequency>,
+    /// Girder.
+    pub girder: Q<dim::Frequency>,
+    /// Bearings.
+    pub bearing: Q<dim::Frequency>,
+}
+
+/// Observation settings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawObserve {
+    /// Position of the reported fastener, m.
+    pub fastener_position: Q<dim::Length>,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawSolver {
+    /// n_B or `auto`.
+    pub ring_spans: S<AutoOr>,
+    /// Hz.
+    pub max_frequency: Q<dim::Frequency>,
+    /// Multiple of 2π/d_rp.
+    pub wavenumber_factor: S<f64>,
+    /// Element subdivision.
+    pub beam_subdivision: S<Count>,
+    /// Relative residual.
+    pub tolerance: S<f64>,
+    /// Iteration limit.
+    pub max_iterations: S<Count>,
+}
+
+/// A train preset file (`presets/metro-a-4car.yaml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RawTrainPreset {
+    /// The preset's name.
+    pub train_preset: S<String>,
+    /// Free text.
+    pub description: S<String>,
+    /// Explicit wheels.
+    pub wheels: S<Vec<Spanned<RawWheel>>>,
+    /// Wheels from a car pattern.
+    pub consist: S<RawConsist>,
+}

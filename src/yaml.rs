@@ -742,15 +742,31 @@ impl de::Error for DeError {
     }
     fn invalid_type(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
         DeError::custom(format!(
-            "expected {exp}, found {}",
+            "expected {}, found {}",
+            describe_expected(exp),
             describe_unexpected(&unexp)
         ))
     }
     fn invalid_value(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
         DeError::custom(format!(
-            "expected {exp}, found {}",
+            "expected {}, found {}",
+            describe_expected(exp),
             describe_unexpected(&unexp)
         ))
+    }
+}
+
+/// serde's "struct RawBeam" and "a sequence" in the user's words.
+fn describe_expected(exp: &dyn de::Expected) -> String {
+    let e = exp.to_string();
+    if e.starts_with("struct ") || e.starts_with("a map") {
+        "a mapping of `key: value` entries".to_string()
+    } else if e.starts_with("a sequence") {
+        "a list".to_string()
+    } else if e.starts_with("enum ") {
+        "a name".to_string()
+    } else {
+        e
     }
 }
 

@@ -44,6 +44,15 @@ fn trim(s: &str) -> String {
     }
 }
 
+/// A number with its SI unit (`-33.33 m/s`).
+fn with_unit(x: f64, d: crate::units::Dim) -> String {
+    if d == crate::units::Dim::NONE {
+        num(x)
+    } else {
+        format!("{} {}", num(x), d.si_unit())
+    }
+}
+
 /// A number with 4 significant digits.
 pub(crate) fn num(x: f64) -> String {
     num_sig(x, 4)
@@ -144,7 +153,7 @@ impl Ctx<'_> {
         let what = D::DIM.named().map(|(n, _)| n).unwrap_or("the value");
         self.error(
             "non_positive",
-            format!("`{path}` must be positive, got {}", num(x)),
+            format!("`{path}` must be positive, got {}", with_unit(x, D::DIM)),
             q.span,
             "must be > 0".into(),
             Some(format!(
@@ -386,7 +395,22 @@ pub(crate) fn design(ctx: &mut Ctx, raw: &RawDesign, name: String) -> Option<Des
         .ground
         .as_ref()
         .is_some_and(|g| g.value == Ground::Rigid)
-        || (raw.girder.is_none() && !ctx.was_removed("girder"));
+        || (raw.girder.is_none() && raw.ground.is_none() && raw.cell_length.is_some());
+    if raw.girder.is_none()
+        && raw.ground.is_none()
+        && raw.cell_length.is_none()
+        && !ctx.was_removed("girder")
+        && !ctx.was_removed("ground")
+        && !ctx.was_removed("cell-length")
+    {
+        ctx.error(
+            "missing",
+            "missing `girder`".into(),
+            ctx.top,
+            "this design has no `girder:` section".into(),
+            Some("add a `girder:` section with `span`, `bending-stiffness`, `mass`, `loss-factor` and `bearing`, or put the track on rigid ground with `ground: rigid` and `cell-length:`".into()),
+        );
+    }
     let mut girder = None;
     let mut cell = None;
     if rigid {
@@ -602,9 +626,10 @@ pub(crate) fn design(ctx: &mut Ctx, raw: &RawDesign, name: String) -> Option<Des
             let f = t.speed * h.order as f64 / cell.length;
             if f > s.max_frequency {
                 let at = raw
-                    .irregularity
+                    .solver
                     .as_ref()
-                    .map(|i| i.key_or_value())
+                    .and_then(|s| s.value.max_frequency.as_ref().map(|m| m.span))
+                    .or(raw.irregularity.as_ref().map(|i| i.key_or_value()))
                     .unwrap_or(ctx.top);
                 ctx.error(
                     "above_cutoff",
@@ -1101,7 +1126,7 @@ fn order_of(
             "wavelength",
             format!("wavelength longer than the {}", cell.what),
             q.span,
-            format!("{} m / {} m = {} wavelengths per cell", num(cell.length), num(lambda), num_sig(ratio, 3)),
+            format!("{} m / {} m = {} wavelengths per {}", num(cell.length), num(lambda), num_sig(ratio, 3), cell.what),
             Some(format!(
                 "the periodic method needs a whole number of wavelengths per {} ({} m): use at most {} m",
                 cell.what,

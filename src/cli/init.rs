@@ -8,16 +8,21 @@ use clap::Args;
 use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
 use crate::input::preset::{self, PresetKind};
 
+/// Long help of the command.
+pub const LONG_ABOUT: &str = concat!(
+    "Write a complete, commented design file copied from a preset, to edit.\n",
+    "\n",
+    "The file is the preset with every key present and a comment on its meaning and unit; its\n",
+    "`name:` is left out, so the design takes the name of the file. Check your edits with\n",
+    "`trackcheck validate FILE`. To keep a design short instead, write `extends: NAME` and\n",
+    "only the keys you change."
+);
+
+/// Exit codes and examples, after the options.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  written\n  2  unknown preset, or the output file exists (use --force) or cannot be written\n\nExamples:\n  trackcheck init --preset rpfs > viaduct-k12.yaml\n  trackcheck init --preset ssfs --output designs/ssfs-variant.yaml";
+
 /// Arguments of `trackcheck init`.
 #[derive(Debug, Args)]
-#[command(
-    long_about = "Write a complete, commented design file copied from a preset, to edit.\n\n\
-The file is the preset with every key present and a comment on its meaning and unit; its \
-`name:` is left out, so the design takes the name of the file. Check your edits with \
-`trackcheck validate FILE`. To keep a design short instead, write `extends: NAME` and only \
-the keys you change.",
-    after_help = "Exit codes:\n  0  written\n  2  unknown preset, or the output file exists (use --force) or cannot be written\n\nExamples:\n  trackcheck init --preset rpfs > viaduct-k12.yaml\n  trackcheck init --preset ssfs --output designs/ssfs-variant.yaml"
-)]
 pub struct InitArgs {
     /// The preset to start from (see `trackcheck presets`).
     #[arg(long, value_name = "NAME")]

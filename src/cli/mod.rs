@@ -34,12 +34,15 @@ Exit codes:
     name = "trackcheck",
     version,
     about = "Train–track–bridge dynamics of elevated railway tracks, checked against design rules",
-    long_about = "trackcheck solves the vertical dynamics of a train running over an elevated \
-railway track (rail, fasteners, floating or direct-fixed slabs, girder, bearings) with a \
-periodic frequency-domain method, and checks the results against design rules.\n\n\
-Designs are YAML files; start one with `trackcheck init --preset rpfs > my-design.yaml` and \
-check it with `trackcheck validate my-design.yaml`. `trackcheck presets` lists the shipped \
-presets.",
+    long_about = concat!(
+        "trackcheck solves the vertical dynamics of a train running over an elevated railway\n",
+        "track (rail, fasteners, floating or direct-fixed slabs, girder, bearings) with a\n",
+        "periodic frequency-domain method, and checks the results against design rules.\n",
+        "\n",
+        "Designs are YAML files; start one with `trackcheck init --preset rpfs > my-design.yaml`\n",
+        "and check it with `trackcheck validate my-design.yaml`. `trackcheck presets` lists the\n",
+        "shipped presets."
+    ),
     after_help = EXIT_CODES
 )]
 pub struct Cli {
@@ -67,10 +70,13 @@ pub enum ColorChoice {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Check design and preset files, printing every problem of every file.
+    #[command(long_about = validate::LONG_ABOUT, after_help = validate::AFTER_HELP)]
     Validate(validate::ValidateArgs),
     /// List the shipped presets, or print one.
+    #[command(long_about = presets::LONG_ABOUT, after_help = presets::AFTER_HELP)]
     Presets(presets::PresetsArgs),
     /// Write an annotated design file, started from a preset, to edit.
+    #[command(long_about = init::LONG_ABOUT, after_help = init::AFTER_HELP)]
     Init(init::InitArgs),
 }
 

@@ -7,15 +7,20 @@ use clap::Args;
 use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
 use crate::input::preset::{self, PRESETS, PresetKind};
 
+/// Long help of the command.
+pub const LONG_ABOUT: &str = concat!(
+    "List the presets built into trackcheck, or print one.\n",
+    "\n",
+    "Design presets are complete design files; a design can start from one with `extends:\n",
+    "NAME` and change only some keys. Train presets give the wheels of a train and are used\n",
+    "as `train: { preset: NAME }`."
+);
+
+/// Exit codes and examples, after the options.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  listed or printed\n  2  no preset of that name\n\nExamples:\n  trackcheck presets\n  trackcheck presets ssfs > my-ssfs.yaml";
+
 /// Arguments of `trackcheck presets`.
 #[derive(Debug, Args)]
-#[command(
-    long_about = "List the presets built into trackcheck, or print one.\n\n\
-Design presets are complete design files; a design can start from one with `extends: NAME` \
-and change only some keys. Train presets give the wheels of a train and are used as \
-`train: { preset: NAME }`.",
-    after_help = "Exit codes:\n  0  listed or printed\n  2  no preset of that name\n\nExamples:\n  trackcheck presets\n  trackcheck presets ssfs > my-ssfs.yaml"
-)]
 pub struct PresetsArgs {
     /// Print this preset's file instead of the list.
     #[arg(value_name = "NAME")]

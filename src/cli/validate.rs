@@ -8,18 +8,23 @@ use clap::Args;
 use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
 use crate::input::{self, FileKind};
 
+/// Long help of the command.
+pub const LONG_ABOUT: &str = concat!(
+    "Check design files (and train preset files) without solving them.\n",
+    "\n",
+    "Every file is read completely and every problem is printed, each pointing at the value\n",
+    "in the file: YAML syntax, unknown keys (with a suggestion), wrong types and units,\n",
+    "values out of range, inconsistent geometry (fastener bays that do not tile the span,\n",
+    "slabs longer than their bay, supports or fasteners outside their slab, bearings outside\n",
+    "the girder), unsorted wheels and unknown presets. Warnings (for example an irregularity\n",
+    "wavelength snapped to span/integer) are printed but do not fail the check."
+);
+
+/// Exit codes and examples, after the options.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  every file is valid (warnings allowed)\n  2  at least one file has an error, or cannot be read\n\nExample:\n  trackcheck validate presets/*.yaml designs/viaduct-k12.yaml";
+
 /// Arguments of `trackcheck validate`.
 #[derive(Debug, Args)]
-#[command(
-    long_about = "Check design files (and train preset files) without solving them.\n\n\
-Every file is read completely and every problem is printed, each pointing at the value in \
-the file: YAML syntax, unknown keys (with a suggestion), wrong types and units, values out \
-of range, inconsistent geometry (fastener bays that do not tile the span, slabs longer \
-than their bay, supports or fasteners outside their slab, bearings outside the girder), \
-unsorted wheels and unknown presets. Warnings (for example an irregularity wavelength \
-snapped to span/integer) are printed but do not fail the check.",
-    after_help = "Exit codes:\n  0  every file is valid (warnings allowed)\n  2  at least one file has an error, or cannot be read\n\nExample:\n  trackcheck validate presets/*.yaml designs/viaduct-k12.yaml"
-)]
 pub struct ValidateArgs {
     /// Design files (or train preset files) to check.
     #[arg(required = true, value_name = "FILE")]

@@ -247,3 +247,102 @@ impl LowerStructure {
         Some(LowerResponse { r, transfer })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::*;
+
+    fn floating() -> Design {
+        let beam = |ei, m, eta| Beam { bending_stiffness: ei, mass_per_length: m, loss_factor: eta };
+        Design {
+            name: "t".into(),
+            description: None,
+            kind: TrackKind::FloatingSlab,
+            span: 34.8,
+            rail: beam(1.3247e7, 120.0, 0.001),
+            fastener: Fastener {
+                stiffness: 9e7,
+                loss_factor: 0.2,
+                spacing: 0.58,
+                per_slab: 10,
+                type_name: "x".into(),
+                clip_force_per_seat: None,
+            },
+            slab: Some(Slab { beam: beam(2.34e8, 2323.2, 0.05), length: 5.8, count: 6 }),
+            support: Some(SlabSupport { stiffness: 1.74e8, loss_factor: 0.25, spacing: 1.45, per_slab: 4 }),
+            girder: Some(Girder {
+                beam: beam(1.533e11, 2.0163e4, 0.05),
+                bearing: Bearing { stiffness: 1e13, loss_factor: 0.01, offset: 0.65 },
+            }),
+            train: Train { name: None, wheels: vec![Wheel { offset: 0.0, load: 1e5 }], wheel_mass: 1350.0, contact_stiffness: 2.8e9, speed: 33.3 },
+            irregularity: Irregularity::default(),
+            damping: Damping::Hysteretic,
+            observe: Observe::default(),
+            solver: SolverSettings::default(),
+        }
+    }
+
+    fn designs() -> Vec<Design> {
+        let f = floating();
+        let mut direct = f.clone();
+        direct.kind = TrackKind::DirectFixation;
+        direct.fastener.per_slab = 60;
+        direct.support = None;
+        let mut viscous = f.clone();
+        viscous.damping = Damping::Viscous(ViscousReferences::default());
+        let mut ground = f.clone();
+        ground.girder = None;
+        vec![f, direct, viscous, ground]
+    }
+
+    /// `R(ω)` is symmetric (reciprocity) for every layout and damping model.
+    #[test]
+    fn receptance_is_symmetric() {
+        for d in designs() {
+            let ls = LowerStructure::new(&d, DampingLaw::new(&d));
+            for omega in [0.4, 23.0, 380.0, 2500.0] {
+                let r = ls.response(omega).unwrap().r;
+                let scale = (0..r.nrows()).map(|i| r[(i, i)].norm()).fold(0.0, f64::max);
+                for i in 0..r.nrows() {
+                    for j in 0..i {
+                        assert!((r[(i, j)] - r[(j, i)]).norm() <= 1e-8 * scale, "{:?} ω {omega}", d.kind);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Passivity: every point receptance has `Im R_ii` of the sign of `−ω`.
+    #[test]
+    fn point_receptances_are_passive() {
+        for d in designs() {
+            let ls = LowerStructure::new(&d, DampingLaw::new(&d));
+            for omega in [0.4, 7.0, 23.0, 90.0, 380.0, 1200.0, 2500.0] {
+                let r = ls.response(omega).unwrap().r;
+                for i in 0..r.nrows() {
+                    assert!(r[(i, i)].im < 0.0, "{:?} ω {omega}: R_{i}{i} = {}", d.kind, r[(i, i)]);
+                }
+            }
+        }
+    }
+
+    /// `H(−ω) = conj H(ω)` for the receptance and the transfer receptances.
+    #[test]
+    fn negative_frequency_is_conjugate() {
+        for d in designs() {
+            let ls = LowerStructure::new(&d, DampingLaw::new(&d));
+            for omega in [3.0, 150.0] {
+                let (p, m) = (ls.response(omega).unwrap(), ls.response(-omega).unwrap());
+                for i in 0..p.r.nrows() {
+                    for j in 0..p.r.ncols() {
+                        assert!((p.r[(i, j)].conj() - m.r[(i, j)]).norm() <= 1e-9 * p.r[(i, i)].norm());
+                    }
+                }
+                for (a, b) in p.transfer.iter().zip(&m.transfer) {
+                    assert!((a.conj() - b).norm() <= 1e-9 * a.norm().max(1e-30));
+                }
+            }
+        }
+    }
+}

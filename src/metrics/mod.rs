@@ -1,0 +1,157 @@
+//! What can be measured from a solution: a registry of metrics, one unit per metric.
+//!
+//! A metric is Rust code with a stable id (`rail.displacement.max`), a unit and documentation
+//! (meaning, unit, how it is computed). Rules (`crate::rules`) name metrics by id; they own the
+//! limits, the metrics own the physics. Every value is computed in SI from the train-induced
+//! [`Solution`] (plus, where a metric says so, the dead load from [`Design`]).
+//!
+//! Fastener forces of the merged two-rail model are forces on the **pair** of rail seats at a
+//! sleeper position; the `fastener.*` metrics report them **per rail seat**, i.e. half the
+//! model force (method.md §5), because clip installation forces are given per seat.
+
+mod bearing;
+mod fastener;
+mod girder;
+pub mod signal;
+mod slab;
+mod unit;
+mod wheel;
+
+#[cfg(test)]
+pub(crate) mod synthetic;
+
+pub use unit::{ALL_UNITS, Unit};
+
+use crate::model::Design;
+use crate::solve::Solution;
+use serde::Serialize;
+
+/// Where in the structure, and when, a metric's value occurs.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Location {
+    /// The item, for example `wheel 3`, `fastener 12`, `left bearing`, `girder mid-span`.
+    pub item: String,
+    /// Position in the span, m.
+    pub position_m: Option<f64>,
+    /// Time in the passage window (or in the span period for wheel quantities), s.
+    pub time_s: Option<f64>,
+    /// Nominal one-third-octave band centre, Hz.
+    pub band_hz: Option<f64>,
+}
+
+/// A metric's value for one design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Measurement {
+    /// The value in SI units of the metric's [`Unit`].
+    pub value: f64,
+    /// Where it occurs, if the metric is an extreme over several items or times.
+    pub at: Option<Location>,
+}
+
+/// Why a metric has no value for a design (for example: no slab layer).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Unavailable(pub &'static str);
+
+/// A quantity computed from a solution.
+pub trait Metric: Sync {
+    /// Stable id: dotted, each part kebab-case (`girder.acceleration.max-30hz`).
+    fn id(&self) -> &'static str;
+    /// Short name for report headers (`max rail displacement`).
+    fn title(&self) -> &'static str;
+    /// Dimension of the value.
+    fn unit(&self) -> Unit;
+    /// Full documentation: meaning, unit, how it is computed.
+    fn doc(&self) -> &'static str;
+    /// Computes the value.
+    fn measure(&self, design: &Design, solution: &Solution) -> Result<Measurement, Unavailable>;
+}
+
+/// Every metric, in report order.
+pub static METRICS: &[&dyn Metric] = &[
+    &wheel::RailDisplacementMax,
+    &wheel::WheelForceMax,
+    &wheel::WheelUnloadingRate,
+    &fastener::FastenerCompressionMax,
+    &fastener::FastenerUpliftMax,
+    &fastener::FastenerUpliftModelMax,
+    &bearing::BearingReactionMax,
+    &bearing::BearingReactionMin,
+    &bearing::BearingReactionMinWithDeadLoad,
+    &bearing::BearingDeadLoadReaction,
+    &bearing::BearingForceBandLevelMax,
+    &girder::GirderDisplacementMax,
+    &girder::GirderAccelerationMax,
+    &girder::GIRDER_ACCELERATION_30HZ,
+    &girder::GIRDER_ACCELERATION_100HZ,
+    &girder::GIRDER_ACCELERATION_EN1990,
+    &girder::GirderAccelerationBandLevelMax,
+    &slab::SlabDisplacementMax,
+];
+
+/// The metric with this id.
+pub fn find(id: &str) -> Option<&'static dyn Metric> {
+    METRICS.iter().copied().find(|m| m.id() == id)
+}
+
+/// The registered id closest to `id` (Jaro–Winkler similarity above 0.8), for "did you mean".
+pub fn suggest(id: &str) -> Option<&'static str> {
+    METRICS
+        .iter()
+        .map(|m| (strsim::jaro_winkler(id, m.id()), m.id()))
+        .filter(|(s, _)| *s > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, id)| id)
+}
+
+/// Reference of the bearing-force band levels: 1 N.
+pub const FORCE_LEVEL_REFERENCE_N: f64 = 1.0;
+/// Reference of the acceleration band levels: 10⁻⁶ m/s² (the a₀ of GB 10070/10071 VLz,
+/// unweighted here).
+pub const ACCELERATION_LEVEL_REFERENCE: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn is_kebab(part: &str) -> bool {
+        !part.is_empty()
+            && !part.starts_with('-')
+            && !part.ends_with('-')
+            && !part.contains("--")
+            && part
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+    }
+
+    /// Every metric id is unique and made of dotted kebab-case parts.
+    #[test]
+    fn ids_unique_and_kebab() {
+        let mut seen = std::collections::HashSet::new();
+        for m in METRICS {
+            assert!(seen.insert(m.id()), "duplicate metric id {}", m.id());
+            assert!(m.id().split('.').all(is_kebab), "bad id {}", m.id());
+            assert!(m.id().split('.').count() >= 2, "id {} needs a group", m.id());
+        }
+    }
+
+    /// Every metric has a title and documentation that states its unit and how it is computed.
+    #[test]
+    fn docs_present() {
+        for m in METRICS {
+            assert!(!m.title().is_empty(), "{} has no title", m.id());
+            let doc = m.doc();
+            assert!(doc.len() > 80, "{} doc too short", m.id());
+            assert!(doc.contains("Unit:"), "{} doc does not state its unit", m.id());
+            assert!(doc.contains("Computed:"), "{} doc does not say how it is computed", m.id());
+        }
+    }
+
+    /// `find` returns the metric asked for and `suggest` repairs a typo.
+    #[test]
+    fn lookup_and_suggestion() {
+        assert_eq!(find("rail.displacement.max").unwrap().id(), "rail.displacement.max");
+        assert!(find("rail.displacment.max").is_none());
+        assert_eq!(suggest("rail.displacment.max"), Some("rail.displacement.max"));
+        assert_eq!(suggest("zzz"), None);
+    }
+}

@@ -8,3 +8,4 @@
 pub mod model;
 pub mod solve;
 pub mod metrics;
+pub mod rules;

@@ -1,0 +1,522 @@
+//! Evaluating rules on solved designs.
+//!
+//! [`evaluate`] measures every metric a rule needs once per design, compares it with the
+//! rule's limit and returns one [`Finding`] per (design, rule). Compliance results are data,
+//! never `Err`: a rule that cannot be judged for a design (its conditions do not match, the
+//! metric does not exist for that track, the design gives no clip force, there is no baseline)
+//! is a `skipped` finding with the reason.
+//!
+//! Utilisation is demand over capacity: `measured/limit` for an upper limit and
+//! `limit/measured` for a lower limit, defined only when both are positive and the metric's
+//! unit is on a ratio scale (not dB). A passing rule whose utilisation reaches its `warn-at`
+//! threshold is a warning. The margin is the distance to the limit in the metric's unit,
+//! positive when the rule holds.
+//!
+//! A relative rule (`limit: {reduction: 10 %}`) compares the design with the baseline: it holds
+//! when `measured ≤ (1 − r)·baseline`, so it is evaluated as an upper limit of `(1 − r)·baseline`
+//! and its utilisation is `measured/((1 − r)·baseline)`. The baseline itself has reduction 0 %
+//! by definition and fails a positive target: the requirement is for the design to be built,
+//! and the report says so.
+
+use serde::Serialize;
+
+use super::{Comparison, Limit, Rule, RuleSet, Severity};
+use crate::metrics::{self, Measurement};
+use crate::model::Design;
+use crate::solve::Solution;
+
+/// Outcome of one rule for one design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// The rule holds with utilisation below its warning threshold.
+    Pass,
+    /// The rule could not be judged (see the finding's reason).
+    Skipped,
+    /// The rule holds but its utilisation is at or above `warn-at`.
+    Near,
+    /// The rule is violated.
+    Fail,
+}
+
+impl Status {
+    /// Lower-case name for reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Pass => "pass",
+            Status::Skipped => "skipped",
+            Status::Near => "near limit",
+            Status::Fail => "fail",
+        }
+    }
+}
+
+/// How a relative rule's design compares with the baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Reduction {
+    /// The baseline design's value of the metric, SI.
+    pub baseline_value: f64,
+    /// Achieved reduction `1 − measured/baseline` (fraction; negative if worse).
+    pub achieved: f64,
+    /// Required reduction (fraction).
+    pub required: f64,
+    /// Whether this design is the baseline (achieved is 0 by definition).
+    pub is_baseline: bool,
+}
+
+/// One rule evaluated for one design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Finding {
+    /// Index of the rule in the rule set.
+    pub rule: usize,
+    /// Index of the design (input order).
+    pub design: usize,
+    /// Outcome.
+    pub status: Status,
+    /// The metric's value (SI), if measured.
+    pub measured: Option<Measurement>,
+    /// The limit the value is compared with, SI (for a relative rule: `(1 − r)·baseline`).
+    pub limit: Option<f64>,
+    /// Utilisation, when defined (see the module docs).
+    pub utilisation: Option<f64>,
+    /// `limit − measured` for upper limits, `measured − limit` for lower limits, SI.
+    pub margin: Option<f64>,
+    /// For relative rules, the comparison with the baseline.
+    pub reduction: Option<Reduction>,
+    /// Why the rule was skipped, or an explanation of the outcome (baseline).
+    pub reason: Option<String>,
+}
+
+impl Finding {
+    /// Whether this finding fails its design under the given warning policy.
+    pub fn is_failure(&self, rule: &Rule, deny_warnings: bool) -> bool {
+        match self.status {
+            Status::Fail => rule.severity == Severity::Deny || deny_warnings,
+            Status::Near => deny_warnings,
+            _ => false,
+        }
+    }
+    /// Whether this finding is a warning (not a failure) under the given policy.
+    pub fn is_warning(&self, rule: &Rule, deny_warnings: bool) -> bool {
+        !deny_warnings
+            && (self.status == Status::Near
+                || (self.status == Status::Fail && rule.severity == Severity::Warn))
+    }
+}
+
+/// A design's overall verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// Every applicable rule holds with utilisation below its warning thresholds.
+    Pass,
+    /// No deny rule fails, but a warn rule fails or a rule is near its limit.
+    PassWithWarnings,
+    /// A deny rule fails (or, under `--deny-warnings`, any warning).
+    Fail,
+}
+
+impl Verdict {
+    /// Upper-case label for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Pass => "PASS",
+            Verdict::PassWithWarnings => "PASS (warnings)",
+            Verdict::Fail => "FAIL",
+        }
+    }
+}
+
+/// A solved design to evaluate.
+#[derive(Debug, Clone, Copy)]
+pub struct Case<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// Its solution.
+    pub solution: &'a Solution,
+}
+
+/// Every finding of a rule set on a list of designs.
+#[derive(Debug, Clone, Serialize)]
+pub struct Evaluation {
+    /// Index of the baseline design, if relative rules could be evaluated.
+    pub baseline: Option<usize>,
+    /// Findings, by design (input order) then rule (file order).
+    pub findings: Vec<Finding>,
+    /// Whether warnings count as failures.
+    pub deny_warnings: bool,
+}
+
+impl Evaluation {
+    /// The findings of one design, in rule order.
+    pub fn of_design(&self, design: usize) -> impl Iterator<Item = &Finding> {
+        self.findings.iter().filter(move |f| f.design == design)
+    }
+
+    /// The finding of one rule for one design.
+    pub fn get(&self, design: usize, rule: usize) -> Option<&Finding> {
+        self.findings.iter().find(|f| f.design == design && f.rule == rule)
+    }
+
+    /// A design's verdict.
+    pub fn verdict(&self, rules: &RuleSet, design: usize) -> Verdict {
+        let mut v = Verdict::Pass;
+        for f in self.of_design(design) {
+            let r = &rules.rules[f.rule];
+            if f.is_failure(r, self.deny_warnings) {
+                return Verdict::Fail;
+            }
+            if f.is_warning(r, self.deny_warnings) {
+                v = Verdict::PassWithWarnings;
+            }
+        }
+        v
+    }
+
+    /// The largest utilisation of a design over the rules that were judged: `(value, rule)`.
+    pub fn worst_utilisation(&self, design: usize) -> Option<(f64, usize)> {
+        self.of_design(design)
+            .filter_map(|f| f.utilisation.map(|u| (u, f.rule)))
+            .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+    }
+
+    /// Number of findings of a design that fail it.
+    pub fn failures(&self, rules: &RuleSet, design: usize) -> usize {
+        self.of_design(design)
+            .filter(|f| f.is_failure(&rules.rules[f.rule], self.deny_warnings))
+            .count()
+    }
+
+    /// Design indices, best first: by verdict (pass, pass with warnings, fail), then by the
+    /// number of failing rules, then by worst utilisation (lower first; none last), then input
+    /// order.
+    pub fn ranking(&self, rules: &RuleSet, designs: usize) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..designs).collect();
+        order.sort_by(|&a, &b| {
+            let key = |d| (self.verdict(rules, d), self.failures(rules, d));
+            key(a).cmp(&key(b)).then_with(|| {
+                let ua = self.worst_utilisation(a).map(|u| u.0).unwrap_or(f64::INFINITY);
+                let ub = self.worst_utilisation(b).map(|u| u.0).unwrap_or(f64::INFINITY);
+                ua.total_cmp(&ub)
+            })
+        });
+        order
+    }
+}
+
+/// Evaluates every rule on every case. `baseline` is the index of the baseline case (relative
+/// rules are skipped when it is `None`).
+pub fn evaluate(
+    rules: &RuleSet,
+    cases: &[Case<'_>],
+    baseline: Option<usize>,
+    deny_warnings: bool,
+) -> Evaluation {
+    // Measure each metric once per design.
+    let measured: Vec<Vec<Option<Result<Measurement, metrics::Unavailable>>>> = cases
+        .iter()
+        .map(|c| {
+            metrics::METRICS
+                .iter()
+                .map(|m| {
+                    rules
+                        .rules
+                        .iter()
+                        .any(|r| r.metric == m.id())
+                        .then(|| m.measure(c.design, c.solution))
+                })
+                .collect()
+        })
+        .collect();
+    let metric_index = |id: &str| metrics::METRICS.iter().position(|m| m.id() == id).unwrap();
+
+    let mut findings = Vec::new();
+    for (d, case) in cases.iter().enumerate() {
+        for (ri, rule) in rules.rules.iter().enumerate() {
+            let mi = metric_index(rule.metric);
+            let base = baseline.and_then(|b| measured[b][mi].clone()).and_then(Result::ok);
+            let m = measured[d][mi].clone().expect("measured above");
+            findings.push(judge(rule, ri, d, case.design, m, baseline, base));
+        }
+    }
+    Evaluation { baseline, findings, deny_warnings }
+}
+
+fn skipped(rule: usize, design: usize, reason: impl Into<String>) -> Finding {
+    Finding {
+        rule,
+        design,
+        status: Status::Skipped,
+        measured: None,
+        limit: None,
+        utilisation: None,
+        margin: None,
+        reduction: None,
+        reason: Some(reason.into()),
+    }
+}
+
+fn judge(
+    rule: &Rule,
+    ri: usize,
+    d: usize,
+    design: &Design,
+    measured: Result<Measurement, metrics::Unavailable>,
+    baseline: Option<usize>,
+    base: Option<Measurement>,
+) -> Finding {
+    if let Some(why) = rule.when.mismatch(design) {
+        return skipped(ri, d, why);
+    }
+    let m = match measured {
+        Ok(m) => m,
+        Err(metrics::Unavailable(why)) => return skipped(ri, d, why),
+    };
+    let mut reduction = None;
+    let mut reason = None;
+    let (limit, comparison) = match rule.limit {
+        Limit::Absolute { value } => (value, rule.comparison),
+        Limit::Design { property, factor } => match (property.read)(design) {
+            Some(v) => (v * factor, rule.comparison),
+            None => {
+                return Finding {
+                    measured: Some(m),
+                    ..skipped(ri, d, format!("the design gives no {}", property.id))
+                };
+            }
+        },
+        Limit::Reduction { fraction } => {
+            let Some(b) = baseline else {
+                return Finding {
+                    measured: Some(m),
+                    ..skipped(ri, d, "no baseline design: relative rules need `compare`")
+                };
+            };
+            let Some(base) = base.filter(|b| b.value > 0.0) else {
+                return Finding {
+                    measured: Some(m),
+                    ..skipped(ri, d, "the baseline design has no positive value of this metric")
+                };
+            };
+            let is_baseline = b == d;
+            // The baseline's reduction against itself is exactly zero.
+            let achieved = if is_baseline { 0.0 } else { 1.0 - m.value / base.value };
+            if is_baseline {
+                reason = Some(
+                    "this is the baseline: its reduction is 0 % by definition, so it cannot meet \
+                     a reduction target (the target is for the design to be built)"
+                        .to_string(),
+                );
+            }
+            reduction = Some(Reduction {
+                baseline_value: base.value,
+                achieved,
+                required: fraction,
+                is_baseline,
+            });
+            // `reduction ≥ r` ⇔ `measured ≤ (1 − r)·baseline`.
+            let c = match rule.comparison {
+                Comparison::Above => Comparison::Below,
+                _ => Comparison::AtMost,
+            };
+            ((1.0 - fraction) * base.value, c)
+        }
+    };
+    let value = if reduction.is_some_and(|r| r.is_baseline) {
+        reduction.unwrap().baseline_value
+    } else {
+        m.value
+    };
+    let holds = comparison.holds(value, limit);
+    let ratio_scale = rule.metric().unit().is_ratio_scale();
+    let utilisation = if !ratio_scale {
+        None
+    } else if comparison.is_upper() {
+        (limit > 0.0 && value >= 0.0).then(|| value / limit)
+    } else {
+        (limit > 0.0 && value > 0.0).then(|| limit / value)
+    };
+    let margin = Some(if comparison.is_upper() { limit - value } else { value - limit });
+    let status = if !holds {
+        Status::Fail
+    } else if let (Some(u), Some(w)) = (utilisation, rule.warn_at)
+        && u >= w
+    {
+        Status::Near
+    } else {
+        Status::Pass
+    };
+    Finding {
+        rule: ri,
+        design: d,
+        status,
+        measured: Some(m),
+        limit: Some(limit),
+        utilisation,
+        margin,
+        reduction,
+        reason,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::synthetic::*;
+    use crate::rules::*;
+
+    fn rule(id: &str, metric: &'static str, c: Comparison, limit: Limit, warn_at: Option<f64>) -> Rule {
+        Rule {
+            id: id.into(),
+            title: id.into(),
+            document: "test".into(),
+            clause: None,
+            metric,
+            comparison: c,
+            limit,
+            severity: Severity::Deny,
+            warn_at,
+            when: Conditions::default(),
+            confidence: Confidence::Derived,
+            source: None,
+            notes: None,
+            help: "fix it".into(),
+            file: "test.yaml".into(),
+        }
+    }
+
+    fn set(rules: Vec<Rule>) -> RuleSet {
+        RuleSet { files: vec!["test.yaml".into()], rules }
+    }
+
+    /// 4.2 mm against ≤ 4 mm fails with utilisation 1.05; 3.7 mm passes but warns at 0.9.
+    #[test]
+    fn absolute_limit_and_warning() {
+        let rs = set(vec![rule(
+            "rail-displacement",
+            "rail.displacement.max",
+            Comparison::AtMost,
+            Limit::Absolute { value: 4e-3 },
+            Some(0.9),
+        )]);
+        let d = rpfs_design("a");
+        let s1 = solution(&d, &Knobs { rail_peak: 4.2e-3, ..Knobs::default() });
+        let s2 = solution(&d, &Knobs { rail_peak: 3.7e-3, ..Knobs::default() });
+        let s3 = solution(&d, &Knobs { rail_peak: 2.0e-3, ..Knobs::default() });
+        let cases = [
+            Case { design: &d, solution: &s1 },
+            Case { design: &d, solution: &s2 },
+            Case { design: &d, solution: &s3 },
+        ];
+        let e = evaluate(&rs, &cases, None, false);
+        let f = e.get(0, 0).unwrap();
+        assert_eq!(f.status, Status::Fail);
+        assert!((f.utilisation.unwrap() - 1.05).abs() < 1e-9);
+        assert!((f.margin.unwrap() + 0.2e-3).abs() < 1e-12);
+        assert_eq!(e.get(1, 0).unwrap().status, Status::Near);
+        assert_eq!(e.get(2, 0).unwrap().status, Status::Pass);
+        assert_eq!(e.verdict(&rs, 0), Verdict::Fail);
+        assert_eq!(e.verdict(&rs, 1), Verdict::PassWithWarnings);
+        assert_eq!(e.verdict(&rs, 2), Verdict::Pass);
+        assert_eq!(e.ranking(&rs, 3), vec![2, 1, 0]);
+        // Under --deny-warnings the near-limit design fails too.
+        let e = evaluate(&rs, &cases, None, true);
+        assert_eq!(e.verdict(&rs, 1), Verdict::Fail);
+    }
+
+    /// Uplift per seat 15.5 kN against a 16.5 kN clip: passes, utilisation 15.5/16.5, and warns
+    /// at 0.9; a design without a clip force is skipped with the reason.
+    #[test]
+    fn design_property_limit() {
+        let rs = set(vec![rule(
+            "fastener-uplift",
+            "fastener.uplift.max",
+            Comparison::Below,
+            Limit::Design { property: design_property("fastener.clip-force-per-seat").unwrap(), factor: 1.0 },
+            Some(0.9),
+        )]);
+        let mut d = rpfs_design("a");
+        d.fastener.clip_force_per_seat = Some(16.5e3);
+        let s = solution(&d, &Knobs { uplift_model: 31e3, ..Knobs::default() });
+        let mut d2 = d.clone();
+        d2.fastener.clip_force_per_seat = None;
+        let e = evaluate(&rs, &[Case { design: &d, solution: &s }, Case { design: &d2, solution: &s }], None, false);
+        let f = e.get(0, 0).unwrap();
+        assert_eq!(f.status, Status::Near);
+        assert!((f.utilisation.unwrap() - 15.5 / 16.5).abs() < 1e-12);
+        let f = e.get(1, 0).unwrap();
+        assert_eq!(f.status, Status::Skipped);
+        assert!(f.reason.as_ref().unwrap().contains("clip-force-per-seat"));
+    }
+
+    /// A 10 % reduction target: 800 → 700 kN (12.5 %) passes, 760 kN (5 %) fails, and the
+    /// baseline itself gets exactly 0 % and fails, with the reason stated.
+    #[test]
+    fn relative_rule_and_baseline() {
+        let rs = set(vec![rule(
+            "bearing-reaction-reduction",
+            "bearing.reaction.max",
+            Comparison::AtLeast,
+            Limit::Reduction { fraction: 0.10 },
+            None,
+        )]);
+        let d = rpfs_design("a");
+        let sb = solution(&d, &Knobs { bearing_peak: 800e3, ..Knobs::default() });
+        let s1 = solution(&d, &Knobs { bearing_peak: 700e3, ..Knobs::default() });
+        let s2 = solution(&d, &Knobs { bearing_peak: 760e3, ..Knobs::default() });
+        let cases = [
+            Case { design: &d, solution: &sb },
+            Case { design: &d, solution: &s1 },
+            Case { design: &d, solution: &s2 },
+        ];
+        let e = evaluate(&rs, &cases, Some(0), false);
+        let b = e.get(0, 0).unwrap();
+        assert_eq!(b.status, Status::Fail);
+        let r = b.reduction.unwrap();
+        assert!(r.is_baseline);
+        assert_eq!(r.achieved, 0.0);
+        assert!(b.reason.as_ref().unwrap().contains("0 % by definition"));
+        let f1 = e.get(1, 0).unwrap();
+        assert_eq!(f1.status, Status::Pass);
+        assert!((f1.reduction.unwrap().achieved - 0.125).abs() < 1e-6);
+        assert!((f1.limit.unwrap() - 720e3).abs() < 1.0);
+        assert_eq!(e.get(2, 0).unwrap().status, Status::Fail);
+        // Without a baseline (check) the rule is skipped, not failed.
+        let e = evaluate(&rs, &cases[1..2], None, false);
+        assert_eq!(e.get(0, 0).unwrap().status, Status::Skipped);
+    }
+
+    /// A lower limit of 0 (no bearing uplift) has no utilisation but a margin.
+    #[test]
+    fn lower_limit_zero() {
+        let rs = set(vec![rule(
+            "bearing-uplift",
+            "bearing.reaction.min-with-dead-load",
+            Comparison::Above,
+            Limit::Absolute { value: 0.0 },
+            None,
+        )]);
+        let d = rpfs_design("a");
+        let s = solution(&d, &Knobs { bearing_min: -50e3, ..Knobs::default() });
+        let e = evaluate(&rs, &[Case { design: &d, solution: &s }], None, false);
+        let f = e.get(0, 0).unwrap();
+        assert_eq!(f.status, Status::Pass);
+        assert_eq!(f.utilisation, None);
+        let dead = crate::metrics::find("bearing.dead-load-reaction").unwrap().measure(&d, &s).unwrap().value;
+        assert!((f.margin.unwrap() - (dead - 50e3)).abs() < 1e-3);
+    }
+
+    /// A track-kind condition that does not match skips the rule with the reason.
+    #[test]
+    fn conditions_skip() {
+        let mut r = rule("acc", "girder.acceleration.max", Comparison::AtMost, Limit::Absolute { value: 3.5 }, None);
+        r.when.tracks = Some(vec![crate::model::TrackKind::Sleeper]);
+        let rs = set(vec![r]);
+        let d = rpfs_design("a");
+        let s = solution(&d, &Knobs::default());
+        let e = evaluate(&rs, &[Case { design: &d, solution: &s }], None, false);
+        let f = e.get(0, 0).unwrap();
+        assert_eq!(f.status, Status::Skipped);
+        assert!(f.reason.as_ref().unwrap().contains("floating-slab"));
+    }
+}

@@ -1,0 +1,299 @@
+//! Design rules: limits from rule files (policy, YAML) evaluated on metrics (physics, Rust).
+//!
+//! A [`RuleSet`] is the validated form of one or more rule files ([`spec`] parses and
+//! validates them with diagnostics pointing into the file). [`eval`] evaluates a rule set on
+//! solved designs and returns one [`eval::Finding`] per rule and design. The shipped default
+//! rules are [`DEFAULT_RULES`] (`rules/metro-elevated.yaml`, embedded in the binary).
+
+pub mod eval;
+pub mod spec;
+
+use serde::Serialize;
+
+use crate::metrics::{self, Metric, Unit};
+use crate::model::{Design, TrackKind};
+
+/// The shipped rule file `rules/metro-elevated.yaml`, embedded in the binary.
+pub const DEFAULT_RULES: &str = include_str!("../../rules/metro-elevated.yaml");
+/// The display name of the embedded default rule file.
+pub const DEFAULT_RULES_NAME: &str = "rules/metro-elevated.yaml (built in)";
+
+/// How the measured value must relate to the limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Comparison {
+    /// `measured ≤ limit`.
+    AtMost,
+    /// `measured < limit`.
+    Below,
+    /// `measured ≥ limit`.
+    AtLeast,
+    /// `measured > limit`.
+    Above,
+}
+
+impl Comparison {
+    /// The symbol as written in rule files and reports.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Comparison::AtMost => "<=",
+            Comparison::Below => "<",
+            Comparison::AtLeast => ">=",
+            Comparison::Above => ">",
+        }
+    }
+    /// The symbol in typographic form (`≤`).
+    pub fn pretty(self) -> &'static str {
+        match self {
+            Comparison::AtMost => "≤",
+            Comparison::Below => "<",
+            Comparison::AtLeast => "≥",
+            Comparison::Above => ">",
+        }
+    }
+    /// Whether the limit is an upper bound.
+    pub fn is_upper(self) -> bool {
+        matches!(self, Comparison::AtMost | Comparison::Below)
+    }
+    /// Whether `measured` satisfies the comparison against `limit`.
+    pub fn holds(self, measured: f64, limit: f64) -> bool {
+        match self {
+            Comparison::AtMost => measured <= limit,
+            Comparison::Below => measured < limit,
+            Comparison::AtLeast => measured >= limit,
+            Comparison::Above => measured > limit,
+        }
+    }
+    /// Parses `<=`, `<`, `>=`, `>` (and `≤`, `≥`).
+    pub fn parse(s: &str) -> Option<Comparison> {
+        Some(match s.trim() {
+            "<=" | "≤" => Comparison::AtMost,
+            "<" => Comparison::Below,
+            ">=" | "≥" => Comparison::AtLeast,
+            ">" => Comparison::Above,
+            _ => return None,
+        })
+    }
+}
+
+/// What a rule's violation does to a design's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Severity {
+    /// A violation is a warning (a failure only under `--deny-warnings`).
+    Warn,
+    /// A violation fails the design.
+    Deny,
+}
+
+impl Severity {
+    /// The name as written in rule files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Warn => "warn",
+            Severity::Deny => "deny",
+        }
+    }
+}
+
+/// How far the limit's value can be trusted (codes.md, "status").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Confidence {
+    /// Read in the standard's text, or in a source quoting the clause directly.
+    Confirmed,
+    /// Read only in a vendor sheet, paper, or code implementing it; the standard was not seen.
+    SecondHand,
+    /// Commonly quoted, no source found: get the standard's text before relying on it.
+    Unverified,
+    /// An engineering rule derived from physics or a product property, not a code clause.
+    Derived,
+    /// A requirement of the project (for example a client's target), not a code clause.
+    Project,
+}
+
+impl Confidence {
+    /// The name as written in rule files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Confidence::Confirmed => "confirmed",
+            Confidence::SecondHand => "second-hand",
+            Confidence::Unverified => "unverified",
+            Confidence::Derived => "derived",
+            Confidence::Project => "project",
+        }
+    }
+    /// Every value, for diagnostics.
+    pub const ALL: [Confidence; 5] = [
+        Confidence::Confirmed,
+        Confidence::SecondHand,
+        Confidence::Unverified,
+        Confidence::Derived,
+        Confidence::Project,
+    ];
+}
+
+/// A property of the design a limit can refer to.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct DesignProperty {
+    /// Id as written in rule files (`fastener.clip-force-per-seat`).
+    pub id: &'static str,
+    /// Dimension.
+    pub unit: Unit,
+    /// What it is.
+    pub doc: &'static str,
+    /// Reads the value from a design (SI), `None` if the design does not give it.
+    #[serde(skip)]
+    pub read: fn(&Design) -> Option<f64>,
+}
+
+/// Every design property a rule limit may name.
+pub static DESIGN_PROPERTIES: &[DesignProperty] = &[
+    DesignProperty {
+        id: "fastener.clip-force-per-seat",
+        unit: Unit::Force,
+        doc: "minimum clip installation (toe) force per rail seat, from the design's fastener \
+              (`fastener.clip-force-per-seat`, or the fastener type's catalogue value)",
+        read: |d| d.fastener.clip_force_per_seat,
+    },
+    DesignProperty {
+        id: "span",
+        unit: Unit::Length,
+        doc: "the cell length L (the girder span)",
+        read: |d| Some(d.span),
+    },
+    DesignProperty {
+        id: "girder.bearing-span",
+        unit: Unit::Length,
+        doc: "the distance between the bearings, L − 2·d_bp",
+        read: |d| d.girder.map(|g| d.span - 2.0 * g.bearing.offset),
+    },
+];
+
+/// The design property with this id.
+pub fn design_property(id: &str) -> Option<&'static DesignProperty> {
+    DESIGN_PROPERTIES.iter().find(|p| p.id == id)
+}
+
+/// What a rule compares the measured value with.
+#[derive(Debug, Clone, Copy, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum Limit {
+    /// A fixed value in SI units of the metric.
+    Absolute {
+        /// The value, SI.
+        value: f64,
+    },
+    /// A property of the design times a factor.
+    Design {
+        /// The property.
+        property: &'static DesignProperty,
+        /// Multiplier (1 unless the rule file gives `factor:`).
+        factor: f64,
+    },
+    /// The metric must be at least this fraction below the baseline design's value: the design
+    /// passes if `measured ≤ (1 − reduction)·baseline` (`<` for a strict comparison).
+    Reduction {
+        /// Required reduction as a fraction (0.1 = 10 %).
+        fraction: f64,
+    },
+}
+
+/// Where a rule applies.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Conditions {
+    /// Track kinds the rule applies to (`None`: all).
+    pub tracks: Option<Vec<TrackKind>>,
+    /// Lowest train speed the rule applies to, m/s.
+    pub speed_min: Option<f64>,
+    /// Highest train speed the rule applies to, m/s.
+    pub speed_max: Option<f64>,
+}
+
+impl Conditions {
+    /// Why the rule does not apply to `design`, or `None` if it does.
+    pub fn mismatch(&self, design: &Design) -> Option<String> {
+        if let Some(t) = &self.tracks
+            && !t.contains(&design.kind)
+        {
+            let list: Vec<_> = t.iter().map(|k| k.as_str()).collect();
+            return Some(format!(
+                "applies to {} track only; this design is {}",
+                list.join(", "),
+                design.kind.as_str()
+            ));
+        }
+        let v = design.train.speed;
+        if self.speed_min.is_some_and(|m| v < m) || self.speed_max.is_some_and(|m| v > m) {
+            return Some("the train speed is outside the rule's speed range".into());
+        }
+        None
+    }
+
+    /// Whether there are no conditions.
+    pub fn is_empty(&self) -> bool {
+        self.tracks.is_none() && self.speed_min.is_none() && self.speed_max.is_none()
+    }
+}
+
+/// One validated rule.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rule {
+    /// Stable kebab-case id.
+    pub id: String,
+    /// One-line title.
+    pub title: String,
+    /// Code document (`CJJ/T 191-2012`), or the basis of a derived rule.
+    pub document: String,
+    /// Clause, if known.
+    pub clause: Option<String>,
+    /// The metric's id (registered in [`metrics::METRICS`]).
+    pub metric: &'static str,
+    /// Comparison.
+    pub comparison: Comparison,
+    /// Limit.
+    pub limit: Limit,
+    /// Severity.
+    pub severity: Severity,
+    /// Utilisation at or above which a passing rule warns.
+    pub warn_at: Option<f64>,
+    /// Where the rule applies.
+    pub when: Conditions,
+    /// Source confidence.
+    pub confidence: Confidence,
+    /// Where the value was read (URL or reference).
+    pub source: Option<String>,
+    /// Longer notes: caveats, signal processing, deviations.
+    pub notes: Option<String>,
+    /// How to fix a violation.
+    pub help: String,
+    /// Display name of the rule file.
+    pub file: String,
+}
+
+impl Rule {
+    /// The rule's metric.
+    pub fn metric(&self) -> &'static dyn Metric {
+        metrics::find(self.metric).expect("validated rules name registered metrics")
+    }
+    /// Whether the limit needs a baseline design.
+    pub fn is_relative(&self) -> bool {
+        matches!(self.limit, Limit::Reduction { .. })
+    }
+}
+
+/// Validated rules of one or more files, in file order.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct RuleSet {
+    /// The files, by display name.
+    pub files: Vec<String>,
+    /// The rules.
+    pub rules: Vec<Rule>,
+}
+
+impl RuleSet {
+    /// The rule with this id.
+    pub fn find(&self, id: &str) -> Option<&Rule> {
+        self.rules.iter().find(|r| r.id == id)
+    }
+}

@@ -9,3 +9,4 @@ pub mod model;
 pub mod solve;
 pub mod metrics;
 pub mod rules;
+pub mod report;

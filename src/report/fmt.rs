@@ -1,0 +1,138 @@
+//! The one place where numbers become text, so every format shows the same digits and
+//! snapshots change only when we mean them to.
+//!
+//! Conventions: quantities with three significant figures (never fewer decimals than needed
+//! to show them, no exponent notation between 10⁻³ and 10⁶); utilisation with two decimals;
+//! percentages and decibels with one; positions in m with two decimals; times in s with three.
+//! Machine formats (JSON, CSV) carry numbers rounded to six significant figures
+//! ([`round_sig`]) so that they are stable under last-digit noise.
+
+use crate::metrics::Unit;
+
+/// `v` with `sig` significant figures, as a number (for machine-readable formats).
+pub fn round_sig(v: f64, sig: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { 0.0 } else { v };
+    }
+    let mag = v.abs().log10().floor() as i32;
+    let scale = 10f64.powi(sig - 1 - mag);
+    let r = (v * scale).round() / scale;
+    // Print-and-parse removes the binary noise left by the division.
+    format!("{:.*e}", (sig - 1).max(0) as usize, r).parse().unwrap_or(r)
+}
+
+/// Three significant figures, plain notation.
+pub fn number(v: f64) -> String {
+    if !v.is_finite() {
+        return if v.is_nan() { "—".into() } else if v > 0.0 { "∞".into() } else { "−∞".into() };
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let r = round_sig(v, 3);
+    let mag = r.abs().log10().floor() as i32;
+    let decimals = (2 - mag).clamp(0, 6) as usize;
+    let s = format!("{r:.decimals$}");
+    // "-0.00" never appears: a value that rounds to zero is zero.
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// A value in a metric's display unit with its symbol: `3.58 mm`, `803 kN`, `0.30`, `92.4 dB`.
+pub fn quantity(display_value: f64, unit: Unit) -> String {
+    match unit {
+        Unit::Ratio => fixed(display_value, 2),
+        Unit::Decibel => format!("{} dB", fixed(display_value, 1)),
+        _ => format!("{} {}", number(display_value), unit.display_symbol()),
+    }
+}
+
+/// A value without its unit, formatted as [`quantity`] would.
+pub fn bare(display_value: f64, unit: Unit) -> String {
+    match unit {
+        Unit::Ratio => fixed(display_value, 2),
+        Unit::Decibel => fixed(display_value, 1),
+        _ => number(display_value),
+    }
+}
+
+/// Utilisation: `0.97`.
+pub fn utilisation(u: f64) -> String {
+    fixed(u, 2)
+}
+
+/// A fraction as a percentage: `12.7 %`.
+pub fn percent(fraction: f64) -> String {
+    format!("{} %", fixed(fraction * 100.0, 1))
+}
+
+/// A position along the span: `17.11 m`.
+pub fn position(m: f64) -> String {
+    format!("{} m", fixed(m, 2))
+}
+
+/// A time: `1.234 s`.
+pub fn time(s: f64) -> String {
+    format!("{} s", fixed(s, 3))
+}
+
+/// A frequency: `63 Hz`, `1.25 Hz`.
+pub fn frequency(hz: f64) -> String {
+    let s = format!("{hz:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    format!("{s} Hz")
+}
+
+/// A speed given in m/s, shown in km/h: `120 km/h`.
+pub fn speed(m_per_s: f64) -> String {
+    format!("{} km/h", number(m_per_s * 3.6))
+}
+
+/// A fixed number of decimals, with no negative zero.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    if !v.is_finite() {
+        return number(v);
+    }
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three significant figures across magnitudes, no negative zero.
+    #[test]
+    fn significant_figures() {
+        assert_eq!(number(3.5812), "3.58");
+        assert_eq!(number(5.8), "5.80");
+        assert_eq!(number(15.71), "15.7");
+        assert_eq!(number(803.4), "803");
+        assert_eq!(number(3859.1), "3859");
+        assert_eq!(number(0.012345), "0.0123");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(9.999), "10.0");
+        assert_eq!(fixed(-0.0001, 2), "0.00");
+        assert_eq!(percent(0.1274), "12.7 %");
+        assert_eq!(quantity(4.0, Unit::Length), "4.00 mm");
+        assert_eq!(quantity(0.3, Unit::Ratio), "0.30");
+        assert_eq!(frequency(63.0), "63 Hz");
+        assert_eq!(frequency(1.25), "1.25 Hz");
+        assert_eq!(speed(120.0 / 3.6), "120 km/h");
+    }
+
+    /// Rounding to six significant figures keeps six and drops binary noise.
+    #[test]
+    fn round_to_six() {
+        assert_eq!(round_sig(803.412345678, 6), 803.412);
+        assert_eq!(round_sig(0.1 + 0.2, 6), 0.3);
+        assert_eq!(round_sig(-1.23456789e-5, 6), -1.23457e-5);
+    }
+}

@@ -1,0 +1,215 @@
+//! The human-readable layout shared by the table, Markdown, HTML and LaTeX emitters: the
+//! report as a list of sections, each with paragraphs, an optional grid and bullet lines. The
+//! emitters differ only in how they draw these, so every format shows the same content.
+
+use super::{Kind, Report};
+
+/// A table: header and rows of cell text.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// Column headers.
+    pub header: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<String>>,
+    /// Columns that hold numbers (right-aligned).
+    pub numeric: Vec<bool>,
+}
+
+/// One section of a report.
+#[derive(Debug, Clone, Default)]
+pub struct Section {
+    /// Heading.
+    pub title: String,
+    /// Heading level: 1 report, 2 section, 3 subsection.
+    pub level: u8,
+    /// Paragraphs before the grid.
+    pub paragraphs: Vec<String>,
+    /// The grid.
+    pub grid: Option<Grid>,
+    /// Bullet lines after the grid.
+    pub bullets: Vec<String>,
+}
+
+fn cell_for(report: &Report, rule: &str, design: &str) -> String {
+    let Some(f) = report.finding(rule, design) else { return "—".into() };
+    let base = match (&f.reduction, &f.measured) {
+        (Some(r), _) if r.is_baseline => "0 % (baseline)".to_string(),
+        (Some(r), _) => r.achieved_text.clone(),
+        (None, Some(m)) => m.text.clone(),
+        (None, None) => "n/a".into(),
+    };
+    match f.effect {
+        "fail" => format!("{base} ✗"),
+        "warning" => format!("{base} !"),
+        _ => base,
+    }
+}
+
+/// The report as sections, in reading order.
+pub fn sections(report: &Report) -> Vec<Section> {
+    let mut out = Vec::new();
+    let mut head = Section { title: report.title.clone(), level: 1, ..Section::default() };
+    let mut line = format!("Rules: {}.", report.rule_files.join(", "));
+    if let Some(b) = &report.baseline {
+        line.push_str(&format!(" Baseline: {b}."));
+    }
+    head.paragraphs.push(line);
+    head.paragraphs.push(format!("Produced by {}.", report.tool));
+    out.push(head);
+
+    // Ranking / verdict: one row per design, one column per rule.
+    let mut header = vec!["#".to_string(), "design".into(), "track".into(), "verdict".into(), "worst utilisation".into()];
+    header.extend(report.rules.iter().map(|r| r.id.clone()));
+    let rows = report
+        .designs
+        .iter()
+        .map(|d| {
+            let mut name = d.name.clone();
+            if d.baseline {
+                name.push_str(" (baseline)");
+            }
+            let mut row = vec![d.rank.to_string(), name, d.track.to_string(), d.verdict_label.to_string()];
+            row.push(match &d.worst_rule {
+                Some(r) => format!("{} ({r})", d.worst_utilisation_text),
+                None => d.worst_utilisation_text.clone(),
+            });
+            row.extend(report.rules.iter().map(|r| cell_for(report, &r.id, &d.name)));
+            row
+        })
+        .collect();
+    let mut numeric = vec![true, false, false, false, false];
+    numeric.extend(report.rules.iter().map(|_| true));
+    out.push(Section {
+        title: if report.kind == Kind::Compare { "Ranking".into() } else { "Verdict".into() },
+        level: 2,
+        paragraphs: vec!["Per rule: the measured value (relative rules: the reduction against the baseline); ✗ fails, ! warns.".into()],
+        grid: Some(Grid { header, rows, numeric }),
+        bullets: report
+            .findings
+            .iter()
+            .filter(|f| f.effect == "fail" || f.effect == "warning")
+            .map(|f| format!("{} {}  {}  {}", f.mark, f.design, f.rule, f.message))
+            .collect(),
+    });
+
+    // Per-rule tables.
+    for r in &report.rules {
+        let mut paragraphs = vec![format!(
+            "{} — {}{}. Requirement: {}. Metric: `{}` ({}). Severity: {}{}. Source confidence: {}{}. Applies to: {}.",
+            r.title,
+            r.document,
+            r.clause.as_ref().map(|c| format!(", {c}")).unwrap_or_default(),
+            r.requirement,
+            r.metric,
+            r.metric_title,
+            r.severity.as_str(),
+            r.warn_at.map(|w| format!(", warning at utilisation ≥ {}", super::fmt::utilisation(w))).unwrap_or_default(),
+            r.confidence.as_str(),
+            if r.unverified { " (UNVERIFIED: get the standard's text before relying on this limit)" } else { "" },
+            r.applies_to,
+        )];
+        let rows: Vec<Vec<String>> = report
+            .findings_of(&r.id)
+            .map(|f| {
+                let measured = match (&f.measured, &f.reduction) {
+                    (Some(m), Some(red)) => format!("{} (reduction {})", m.text, if red.is_baseline { "0 %, baseline".to_string() } else { red.achieved_text.clone() }),
+                    (Some(m), None) => m.text.clone(),
+                    (None, _) => "—".into(),
+                };
+                vec![
+                    f.design.clone(),
+                    format!("{} {}", f.mark, f.status.as_str()),
+                    measured,
+                    f.limit.as_ref().map(|l| l.text.clone()).unwrap_or_else(|| "—".into()),
+                    f.utilisation_text.clone(),
+                    f.margin.as_ref().map(|m| m.text.clone()).unwrap_or_else(|| "—".into()),
+                    f.at.clone().or_else(|| f.reason.clone()).unwrap_or_default(),
+                ]
+            })
+            .collect();
+        let bullets = report
+            .findings_of(&r.id)
+            .filter_map(|f| f.reason.as_ref().filter(|_| f.at.is_some()).map(|why| format!("{}: {why}", f.design)))
+            .collect();
+        paragraphs.push(format!("Help: {}", r.help));
+        out.push(Section {
+            title: format!("Rule {}", r.id),
+            level: 3,
+            paragraphs,
+            grid: Some(Grid {
+                header: ["design", "status", "measured", "limit", "utilisation", "margin", "where / why"].map(String::from).to_vec(),
+                rows,
+                numeric: vec![false, false, true, true, true, true, false],
+            }),
+            bullets,
+        });
+    }
+
+    // All metrics.
+    let mut header = vec!["metric".to_string(), "id".into()];
+    header.extend(report.designs.iter().map(|d| d.name.clone()));
+    let rows = report
+        .metrics
+        .iter()
+        .map(|m| {
+            let mut row = vec![m.title.to_string(), m.id.to_string()];
+            row.extend(m.values.iter().map(|c| c.value.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "n/a".into())));
+            row
+        })
+        .collect();
+    let mut numeric = vec![false, false];
+    numeric.extend(report.designs.iter().map(|_| true));
+    out.push(Section {
+        title: "Metrics".into(),
+        level: 2,
+        paragraphs: vec!["Every registered metric (`trackcheck explain METRIC` says how each is computed); n/a: the metric does not exist for that track.".into()],
+        grid: Some(Grid { header, rows, numeric: numeric.clone() }),
+        bullets: Vec::new(),
+    });
+
+    for b in &report.bands {
+        let mut header = vec!["band".to_string()];
+        header.extend(b.designs.iter().cloned());
+        let rows = b
+            .rows
+            .iter()
+            .map(|r| {
+                let mut row = vec![r.band_text.clone()];
+                row.extend(r.levels.iter().map(|l| l.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "—".into())));
+                row
+            })
+            .collect();
+        let mut numeric = vec![true];
+        numeric.extend(b.designs.iter().map(|_| true));
+        out.push(Section {
+            title: format!("One-third-octave band levels: {}", b.quantity),
+            level: 3,
+            paragraphs: vec![format!("Band levels in {} (mean square over the passage window per band).", b.reference)],
+            grid: Some(Grid { header, rows, numeric }),
+            bullets: Vec::new(),
+        });
+    }
+
+    out.push(Section {
+        title: "How the designs are ranked".into(),
+        level: 2,
+        paragraphs: vec![report.ranking[0].clone()],
+        grid: None,
+        bullets: report.ranking[1..].to_vec(),
+    });
+    out.push(Section {
+        title: "Notes".into(),
+        level: 2,
+        paragraphs: Vec::new(),
+        grid: None,
+        bullets: report.notes.clone(),
+    });
+    out.push(Section {
+        title: "Exit status".into(),
+        level: 2,
+        paragraphs: vec![report.summary.clone()],
+        grid: None,
+        bullets: Vec::new(),
+    });
+    out
+}

@@ -1,0 +1,56 @@
+//! GitHub-flavoured Markdown: headings, pipe tables, bullet lists.
+
+use std::io;
+
+use super::Report;
+use super::layout::sections;
+
+/// Escapes text for a Markdown table cell or paragraph: `|` and `\` are escaped, newlines
+/// become spaces, and HTML-significant `<`, `>`, `&` become entities.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '|' => out.push_str("\\|"),
+            '\\' => out.push_str("\\\\"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '&' => out.push_str("&amp;"),
+            '\n' | '\r' => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Writes the report as Markdown.
+pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
+    for (i, s) in sections(report).iter().enumerate() {
+        if i > 0 {
+            writeln!(out)?;
+        }
+        writeln!(out, "{} {}", "#".repeat(s.level as usize), escape(&s.title))?;
+        for p in &s.paragraphs {
+            writeln!(out)?;
+            writeln!(out, "{}", escape(p))?;
+        }
+        if let Some(g) = &s.grid {
+            writeln!(out)?;
+            let cells: Vec<String> = g.header.iter().map(|h| escape(h)).collect();
+            writeln!(out, "| {} |", cells.join(" | "))?;
+            let align: Vec<&str> = g.numeric.iter().map(|&n| if n { "---:" } else { "---" }).collect();
+            writeln!(out, "| {} |", align.join(" | "))?;
+            for r in &g.rows {
+                let cells: Vec<String> = r.iter().map(|c| escape(c)).collect();
+                writeln!(out, "| {} |", cells.join(" | "))?;
+            }
+        }
+        if !s.bullets.is_empty() {
+            writeln!(out)?;
+            for b in &s.bullets {
+                writeln!(out, "- {}", escape(b))?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,719 @@
+//! The report: plain serde data built once from an evaluation, and one emitter per format.
+//!
+//! [`Report`] holds everything any format shows, with every number already formatted by
+//! [`fmt`] (each [`Value`] carries its number in the report unit and its text), so the
+//! emitters only lay text out and cannot disagree on digits. Same input → byte-identical
+//! output: the report holds no maps, no timestamps and no paths other than those given.
+
+pub mod csv;
+pub mod fmt;
+pub mod html;
+pub mod json;
+pub mod latex;
+pub mod layout;
+pub mod markdown;
+pub mod table;
+
+use std::io;
+
+use serde::Serialize;
+
+use crate::metrics::{self, ACCELERATION_LEVEL_REFERENCE, FORCE_LEVEL_REFERENCE_N, Location, Unit};
+use crate::model::Design;
+use crate::rules::eval::{Evaluation, Finding, Status, Verdict};
+use crate::rules::{Confidence, Limit, Rule, RuleSet, Severity};
+use crate::solve::Solution;
+
+/// Output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Terminal tables.
+    Table,
+    /// GitHub-flavoured Markdown.
+    Markdown,
+    /// One CSV table: a row per design and rule.
+    Csv,
+    /// The full report as JSON.
+    Json,
+    /// A standalone HTML page.
+    Html,
+    /// A standalone LaTeX document.
+    Latex,
+}
+
+impl Format {
+    /// Whether the format is meant for people rather than programs.
+    pub fn is_human_readable(self) -> bool {
+        !matches!(self, Format::Csv | Format::Json)
+    }
+
+    /// Writes `report` in this format.
+    pub fn emit(self, report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
+        match self {
+            Format::Table => table::emit(report, out),
+            Format::Markdown => markdown::emit(report, out),
+            Format::Csv => csv::emit(report, out),
+            Format::Json => json::emit(report, out),
+            Format::Html => html::emit(report, out),
+            Format::Latex => latex::emit(report, out),
+        }
+    }
+}
+
+/// Which command produced the report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// `trackcheck check`: one design, no baseline.
+    Check,
+    /// `trackcheck compare`: several designs, ranked, with a baseline.
+    Compare,
+}
+
+/// A number in a report unit with its formatted text.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Value {
+    /// The number in `unit` (six significant figures).
+    pub value: f64,
+    /// The report unit (`mm`, `kN`, `m/s²`, `dB`, or empty for ratios).
+    pub unit: &'static str,
+    /// The text every format shows.
+    pub text: String,
+}
+
+impl Value {
+    /// A value given in SI for a metric of dimension `unit`.
+    pub fn si(si: f64, unit: Unit) -> Value {
+        let v = unit.to_display(si);
+        Value { value: fmt::round_sig(v, 6), unit: unit.display_symbol(), text: fmt::quantity(v, unit) }
+    }
+}
+
+/// One design's line in the ranking.
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignRow {
+    /// 1 = best.
+    pub rank: usize,
+    /// Design name.
+    pub name: String,
+    /// Description from the design file.
+    pub description: Option<String>,
+    /// Track kind.
+    pub track: &'static str,
+    /// Train speed.
+    pub speed: String,
+    /// Fastener type.
+    pub fastener: String,
+    /// Clip installation force per rail seat.
+    pub clip_force_per_seat: Option<Value>,
+    /// Whether this is the baseline of the relative rules.
+    pub baseline: bool,
+    /// Verdict.
+    pub verdict: Verdict,
+    /// Verdict as shown (`PASS`, `PASS (warnings)`, `FAIL`).
+    pub verdict_label: &'static str,
+    /// Ids of the rules that fail the design.
+    pub failed: Vec<String>,
+    /// Ids of the rules that warn.
+    pub warnings: Vec<String>,
+    /// Largest utilisation over the judged rules.
+    pub worst_utilisation: Option<f64>,
+    /// Its text (`0.97`, or `—`).
+    pub worst_utilisation_text: String,
+    /// The rule with the largest utilisation.
+    pub worst_rule: Option<String>,
+}
+
+/// One rule as the report describes it.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuleRow {
+    /// Id.
+    pub id: String,
+    /// Title.
+    pub title: String,
+    /// Code document or basis.
+    pub document: String,
+    /// Clause.
+    pub clause: Option<String>,
+    /// Metric id.
+    pub metric: &'static str,
+    /// Metric title.
+    pub metric_title: &'static str,
+    /// The requirement in words and numbers (`≤ 4.00 mm`).
+    pub requirement: String,
+    /// Severity.
+    pub severity: Severity,
+    /// Warning threshold on utilisation.
+    pub warn_at: Option<f64>,
+    /// Source confidence.
+    pub confidence: Confidence,
+    /// Whether the limit is unverified (marked in every format).
+    pub unverified: bool,
+    /// Where the rule applies (`all designs`, `floating-slab track`).
+    pub applies_to: String,
+    /// Source of the value.
+    pub source: Option<String>,
+    /// Notes.
+    pub notes: Option<String>,
+    /// How to fix a violation.
+    pub help: String,
+    /// Rule file.
+    pub file: String,
+    /// Number of designs the rule was judged for (0: it never applied).
+    pub judged: usize,
+}
+
+/// A relative rule's comparison with the baseline.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReductionRow {
+    /// Achieved reduction, fraction.
+    pub achieved: f64,
+    /// Its text (`12.7 %`).
+    pub achieved_text: String,
+    /// Required reduction text (`10.0 %`).
+    pub required_text: String,
+    /// The baseline's value.
+    pub baseline_value: Value,
+    /// Whether this design is the baseline.
+    pub is_baseline: bool,
+}
+
+/// One rule judged for one design.
+#[derive(Debug, Clone, Serialize)]
+pub struct FindingRow {
+    /// Rule id.
+    pub rule: String,
+    /// Design name.
+    pub design: String,
+    /// Design rank.
+    pub rank: usize,
+    /// Outcome.
+    pub status: Status,
+    /// Effect on the verdict: `fail`, `warning`, `ok` or `skipped`.
+    pub effect: &'static str,
+    /// One-character mark: `✗` fail, `!` warning, `✓` ok, `–` skipped.
+    pub mark: &'static str,
+    /// Measured value.
+    pub measured: Option<Value>,
+    /// Limit the value was compared with.
+    pub limit: Option<Value>,
+    /// Utilisation.
+    pub utilisation: Option<f64>,
+    /// Its text (`0.90`, `—`).
+    pub utilisation_text: String,
+    /// Margin to the limit (positive: the rule holds).
+    pub margin: Option<Value>,
+    /// Relative rules: the comparison with the baseline.
+    pub reduction: Option<ReductionRow>,
+    /// Where the value occurs.
+    pub at: Option<String>,
+    /// Why skipped, or why the baseline fails.
+    pub reason: Option<String>,
+    /// One sentence stating both numbers.
+    pub message: String,
+}
+
+/// One metric for every design.
+#[derive(Debug, Clone, Serialize)]
+pub struct MetricRow {
+    /// Metric id.
+    pub id: &'static str,
+    /// Title.
+    pub title: &'static str,
+    /// Values in ranked design order.
+    pub values: Vec<MetricCell>,
+}
+
+/// One metric's value for one design.
+#[derive(Debug, Clone, Serialize)]
+pub struct MetricCell {
+    /// Design name.
+    pub design: String,
+    /// The value, if the metric exists for the design.
+    pub value: Option<Value>,
+    /// Where it occurs.
+    pub at: Option<String>,
+    /// Why there is no value.
+    pub unavailable: Option<&'static str>,
+}
+
+/// One-third-octave band levels of one quantity, bands as rows, designs as columns.
+#[derive(Debug, Clone, Serialize)]
+pub struct BandTable {
+    /// What (`left bearing force`).
+    pub quantity: String,
+    /// dB reference (`dB re 1 N`).
+    pub reference: String,
+    /// Design names, ranked order.
+    pub designs: Vec<String>,
+    /// Bands.
+    pub rows: Vec<BandRow>,
+}
+
+/// One band of a [`BandTable`].
+#[derive(Debug, Clone, Serialize)]
+pub struct BandRow {
+    /// Nominal centre, Hz.
+    pub band_hz: f64,
+    /// Its text.
+    pub band_text: String,
+    /// Level per design (None: no energy in the band or no such quantity).
+    pub levels: Vec<Option<Value>>,
+}
+
+/// Everything a report shows.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Which command.
+    pub kind: Kind,
+    /// `trackcheck <version>`.
+    pub tool: String,
+    /// Headline.
+    pub title: String,
+    /// Rule files, by display name.
+    pub rule_files: Vec<String>,
+    /// Baseline design, for relative rules.
+    pub baseline: Option<String>,
+    /// Designs, best first.
+    pub designs: Vec<DesignRow>,
+    /// Rules, in file order.
+    pub rules: Vec<RuleRow>,
+    /// Findings by rule (file order), then design (ranked order).
+    pub findings: Vec<FindingRow>,
+    /// Every registered metric for every design.
+    pub metrics: Vec<MetricRow>,
+    /// One-third-octave band levels.
+    pub bands: Vec<BandTable>,
+    /// How the ranking was made, then one line per design.
+    pub ranking: Vec<String>,
+    /// Notes every reader must see (per-seat forces, dead load, unverified limits, baseline).
+    pub notes: Vec<String>,
+    /// Process exit code: 0 every design passes, 1 a design fails.
+    pub exit_code: u8,
+    /// The exit status in words.
+    pub summary: String,
+}
+
+impl Report {
+    /// The findings of one rule, in ranked design order.
+    pub fn findings_of<'a>(&'a self, rule: &'a str) -> impl Iterator<Item = &'a FindingRow> + 'a {
+        self.findings.iter().filter(move |f| f.rule == rule)
+    }
+    /// The finding of a rule for a design.
+    pub fn finding(&self, rule: &str, design: &str) -> Option<&FindingRow> {
+        self.findings.iter().find(|f| f.rule == rule && f.design == design)
+    }
+}
+
+/// The note on fastener forces that every report carries.
+pub const NOTE_FASTENER: &str = "Fastener forces: the model merges both rails, so a modelled \
+    fastener force acts on the pair of rail seats at one sleeper position. Values per rail seat \
+    are half the modelled force; they are what is compared with a clip's installation force, \
+    which is given per seat.";
+/// The note on dead load.
+pub const NOTE_DEAD_LOAD: &str = "Bearing reactions are train-induced (dead load not \
+    included), except `bearing.reaction.min-with-dead-load`, which adds the dead-load reaction \
+    of girder, slabs and rails: their weight per length × span / 2 per bearing, from the \
+    design's masses (g = 9.81 m/s²).";
+/// How designs are ranked.
+pub const RANKING_RULE: &str = "Ranked by verdict first (pass, then pass with warnings, then \
+    fail), then by the number of failing rules, then by worst utilisation (the largest \
+    demand/limit ratio over every judged rule; lower is better), then input order.";
+
+fn location_text(l: &Location) -> String {
+    let mut parts = vec![l.item.clone()];
+    if let Some(b) = l.band_hz {
+        parts[0] = format!("{} band, {}", fmt::frequency(b), l.item);
+    }
+    if let Some(x) = l.position_m {
+        parts.push(format!("at {}", fmt::position(x)));
+    }
+    if let Some(t) = l.time_s {
+        parts.push(format!("t = {}", fmt::time(t)));
+    }
+    parts.join(" ")
+}
+
+fn requirement(rule: &Rule) -> String {
+    let unit = rule.metric().unit();
+    match rule.limit {
+        Limit::Absolute { value } => {
+            format!("{} {}", rule.comparison.pretty(), fmt::quantity(unit.to_display(value), unit))
+        }
+        Limit::Design { property, factor } => {
+            let f = if factor == 1.0 { String::new() } else { format!("{} × ", fmt::number(factor)) };
+            format!("{} {f}{} (design)", rule.comparison.pretty(), property.id)
+        }
+        Limit::Reduction { fraction } => format!(
+            "reduction {} {} below the baseline",
+            rule.comparison.pretty(),
+            fmt::percent(fraction)
+        ),
+    }
+}
+
+fn applies_to(rule: &Rule) -> String {
+    let mut parts = Vec::new();
+    if let Some(t) = &rule.when.tracks {
+        let names: Vec<_> = t.iter().map(|k| k.as_str()).collect();
+        parts.push(format!("{} track", names.join(", ")));
+    }
+    match (rule.when.speed_min, rule.when.speed_max) {
+        (Some(a), Some(b)) => parts.push(format!("{} to {}", fmt::speed(a), fmt::speed(b))),
+        (Some(a), None) => parts.push(format!("from {}", fmt::speed(a))),
+        (None, Some(b)) => parts.push(format!("up to {}", fmt::speed(b))),
+        (None, None) => {}
+    }
+    if parts.is_empty() { "all designs".into() } else { parts.join(", ") }
+}
+
+fn source_tag(rule: &Rule) -> String {
+    let mut s = rule.document.clone();
+    if let Some(c) = &rule.clause {
+        s.push_str(&format!(", {c}"));
+    }
+    if rule.confidence == Confidence::Unverified {
+        s.push_str("; UNVERIFIED limit");
+    }
+    s
+}
+
+fn message(rule: &Rule, f: &Finding, design: &Design, baseline: Option<&str>) -> String {
+    let unit = rule.metric().unit();
+    let title = rule.metric().title();
+    let (Some(m), Some(limit)) = (&f.measured, f.limit) else {
+        return format!("{}: skipped, {}", rule.id, f.reason.as_deref().unwrap_or("not judged"));
+    };
+    let q = |si: f64| fmt::quantity(unit.to_display(si), unit);
+    let verb = if f.status == Status::Fail {
+        if rule.comparison.is_upper() { "exceeds" } else { "is below" }
+    } else {
+        rule.comparison.pretty()
+    };
+    let util = f.utilisation.map(|u| format!("; utilisation {}", fmt::utilisation(u))).unwrap_or_default();
+    let body = match (rule.limit, f.reduction) {
+        (Limit::Reduction { .. }, Some(r)) => {
+            let base = baseline.unwrap_or("the baseline");
+            if r.is_baseline {
+                format!(
+                    "{title}: {} is the baseline, reduction 0 % by definition; target {} {}",
+                    design.name,
+                    rule.comparison.pretty(),
+                    fmt::percent(r.required)
+                )
+            } else {
+                format!(
+                    "{title} {}: {} below {base} ({}); target {} {} (≤ {})",
+                    q(m.value),
+                    fmt::percent(r.achieved),
+                    q(r.baseline_value),
+                    rule.comparison.pretty(),
+                    fmt::percent(r.required),
+                    q(limit)
+                )
+            }
+        }
+        (Limit::Design { property, .. }, _) => {
+            let what = if property.id == "fastener.clip-force-per-seat" {
+                format!("clip force per seat ({})", design.fastener.type_name)
+            } else {
+                property.id.to_string()
+            };
+            format!("{title} {} {verb} {} {what}", q(m.value), q(limit))
+        }
+        _ => format!("{title} {} {verb} {}", q(m.value), q(limit)),
+    };
+    format!("{body}{util} ({})", source_tag(rule))
+}
+
+/// Inputs of [`build`].
+pub struct BuildInput<'a> {
+    /// Which command.
+    pub kind: Kind,
+    /// The rules.
+    pub rules: &'a RuleSet,
+    /// Designs, input order.
+    pub designs: &'a [Design],
+    /// Their solutions, input order.
+    pub solutions: &'a [Solution],
+    /// The evaluation of `rules` on them.
+    pub evaluation: &'a Evaluation,
+}
+
+/// Builds the report.
+pub fn build(input: BuildInput<'_>) -> Report {
+    let BuildInput { kind, rules, designs, solutions, evaluation: ev } = input;
+    let order = ev.ranking(rules, designs.len());
+    let rank_of = |d: usize| order.iter().position(|&x| x == d).unwrap() + 1;
+    let baseline_name = ev.baseline.map(|b| designs[b].name.clone());
+
+    let design_rows: Vec<DesignRow> = order
+        .iter()
+        .map(|&d| {
+            let design = &designs[d];
+            let verdict = ev.verdict(rules, d);
+            let worst = ev.worst_utilisation(d);
+            let ids = |pred: &dyn Fn(&Finding, &Rule) -> bool| {
+                ev.of_design(d)
+                    .filter(|f| pred(f, &rules.rules[f.rule]))
+                    .map(|f| rules.rules[f.rule].id.clone())
+                    .collect::<Vec<_>>()
+            };
+            DesignRow {
+                rank: rank_of(d),
+                name: design.name.clone(),
+                description: design.description.clone(),
+                track: design.kind.as_str(),
+                speed: fmt::speed(design.train.speed),
+                fastener: design.fastener.type_name.clone(),
+                clip_force_per_seat: design.fastener.clip_force_per_seat.map(|c| Value::si(c, Unit::Force)),
+                baseline: ev.baseline == Some(d),
+                verdict,
+                verdict_label: verdict.label(),
+                failed: ids(&|f, r| f.is_failure(r, ev.deny_warnings)),
+                warnings: ids(&|f, r| f.is_warning(r, ev.deny_warnings)),
+                worst_utilisation: worst.map(|w| fmt::round_sig(w.0, 6)),
+                worst_utilisation_text: worst.map(|w| fmt::utilisation(w.0)).unwrap_or_else(|| "—".into()),
+                worst_rule: worst.map(|w| rules.rules[w.1].id.clone()),
+            }
+        })
+        .collect();
+
+    let rule_rows: Vec<RuleRow> = rules
+        .rules
+        .iter()
+        .enumerate()
+        .map(|(ri, r)| RuleRow {
+            id: r.id.clone(),
+            title: r.title.clone(),
+            document: r.document.clone(),
+            clause: r.clause.clone(),
+            metric: r.metric,
+            metric_title: r.metric().title(),
+            requirement: requirement(r),
+            severity: r.severity,
+            warn_at: r.warn_at,
+            confidence: r.confidence,
+            unverified: r.confidence == Confidence::Unverified,
+            applies_to: applies_to(r),
+            source: r.source.clone(),
+            notes: r.notes.clone(),
+            help: r.help.clone(),
+            file: r.file.clone(),
+            judged: (0..designs.len())
+                .filter(|&d| ev.get(d, ri).is_some_and(|f| f.status != Status::Skipped))
+                .count(),
+        })
+        .collect();
+
+    let mut findings = Vec::new();
+    for (ri, rule) in rules.rules.iter().enumerate() {
+        let unit = rule.metric().unit();
+        for &d in &order {
+            let Some(f) = ev.get(d, ri) else { continue };
+            let (effect, mark) = if f.is_failure(rule, ev.deny_warnings) {
+                ("fail", "✗")
+            } else if f.is_warning(rule, ev.deny_warnings) {
+                ("warning", "!")
+            } else if f.status == Status::Skipped {
+                ("skipped", "–")
+            } else {
+                ("ok", "✓")
+            };
+            findings.push(FindingRow {
+                rule: rule.id.clone(),
+                design: designs[d].name.clone(),
+                rank: rank_of(d),
+                status: f.status,
+                effect,
+                mark,
+                measured: f.measured.as_ref().map(|m| Value::si(m.value, unit)),
+                limit: f.limit.map(|l| Value::si(l, unit)),
+                utilisation: f.utilisation.map(|u| fmt::round_sig(u, 6)),
+                utilisation_text: f.utilisation.map(fmt::utilisation).unwrap_or_else(|| "—".into()),
+                margin: f.margin.map(|m| Value::si(m, unit)),
+                reduction: f.reduction.map(|r| ReductionRow {
+                    achieved: fmt::round_sig(r.achieved, 6),
+                    achieved_text: fmt::percent(r.achieved),
+                    required_text: fmt::percent(r.required),
+                    baseline_value: Value::si(r.baseline_value, unit),
+                    is_baseline: r.is_baseline,
+                }),
+                at: f.measured.as_ref().and_then(|m| m.at.as_ref()).map(location_text),
+                reason: f.reason.clone(),
+                message: message(rule, f, &designs[d], baseline_name.as_deref()),
+            });
+        }
+    }
+
+    let metric_rows = metrics::METRICS
+        .iter()
+        .map(|m| MetricRow {
+            id: m.id(),
+            title: m.title(),
+            values: order
+                .iter()
+                .map(|&d| {
+                    let r = m.measure(&designs[d], &solutions[d]);
+                    MetricCell {
+                        design: designs[d].name.clone(),
+                        value: r.as_ref().ok().map(|x| Value::si(x.value, m.unit())),
+                        at: r.as_ref().ok().and_then(|x| x.at.as_ref()).map(location_text),
+                        unavailable: r.err().map(|e| e.0),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+
+    let bands = band_tables(designs, solutions, &order);
+
+    let mut ranking = vec![RANKING_RULE.to_string()];
+    for row in &design_rows {
+        let mut line = format!("{}. {}: {}", row.rank, row.name, row.verdict_label);
+        if !row.failed.is_empty() {
+            line.push_str(&format!(", fails {}", row.failed.join(", ")));
+        }
+        if !row.warnings.is_empty() {
+            line.push_str(&format!(", warnings: {}", row.warnings.join(", ")));
+        }
+        if let Some(w) = &row.worst_rule {
+            line.push_str(&format!("; worst utilisation {} ({w})", row.worst_utilisation_text));
+        }
+        ranking.push(line);
+    }
+
+    let mut notes = vec![NOTE_FASTENER.to_string(), NOTE_DEAD_LOAD.to_string()];
+    let unverified: Vec<_> = rules
+        .rules
+        .iter()
+        .filter(|r| r.confidence == Confidence::Unverified)
+        .map(|r| format!("`{}` ({})", r.id, r.document))
+        .collect();
+    if !unverified.is_empty() {
+        notes.push(format!(
+            "UNVERIFIED limits: {}. Their values are commonly quoted but were not read in the \
+             standard's text; get the standard before relying on them.",
+            unverified.join(", ")
+        ));
+    }
+    let relative: Vec<_> = rules.rules.iter().filter(|r| r.is_relative()).map(|r| format!("`{}`", r.id)).collect();
+    if !relative.is_empty() {
+        match &baseline_name {
+            Some(b) => notes.push(format!(
+                "Baseline: {b}. Relative rules ({}) are evaluated for every design, the \
+                 baseline included: its reduction is 0 % by definition, so it fails a \
+                 reduction target, which is a requirement on the design to be built.",
+                relative.join(", ")
+            )),
+            None => notes.push(format!(
+                "Relative rules ({}) were skipped: they need a baseline design (use `trackcheck \
+                 compare`).",
+                relative.join(", ")
+            )),
+        }
+    }
+    for (r, rule) in rule_rows.iter().zip(&rules.rules) {
+        // Relative rules without a baseline already have their note.
+        let explained = rule.is_relative() && baseline_name.is_none();
+        if r.judged == 0 && !explained {
+            notes.push(format!(
+                "Rule `{}` was judged for no design (applies to: {}); see the per-rule table \
+                 for the reasons.",
+                r.id, r.applies_to
+            ));
+        }
+    }
+
+    let any_fail = design_rows.iter().any(|r| r.verdict == Verdict::Fail);
+    let exit_code = u8::from(any_fail);
+    let summary = match (any_fail, ev.deny_warnings) {
+        (true, false) => "exit status 1: at least one design fails a deny rule".to_string(),
+        (true, true) => "exit status 1: at least one design fails a rule or has a warning (--deny-warnings)".to_string(),
+        (false, _) => {
+            if design_rows.iter().any(|r| r.verdict == Verdict::PassWithWarnings) {
+                "exit status 0: no design fails a deny rule (warnings above)".to_string()
+            } else {
+                "exit status 0: every design passes".to_string()
+            }
+        }
+    };
+
+    let title = match kind {
+        Kind::Check => format!("trackcheck check: {}", designs.first().map(|d| d.name.as_str()).unwrap_or("")),
+        Kind::Compare => format!(
+            "trackcheck compare: {}",
+            designs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
+        ),
+    };
+
+    Report {
+        kind,
+        tool: format!("trackcheck {}", env!("CARGO_PKG_VERSION")),
+        title,
+        rule_files: rules.files.clone(),
+        baseline: baseline_name,
+        designs: design_rows,
+        rules: rule_rows,
+        findings,
+        metrics: metric_rows,
+        bands,
+        ranking,
+        notes,
+        exit_code,
+        summary,
+    }
+}
+
+fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> Vec<BandTable> {
+    use crate::solve::Signal;
+    type Pick = fn(&Solution) -> Option<&Signal>;
+    let specs: [(&str, String, f64, Unit, Pick); 2] = [
+        (
+            "left bearing force",
+            format!("dB re {} N", fmt::number(FORCE_LEVEL_REFERENCE_N)),
+            FORCE_LEVEL_REFERENCE_N,
+            Unit::Decibel,
+            |s| s.passage.bearing_left.as_ref(),
+        ),
+        (
+            "girder mid-span acceleration",
+            "dB re 1e-6 m/s²".to_string(),
+            ACCELERATION_LEVEL_REFERENCE,
+            Unit::Decibel,
+            |s| s.passage.girder_acceleration.as_ref(),
+        ),
+    ];
+    let mut out = Vec::new();
+    for (quantity, reference, xref, unit, pick) in specs {
+        let levels: Vec<Vec<metrics::signal::BandLevel>> = order
+            .iter()
+            .map(|&d| pick(&solutions[d]).map(|s| metrics::signal::third_octave_levels(&s.spectrum, xref)).unwrap_or_default())
+            .collect();
+        let n = levels.iter().map(Vec::len).max().unwrap_or(0);
+        if n == 0 {
+            continue;
+        }
+        let proto = levels.iter().find(|l| l.len() == n).unwrap();
+        let rows = (0..n)
+            .map(|i| BandRow {
+                band_hz: proto[i].nominal_hz,
+                band_text: fmt::frequency(proto[i].nominal_hz),
+                levels: levels
+                    .iter()
+                    .map(|l| l.get(i).filter(|b| b.level_db.is_finite()).map(|b| Value::si(b.level_db, unit)))
+                    .collect(),
+            })
+            .collect();
+        out.push(BandTable {
+            quantity: quantity.to_string(),
+            reference,
+            designs: order.iter().map(|&d| designs[d].name.clone()).collect(),
+            rows,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,72 @@
+//! Terminal tables (comfy-table, Unicode borders, no colour, fixed layout so that output does
+//! not depend on the terminal width).
+
+use std::io;
+
+use comfy_table::{CellAlignment, ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
+
+use super::Report;
+use super::layout::{Grid, sections};
+
+/// Wraps `text` at `width` columns (characters), continuation lines indented by `indent`.
+pub fn wrap(text: &str, width: usize, indent: &str) -> String {
+    let mut out = String::new();
+    let mut col = 0;
+    for word in text.split_whitespace() {
+        let w = word.chars().count();
+        if col > 0 && col + 1 + w > width {
+            out.push('\n');
+            out.push_str(indent);
+            col = indent.chars().count();
+        } else if col > 0 {
+            out.push(' ');
+            col += 1;
+        }
+        out.push_str(word);
+        col += w;
+    }
+    out
+}
+
+fn grid_table(g: &Grid) -> Table {
+    let mut t = Table::new();
+    t.load_style(UTF8_FULL_CONDENSED)
+        .force_no_tty()
+        .set_content_arrangement(ContentArrangement::Disabled)
+        .set_header(g.header.clone());
+    for r in &g.rows {
+        t.add_row(r.clone());
+    }
+    for (i, &num) in g.numeric.iter().enumerate() {
+        if num && let Some(c) = t.column_mut(i) {
+            c.set_cell_alignment(CellAlignment::Right);
+        }
+    }
+    t
+}
+
+/// Writes the report as terminal text.
+pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
+    for (i, s) in sections(report).iter().enumerate() {
+        if i > 0 {
+            writeln!(out)?;
+        }
+        let underline = match s.level {
+            1 => '=',
+            2 => '-',
+            _ => '·',
+        };
+        writeln!(out, "{}", s.title)?;
+        writeln!(out, "{}", underline.to_string().repeat(s.title.chars().count()))?;
+        for p in &s.paragraphs {
+            writeln!(out, "{}", wrap(p, 100, ""))?;
+        }
+        if let Some(g) = &s.grid {
+            writeln!(out, "{}", grid_table(g))?;
+        }
+        for b in &s.bullets {
+            writeln!(out, "  {}", wrap(b, 98, "    "))?;
+        }
+    }
+    Ok(())
+}

@@ -8,5 +8,7 @@
 pub mod model;
 pub mod solve;
 pub mod metrics;
-pub mod rules;
 pub mod report;
+pub mod rules;
+pub mod units;
+pub mod yaml;

@@ -1,0 +1,109 @@
+# Design rules for elevated metro track (China), checked by `trackcheck check` and
+# `trackcheck compare`. Every limit carries its source and how far that source was verified
+# (see docs/rule-reference.md and the research note codes.md it cites as rows T1, F1, F15, W1,
+# B1, B2, B12). Limits marked `confidence: unverified` are commonly quoted values whose clause
+# was not read: every report marks them. codes.md recommends shipping unverified rules as
+# warnings only; the rail-displacement and unloading-rate rules are kept at `deny` because the
+# project's acceptance criteria gate on them, and their reports say UNVERIFIED.
+schema: trackcheck-rules/1
+title: Elevated metro track, vertical dynamics
+rules:
+  - id: rail-displacement
+    title: Max vertical rail displacement at the wheel (floating slab track)
+    document: CJJ/T 191-2012 Technical code for floating slab track
+    clause: clause not seen
+    metric: rail.displacement.max
+    comparison: "<="
+    limit: 4 mm
+    severity: deny
+    warn-at: 0.9
+    when:
+      track: [floating-slab]
+    confidence: unverified
+    source: "codes.md T1: commonly quoted 4 mm; the code's scope page (yunbiaozhun.com/detail/1311914.html) was seen, the clause was not. Indirect support: Shenzhen line 6 rubber-spring FST, 3.4 mm 'meets the limit'."
+    notes: Rated axle load, operating speed; any floating slab type. Get the clause before relying on the value.
+    help: Stiffen the slab supports or the fasteners, or shorten the support spacing, to reduce the rail's dynamic deflection.
+
+  - id: fastener-uplift
+    title: Fastener uplift per rail seat below the clip installation force
+    document: derived rule (clip preload must not be exceeded)
+    metric: fastener.uplift.max
+    comparison: "<"
+    limit:
+      design: fastener.clip-force-per-seat
+    severity: deny
+    warn-at: 0.9
+    confidence: derived
+    source: "codes.md F15 (derived) with clip forces per seat: WJ-7/WJ-8 W1 2 × 9 kN = 18 kN (F1, second-hand, TB/T 3395.4/.5 via suppliers; the paper's WJ-7B 18 kN), DTV-I2 16.5 kN (the paper, §6.2; codes.md F7 found no code value)."
+    notes: The uplift is the envelope over every fastener of the span, per rail seat (half the merged two-rail model force). Rail self-weight preload is not credited.
+    help: Use a clip with a higher toe load, reduce the slab's rocking (more or stiffer supports near slab ends), or shorten the slabs.
+
+  - id: bearing-reaction-reduction
+    title: Max bearing reaction at least 10 % below the baseline track
+    document: project target (vibration isolation of the substructure)
+    metric: bearing.reaction.max
+    comparison: ">="
+    limit:
+      reduction: 10 %
+    severity: deny
+    confidence: project
+    source: "Project target; the seed paper reports 13 % (RPFS) and 16 % (SSFS) below DBB."
+    notes: Evaluated for every design including the baseline, whose reduction is 0 % by definition; the target is a requirement on the design to be built.
+    help: Add resilience between rail and girder (softer slab supports or fasteners) to cut the dynamic load reaching the bearings.
+
+  - id: girder-acceleration-ballasted
+    title: Peak girder (deck) acceleration, ballasted track
+    document: EN 1990 Annex A2
+    clause: A2.4.4.2.1
+    metric: girder.acceleration.max-en1990
+    comparison: "<="
+    limit: 3.5 m/s^2
+    severity: deny
+    warn-at: 0.9
+    when:
+      track: [sleeper]
+    confidence: confirmed
+    source: "codes.md B1, confirmed through a secondary source quoting EN (Zacher & Baeßler: 'limited to 0.35 g for bridges with ballast track'). The frequency range (up to max(30 Hz, 1.5 f0, f3)) is unverified."
+    notes: In this tool the ballasted case is the sleeper track kind.
+    help: Increase girder mass or stiffness, or lower the design speed.
+
+  - id: girder-acceleration-ballastless
+    title: Peak girder (deck) acceleration, direct-fastened (ballastless) track
+    document: EN 1990 Annex A2
+    clause: A2.4.4.2.1
+    metric: girder.acceleration.max-en1990
+    comparison: "<="
+    limit: 5 m/s^2
+    severity: deny
+    warn-at: 0.9
+    when:
+      track: [direct-fixation, floating-slab]
+    confidence: confirmed
+    source: "codes.md B2, confirmed through a secondary source ('the Eurocode bridge deck acceleration limit for non-ballasted bridges is 5 m/s²'). The frequency range is unverified."
+    notes: Every ballastless track (direct fixation and floating slabs) is checked at the girder, not at the slab.
+    help: Increase girder mass or stiffness, isolate the track (floating slab), or lower the design speed.
+
+  - id: wheel-unloading
+    title: Wheel load reduction rate
+    document: GB 5599-85 / GB/T 5599-2019
+    clause: "9 (assessment index), value not seen"
+    metric: wheel.unloading-rate.max
+    comparison: "<="
+    limit: 0.6
+    severity: deny
+    warn-at: 0.9
+    confidence: unverified
+    source: "codes.md W1: allowable 0.6 (danger 0.65) for conventional rolling stock, commonly quoted; only the GB/T 5599-2019 table of contents was seen."
+    notes: Unfiltered wheel/rail force of the linear model; the standard's signal processing is not applied.
+    help: Reduce the rail irregularity (grinding) or the track's stiffness variation along the span.
+
+  - id: bearing-uplift
+    title: No bearing uplift, dead load included
+    document: derived rule (bearing must stay in compression)
+    metric: bearing.reaction.min-with-dead-load
+    comparison: ">"
+    limit: 0 kN
+    severity: deny
+    confidence: derived
+    source: "codes.md B12 (derived). The solver's reactions are train-induced; the metric adds the dead-load reaction of girder, slabs and rails (weight per length × L / 2 per bearing)."
+    help: Increase the dead load on the span or hold the girder down at the bearings.

@@ -33,6 +33,14 @@ impl Unit {
         }
     }
 
+    /// The report unit, or "a plain number" for ratios (for help texts).
+    pub fn display_symbol_or_ratio(self) -> &'static str {
+        match self {
+            Unit::Ratio => "a plain number",
+            u => u.display_symbol(),
+        }
+    }
+
     /// The SI unit the metric is computed in.
     pub fn si_symbol(self) -> &'static str {
         match self {
@@ -70,25 +78,21 @@ impl Unit {
         self != Unit::Decibel
     }
 
-    /// Every unit symbol a rule file may write for this dimension, with its SI factor.
-    pub fn accepted_symbols(self) -> &'static [(&'static str, f64)] {
+    /// The physical dimension (for unit parsing), `None` for decibels.
+    pub fn dim(self) -> Option<crate::units::Dim> {
+        use crate::units::Dim;
         match self {
-            Unit::Length => &[("mm", 1e-3), ("m", 1.0), ("cm", 1e-2), ("um", 1e-6), ("µm", 1e-6)],
-            Unit::Force => &[("kN", 1e3), ("N", 1.0), ("MN", 1e6)],
-            Unit::Acceleration => &[("m/s^2", 1.0), ("m/s²", 1.0), ("m/s2", 1.0), ("g", crate::model::GRAVITY)],
-            Unit::Ratio => &[("", 1.0), ("%", 0.01)],
-            Unit::Decibel => &[("dB", 1.0)],
+            Unit::Length => Some(Dim::LENGTH),
+            Unit::Force => Some(Dim::FORCE),
+            Unit::Acceleration => Some(Dim::ACCELERATION),
+            Unit::Ratio => Some(Dim::NONE),
+            Unit::Decibel => None,
         }
     }
 
-    /// Looks a unit symbol up among all dimensions: `(dimension, SI factor)`.
-    pub fn parse_symbol(symbol: &str) -> Option<(Unit, f64)> {
-        ALL_UNITS.iter().find_map(|&u| {
-            u.accepted_symbols()
-                .iter()
-                .find(|(s, _)| *s == symbol)
-                .map(|&(_, f)| (u, f))
-        })
+    /// The metric unit of a physical dimension, if any metric has it.
+    pub fn from_dim(dim: crate::units::Dim) -> Option<Unit> {
+        ALL_UNITS.iter().copied().find(|u| u.dim() == Some(dim))
     }
 }
 
@@ -105,24 +109,15 @@ pub const ALL_UNITS: [Unit; 5] = [
 mod tests {
     use super::*;
 
-    /// A symbol belongs to exactly one dimension, so a limit's dimension is unambiguous.
+    /// Each dimension maps back to its unit, and 4 mm shown in a report is 4 mm again.
     #[test]
-    fn symbols_are_unambiguous() {
-        let mut seen = std::collections::HashSet::new();
+    fn dims_round_trip() {
         for u in ALL_UNITS {
-            for (s, _) in u.accepted_symbols() {
-                assert!(seen.insert(*s), "symbol `{s}` listed twice");
+            if let Some(d) = u.dim() {
+                assert_eq!(Unit::from_dim(d), Some(u));
             }
         }
-    }
-
-    /// 4 mm is 0.004 m and 4 mm shown in a report is 4 mm again.
-    #[test]
-    fn round_trip_scale() {
-        let (u, f) = Unit::parse_symbol("mm").unwrap();
-        assert_eq!(u, Unit::Length);
-        assert!((u.to_display(4.0 * f) - 4.0).abs() < 1e-12);
-        let (u, f) = Unit::parse_symbol("kN").unwrap();
-        assert!((u.to_display(18.0 * f) - 18.0).abs() < 1e-12);
+        let si = crate::units::parse_quantity("4 mm", Unit::Length.dim().unwrap()).unwrap();
+        assert!((Unit::Length.to_display(si) - 4.0).abs() < 1e-12);
     }
 }

@@ -115,7 +115,7 @@ mod tests {
         assert_eq!(number(5.8), "5.80");
         assert_eq!(number(15.71), "15.7");
         assert_eq!(number(803.4), "803");
-        assert_eq!(number(3859.1), "3859");
+        assert_eq!(number(3859.1), "3860");
         assert_eq!(number(0.012345), "0.0123");
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(9.999), "10.0");

@@ -9,9 +9,15 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use miette::Diagnostic;
 
+pub mod check;
+pub mod compare;
+pub mod explain;
 pub mod init;
 pub mod presets;
+pub mod rules;
 pub mod validate;
+
+pub(crate) use crate::report::table::wrap as table_wrap;
 
 /// Exit code: everything passed.
 pub const EXIT_PASS: u8 = 0;
@@ -72,6 +78,14 @@ pub enum Command {
     Presets(presets::PresetsArgs),
     /// Write an annotated design file, started from a preset, to edit.
     Init(init::InitArgs),
+    /// Solve one design and judge it against the design rules.
+    Check(check::CheckArgs),
+    /// Solve several designs and print a ranked comparison against the design rules.
+    Compare(compare::CompareArgs),
+    /// List the rules of rule files (default: the built-in rules), or the metrics.
+    Rules(rules::RulesArgs),
+    /// Print a rule's full documentation and source, or a metric's documentation.
+    Explain(explain::ExplainArgs),
 }
 
 /// Output settings shared by the commands.
@@ -111,6 +125,10 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::run(&args, &ui),
         Command::Presets(args) => presets::run(&args, &ui),
         Command::Init(args) => init::run(&args, &ui),
+        Command::Check(args) => check::run(&args, &ui),
+        Command::Compare(args) => compare::run(&args, &ui),
+        Command::Rules(args) => rules::run(&args, &ui),
+        Command::Explain(args) => explain::run(&args, &ui),
     }
 }
 

@@ -178,10 +178,10 @@ impl Metric for BearingForceBandLevelMax {
          window (`1/Δf`), i.e. the mean-square force over the window carried by the band. Base-10 \
          bands, centres 10^(n/10) Hz, reported by their nominal centre."
     }
-    fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
+    fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let mut best: Option<(f64, Location)> = None;
         for (name, sig) in bearings(s)? {
-            for b in third_octave_levels(&sig.spectrum, FORCE_LEVEL_REFERENCE_N) {
+            for b in third_octave_levels(&sig.spectrum, FORCE_LEVEL_REFERENCE_N, d.solver.max_frequency) {
                 if b.level_db.is_finite() && best.as_ref().is_none_or(|x| b.level_db > x.0) {
                     let at = Location {
                         item: name.to_string(),

@@ -184,9 +184,9 @@ impl Metric for GirderAccelerationBandLevelMax {
          E_b = 2·∫_band |A(f)|² df, level 10·log10(E_b/(T_w·a₀²)), T_w the passage window, \
          a₀ = 10⁻⁶ m/s². Base-10 bands, reported by their nominal centre."
     }
-    fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
+    fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let sig = s.passage.girder_acceleration.as_ref().ok_or(NO_GIRDER)?;
-        let best = third_octave_levels(&sig.spectrum, ACCELERATION_LEVEL_REFERENCE)
+        let best = third_octave_levels(&sig.spectrum, ACCELERATION_LEVEL_REFERENCE, d.solver.max_frequency)
             .into_iter()
             .filter(|b| b.level_db.is_finite())
             .max_by(|a, b| a.level_db.total_cmp(&b.level_db))

@@ -84,15 +84,16 @@ const NOMINAL: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
 /// value standing for the interval `f ± Δf/2`, split across band edges in proportion. The
 /// band level is `10·log10(E_b/(T_w·x_ref²))`: the mean-square value over the window carried by
 /// the band, against `x_ref` (SI). Bands are base-10 (centres `10^(n/10)` Hz) from the 1 Hz band
-/// up to the last band whose upper edge lies inside the spectrum. A band with no energy has level
+/// up to the last band whose upper edge lies inside the spectrum and at or below `max_hz` (the
+/// solver's frequency limit: above it the spectrum holds no resolved wheel/rail force). A band with no energy has level
 /// −∞ and is reported as such by the caller.
-pub fn third_octave_levels(spectrum: &Spectrum, reference: f64) -> Vec<BandLevel> {
+pub fn third_octave_levels(spectrum: &Spectrum, reference: f64, max_hz: f64) -> Vec<BandLevel> {
     let df = spectrum.step_hz;
     if spectrum.values.is_empty() || df <= 0.0 {
         return Vec::new();
     }
     let window = 1.0 / df;
-    let f_max = spectrum.frequency(spectrum.values.len() - 1) + df / 2.0;
+    let f_max = (spectrum.frequency(spectrum.values.len() - 1) + df / 2.0).min(max_hz);
     let mut bands = Vec::new();
     for n in 0.. {
         let centre = 10f64.powf(n as f64 / 10.0);
@@ -181,7 +182,7 @@ mod tests {
             .map(|k| if k == k1 { a * window / 2.0 } else { 0.0 })
             .collect();
         let spec = Spectrum { first_hz: 0.0, step_hz: df, values };
-        let bands = third_octave_levels(&spec, xref);
+        let bands = third_octave_levels(&spec, xref, f64::INFINITY);
         let expected = 10.0 * (a * a / 2.0 / (xref * xref)).log10();
         let band63 = bands.iter().find(|b| b.nominal_hz == 63.0).unwrap();
         assert!((band63.level_db - expected).abs() < 1e-9, "{band63:?} vs {expected}");
@@ -202,7 +203,7 @@ mod tests {
     fn white_spectrum_rises_one_db_per_band() {
         let df = 0.01;
         let spec = Spectrum { first_hz: df / 2.0, step_hz: df, values: vec![1.0; 20000] };
-        let bands = third_octave_levels(&spec, 1.0);
+        let bands = third_octave_levels(&spec, 1.0, f64::INFINITY);
         for w in bands.windows(2) {
             assert!((w[1].level_db - w[0].level_db - 1.0).abs() < 1e-3, "{w:?}");
         }

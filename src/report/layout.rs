@@ -123,13 +123,14 @@ pub fn sections(report: &Report) -> Vec<Section> {
                     f.limit.as_ref().map(|l| l.text.clone()).unwrap_or_else(|| "—".into()),
                     f.utilisation_text.clone(),
                     f.margin.as_ref().map(|m| m.text.clone()).unwrap_or_else(|| "—".into()),
-                    f.at.clone().or_else(|| f.reason.clone()).unwrap_or_default(),
+                    if f.effect == "skipped" { f.reason.clone() } else { f.at.clone() }.unwrap_or_default(),
                 ]
             })
             .collect();
         let bullets = report
             .findings_of(&r.id)
-            .filter_map(|f| f.reason.as_ref().filter(|_| f.at.is_some()).map(|why| format!("{}: {why}", f.design)))
+            .filter(|f| f.effect != "skipped")
+            .filter_map(|f| f.reason.as_ref().map(|why| format!("{}: {why}", f.design)))
             .collect();
         paragraphs.push(format!("Help: {}", r.help));
         out.push(Section {

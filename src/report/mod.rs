@@ -334,7 +334,8 @@ fn location_text(l: &Location) -> String {
     parts.join(" ")
 }
 
-fn requirement(rule: &Rule) -> String {
+/// The rule's requirement in words and numbers (`≤ 4.00 mm`).
+pub fn requirement(rule: &Rule) -> String {
     let unit = rule.metric().unit();
     match rule.limit {
         Limit::Absolute { value } => {
@@ -352,7 +353,8 @@ fn requirement(rule: &Rule) -> String {
     }
 }
 
-fn applies_to(rule: &Rule) -> String {
+/// Where the rule applies, in words (`floating-slab track`).
+pub fn applies_to(rule: &Rule) -> String {
     let mut parts = Vec::new();
     if let Some(t) = &rule.when.tracks {
         let names: Vec<_> = t.iter().map(|k| k.as_str()).collect();
@@ -688,7 +690,7 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     for (quantity, reference, xref, unit, pick) in specs {
         let levels: Vec<Vec<metrics::signal::BandLevel>> = order
             .iter()
-            .map(|&d| pick(&solutions[d]).map(|s| metrics::signal::third_octave_levels(&s.spectrum, xref)).unwrap_or_default())
+            .map(|&d| pick(&solutions[d]).map(|s| metrics::signal::third_octave_levels(&s.spectrum, xref, designs[d].solver.max_frequency)).unwrap_or_default())
             .collect();
         let n = levels.iter().map(Vec::len).max().unwrap_or(0);
         if n == 0 {

@@ -1,0 +1,52 @@
+//! `trackcheck check DESIGN`: solve one design and judge it against the rules.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::compare::{ReportArgs, finish, load_and_solve, load_rules};
+use super::{EXIT_INPUT, Ui};
+use crate::report::Kind;
+
+/// Arguments of `trackcheck check`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Solve one design and judge it against the design rules: for every rule the \
+measured value, the limit, the utilisation (measured/limit for an upper limit, limit/measured \
+for a lower one), the margin and where it occurs, and the verdict: pass, pass with warnings, \
+or fail.\n\n\
+A rule warns when its utilisation reaches its `warn-at` threshold (0.9 for most shipped \
+rules), or when a `severity: warn` rule fails. Relative rules need a baseline and are \
+skipped here; use `trackcheck compare`.\n\n\
+Without --rules the built-in rules/metro-elevated.yaml is used. Fastener forces are \
+reported per rail seat: half the merged two-rail model force.",
+    after_help = concat!(
+        "Exit codes:\n",
+        "  0  the design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
+        "  1  the design fails a deny rule (or has a warning, under --deny-warnings)\n",
+        "  2  input or tool error: the design or a rule file is invalid (every problem is printed,\n",
+        "     pointing at the value), a file cannot be read or written, or the solve failed\n\n",
+        "Example:\n  trackcheck check designs/viaduct-k12.yaml --rules rules/metro-elevated.yaml --deny-warnings"
+    )
+)]
+pub struct CheckArgs {
+    /// The design file.
+    #[arg(value_name = "DESIGN")]
+    pub design: PathBuf,
+
+    /// Common report options.
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+/// Runs `trackcheck check`.
+pub fn run(args: &CheckArgs, ui: &Ui) -> ExitCode {
+    let Some(rules) = load_rules(&args.report.rules, ui) else {
+        return ExitCode::from(EXIT_INPUT);
+    };
+    let Some((designs, solutions)) = load_and_solve(std::slice::from_ref(&args.design), ui) else {
+        return ExitCode::from(EXIT_INPUT);
+    };
+    finish(Kind::Check, &rules, &designs, &solutions, None, &args.report)
+}

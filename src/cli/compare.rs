@@ -1,0 +1,212 @@
+//! `trackcheck compare DESIGN...`: solve several designs, evaluate the rules, print a ranked
+//! report. Also holds what `check` shares with it: loading rules and designs, solving in
+//! parallel, writing the report.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Args;
+use rayon::prelude::*;
+
+use super::{EXIT_INPUT, Ui, out};
+use crate::model::Design;
+use crate::report::{self, BuildInput, Format, Kind};
+use crate::rules::{RuleSet, eval, spec};
+use crate::solve::Solution;
+
+/// Arguments of `trackcheck compare`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Solve several designs (in parallel), evaluate the design rules on each, and \
+print a ranked comparison: one row per design with its verdict and the value of every rule, \
+one table per rule across the designs, every metric, one-third-octave band levels, and how \
+the ranking was made.\n\n\
+Designs are ranked by verdict (pass, pass with warnings, fail), then by the number of \
+failing rules, then by worst utilisation (the largest measured/limit ratio over every judged \
+rule; lower is better), then input order.\n\n\
+Relative rules (for example: max bearing reaction at least 10 % below the baseline) compare \
+each design with the baseline, the first design unless --baseline names another. They are \
+evaluated for every design, the baseline included: its reduction is 0 % by definition, so it \
+fails a reduction target (the target is a requirement on the design to be built), and the \
+report says so.\n\n\
+Without --rules the built-in rules/metro-elevated.yaml is used (`trackcheck rules` lists it). \
+Fastener forces are reported per rail seat: half the merged two-rail model force.",
+    after_help = concat!(
+        "Exit codes:\n",
+        "  0  every design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
+        "  1  at least one design fails a deny rule (or has a warning, under --deny-warnings)\n",
+        "  2  input or tool error: a design or rule file is invalid (every problem is printed,\n",
+        "     pointing at the value), a file cannot be read or written, or a solve failed\n\n",
+        "Example:\n  trackcheck compare presets/dbb.yaml presets/rpfs.yaml presets/ssfs.yaml --format markdown --output comparison.md"
+    )
+)]
+pub struct CompareArgs {
+    /// Design files, in the order the report lists them before ranking.
+    #[arg(required = true, value_name = "DESIGN")]
+    pub designs: Vec<PathBuf>,
+
+    /// Name of the baseline design for relative rules (default: the first design).
+    #[arg(long, value_name = "NAME")]
+    pub baseline: Option<String>,
+
+    /// Common report options.
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+/// Options shared by `check` and `compare`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Rule files to evaluate, in order (default: the built-in rules/metro-elevated.yaml).
+    #[arg(long = "rules", value_name = "FILE")]
+    pub rules: Vec<PathBuf>,
+
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+
+    /// Write the report to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Count warnings (a warn rule failing, or a rule at or above its warning threshold) as
+    /// failures: exit 1 if any.
+    #[arg(long)]
+    pub deny_warnings: bool,
+}
+
+/// Loads the rule files (or the built-in rules); prints every problem on failure.
+pub fn load_rules(paths: &[PathBuf], ui: &Ui) -> Option<RuleSet> {
+    if paths.is_empty() {
+        return Some(spec::default_rules());
+    }
+    let mut files = Vec::new();
+    for p in paths {
+        match std::fs::read_to_string(p) {
+            Ok(t) => files.push((p.display().to_string(), t)),
+            Err(e) => {
+                eprintln!("error: cannot read rule file {}: {e}", p.display());
+                return None;
+            }
+        }
+    }
+    match spec::load(&files) {
+        Ok(set) => Some(set),
+        Err(problems) => {
+            ui.report(&problems);
+            None
+        }
+    }
+}
+
+/// Loads every design (printing all their problems), then solves them in parallel; results
+/// come back in input order.
+pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<Solution>)> {
+    let mut designs = Vec::new();
+    let mut ok = true;
+    for p in paths {
+        match crate::input::load_design(p) {
+            Ok(loaded) => {
+                for w in &loaded.warnings {
+                    ui.report(w);
+                }
+                designs.push(loaded.design);
+            }
+            Err(e) => {
+                ui.report(&e);
+                ok = false;
+            }
+        }
+    }
+    if !ok {
+        return None;
+    }
+    let results: Vec<_> = designs.par_iter().map(crate::solve::solve).collect();
+    let mut solutions = Vec::new();
+    for (d, r) in designs.iter().zip(results) {
+        match r {
+            Ok(s) => solutions.push(s),
+            Err(e) => {
+                eprintln!("error: solving design `{}` failed", d.name);
+                ui.report(&e);
+                ok = false;
+            }
+        }
+    }
+    ok.then_some((designs, solutions))
+}
+
+/// Writes the report to `--output` or stdout.
+pub fn write_report(report: &report::Report, format: Format, output: Option<&Path>) -> bool {
+    let mut buf = Vec::new();
+    if let Err(e) = format.emit(report, &mut buf) {
+        eprintln!("error: cannot format the report: {e}");
+        return false;
+    }
+    match output {
+        Some(path) => match std::fs::write(path, &buf) {
+            Ok(()) => {
+                eprintln!("wrote {}", path.display());
+                true
+            }
+            Err(e) => {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                false
+            }
+        },
+        None => out(&String::from_utf8_lossy(&buf)),
+    }
+}
+
+/// Evaluates, builds, writes; returns the exit code.
+pub fn finish(
+    kind: Kind,
+    rules: &RuleSet,
+    designs: &[Design],
+    solutions: &[Solution],
+    baseline: Option<usize>,
+    args: &ReportArgs,
+) -> ExitCode {
+    let cases: Vec<_> = designs
+        .iter()
+        .zip(solutions)
+        .map(|(design, solution)| eval::Case { design, solution })
+        .collect();
+    let evaluation = eval::evaluate(rules, &cases, baseline, args.deny_warnings);
+    let report = report::build(BuildInput { kind, rules, designs, solutions, evaluation: &evaluation });
+    if !write_report(&report, args.format, args.output.as_deref()) {
+        return ExitCode::from(EXIT_INPUT);
+    }
+    if args.output.is_some() || !args.format.is_human_readable() {
+        eprintln!("{}", report.summary);
+    }
+    ExitCode::from(report.exit_code)
+}
+
+/// Runs `trackcheck compare`.
+pub fn run(args: &CompareArgs, ui: &Ui) -> ExitCode {
+    let Some(rules) = load_rules(&args.report.rules, ui) else {
+        return ExitCode::from(EXIT_INPUT);
+    };
+    let Some((designs, solutions)) = load_and_solve(&args.designs, ui) else {
+        return ExitCode::from(EXIT_INPUT);
+    };
+    let baseline = match &args.baseline {
+        None => 0,
+        Some(name) => match designs.iter().position(|d| &d.name == name) {
+            Some(i) => i,
+            None => {
+                let names: Vec<_> = designs.iter().map(|d| d.name.as_str()).collect();
+                let hint = crate::yaml::suggest(name, names.iter().copied())
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
+                eprintln!(
+                    "error: --baseline `{name}` is not one of the designs{hint}; designs: {}",
+                    names.join(", ")
+                );
+                return ExitCode::from(EXIT_INPUT);
+            }
+        },
+    };
+    finish(Kind::Compare, &rules, &designs, &solutions, Some(baseline), &args.report)
+}

@@ -1,0 +1,76 @@
+//! `trackcheck rules [FILE...]`: list the rules of rule files (or the built-in ones), or the
+//! registered metrics.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use comfy_table::{ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
+
+use super::compare::load_rules;
+use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
+use crate::metrics::METRICS;
+use crate::report;
+
+/// Arguments of `trackcheck rules`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "List the rules of the given rule files (validating them: every problem is \
+printed, pointing into the file), or of the built-in rules/metro-elevated.yaml. Each line \
+shows the rule's id, severity, source confidence, metric, requirement and where it applies. \
+`trackcheck explain ID` prints a rule's full documentation.\n\n\
+With --metrics, list the registered metrics a rule can name instead.",
+    after_help = "Exit codes:\n  0  the rule files are valid\n  2  a rule file is invalid or cannot be read\n\nExamples:\n  trackcheck rules\n  trackcheck rules my-rules.yaml\n  trackcheck rules --metrics"
+)]
+pub struct RulesArgs {
+    /// Rule files (default: the built-in rules).
+    #[arg(value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+
+    /// List the registered metrics instead of rules.
+    #[arg(long)]
+    pub metrics: bool,
+}
+
+/// Runs `trackcheck rules`.
+pub fn run(args: &RulesArgs, ui: &Ui) -> ExitCode {
+    let mut t = Table::new();
+    t.load_style(UTF8_FULL_CONDENSED)
+        .force_no_tty()
+        .set_content_arrangement(ContentArrangement::Disabled);
+    if args.metrics {
+        t.set_header(["metric", "unit", "what"]);
+        for m in METRICS {
+            let unit = match m.unit().display_symbol() {
+                "" => "1",
+                u => u,
+            };
+            t.add_row([m.id(), unit, m.title()]);
+        }
+        return if out(&format!("{t}\n")) { ExitCode::from(EXIT_PASS) } else { ExitCode::from(EXIT_INPUT) };
+    }
+    let Some(set) = load_rules(&args.files, ui) else {
+        return ExitCode::from(EXIT_INPUT);
+    };
+    t.set_header(["rule", "severity", "confidence", "metric", "requirement", "applies to"]);
+    for r in &set.rules {
+        let conf = if r.confidence == crate::rules::Confidence::Unverified {
+            "UNVERIFIED".to_string()
+        } else {
+            r.confidence.as_str().to_string()
+        };
+        t.add_row([
+            r.id.clone(),
+            r.severity.as_str().to_string(),
+            conf,
+            r.metric.to_string(),
+            report::requirement(r),
+            report::applies_to(r),
+        ]);
+    }
+    let text = format!(
+        "Rules from {}:\n{t}\n`trackcheck explain RULE` prints a rule's documentation and source.\n",
+        set.files.join(", ")
+    );
+    if out(&text) { ExitCode::from(EXIT_PASS) } else { ExitCode::from(EXIT_INPUT) }
+}

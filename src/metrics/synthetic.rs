@@ -148,6 +148,7 @@ pub fn solution(design: &Design, k: &Knobs) -> Solution {
                 force_spectrum: Spectrum { first_hz: 0.0, step_hz: f0, values: vec![w.load, 0.0, 0.0, k.force_swing / 2.0] },
                 force: Series { start: 0.0, step: dt, values: force },
                 rail_displacement: Series { start: 0.0, step: dt, values: disp },
+                girder_displacement: None,
             }
         })
         .collect();

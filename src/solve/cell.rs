@@ -62,8 +62,8 @@ impl Grid {
 pub(crate) struct Point {
     pub(crate) omega: f64,
     pub(crate) rail: FreeRail,
-    /// `Ã = N·Â⁻¹`.
-    a_tilde: Mat<c64>,
+    /// `Ã = N·Â⁻¹`, row-major `N×N`.
+    a_tilde: Vec<c64>,
     /// Circulant eigenvalues `Λ`.
     lambda: Vec<c64>,
     /// `1/k_rp*`.
@@ -113,16 +113,30 @@ impl Tables {
         self.offsets.len()
     }
 
-    /// `P_{l,m}·e^{−i2πm·s_l/L}`: the loads with the ω-independent part of their phase.
+    /// `P_{l,m}·e^{−i2πm·s_l/L}`: the loads (wheel-major `J × (2K+1)`) with the ω-independent
+    /// part of their phase, transposed to harmonic-major `(2K+1) × J` for the ω loop.
     pub(crate) fn premultiply(&self, p: &[c64]) -> Vec<c64> {
-        p.iter().zip(&self.wheel_phase).map(|(a, b)| a * b).collect()
+        let (j_n, slots) = (self.wheels(), self.half_phase.len());
+        let mut out = vec![ZERO; p.len()];
+        for l in 0..j_n {
+            for s in 0..slots {
+                out[s * j_n + l] = p[l * slots + s] * self.wheel_phase[l * slots + s];
+            }
+        }
+        out
     }
 
-    /// Applies the ω-independent output phase `e^{i2πk·s_j/L}` in place.
-    pub(crate) fn postmultiply(&self, y: &mut [c64]) {
-        for (a, b) in y.iter_mut().zip(&self.wheel_phase) {
-            *a *= b.conj();
+    /// Turns the harmonic-major ω-loop output back to wheel-major and applies the
+    /// ω-independent output phase `e^{i2πk·s_j/L}`.
+    pub(crate) fn postmultiply(&self, y: &[c64]) -> Vec<c64> {
+        let (j_n, slots) = (self.wheels(), self.half_phase.len());
+        let mut out = vec![ZERO; y.len()];
+        for j in 0..j_n {
+            for s in 0..slots {
+                out[j * slots + s] = y[s * j_n + j] * self.wheel_phase[j * slots + s].conj();
+            }
         }
+        out
     }
 }
 
@@ -183,14 +197,15 @@ pub(crate) fn setup_point(
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
-    let mut a_tilde = a.partial_piv_lu().inverse();
+    let inv = a.partial_piv_lu().inverse();
+    let mut a_tilde = vec![ZERO; n * n];
     for j in 0..n {
         for i in 0..n {
-            let v = a_tilde[(i, j)] * n as f64;
+            let v = inv[(i, j)] * n as f64;
             if !v.is_finite() {
                 return Err(SolveError::Singular { what: "cell", freq_hz });
             }
-            a_tilde[(i, j)] = v;
+            a_tilde[i * n + j] = v;
         }
     }
     let k = grid.k_max as i64;
@@ -236,7 +251,7 @@ impl Scratch {
 /// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
 /// of each load's phase, applied once per product by [`Tables::premultiply`].
 fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
-    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n);
+    let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
     let beta_star = pt.omega / grid.c;
     for (l, a) in sc.a.iter_mut().enumerate() {
         *a = c64::from_polar(1.0, beta_star * tables.offsets[l]);
@@ -245,22 +260,20 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
         let beta = beta_star - 2.0 * PI * m as f64 / grid.span;
-        let mut s = ZERO;
-        for (l, a) in sc.a.iter().enumerate() {
-            s += pt_in[l * slots + slot] * a;
-        }
+        let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
+            .iter()
+            .zip(&sc.a)
+            .map(|(p, a)| p * a)
+            .sum();
         let g = pt.rail.g_hat(beta);
         sc.s[slot] = s;
         sc.g[slot] = g;
         sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
     }
     let inv_c = 1.0 / grid.c;
-    for i in 0..n {
-        let mut acc = ZERO;
-        for j in 0..n {
-            acc += pt.a_tilde[(i, j)] * sc.b[j];
-        }
-        sc.d[i] = acc * inv_c;
+    for (d, row) in sc.d.iter_mut().zip(pt.a_tilde.chunks_exact(n)) {
+        let acc: c64 = row.iter().zip(&sc.b).map(|(a, b)| a * b).sum();
+        *d = acc * inv_c;
     }
 }
 
@@ -272,16 +285,19 @@ pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64
         return;
     }
     load_and_solve(grid, tables, pt, pt_in, sc);
-    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n as i64);
+    let (kk, n, wheels) = (grid.k_max as i64, grid.n as i64, tables.wheels());
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
+    for a in sc.a.iter_mut() {
+        *a = a.conj();
+    }
     for k in pt.m_lo..=pt.m_hi {
         let slot = (k + kk) as usize;
         let bracket = sc.g[slot]
             * (sc.s[slot] * inv_c - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
             * w;
-        for (j, a) in sc.a.iter().enumerate() {
-            out[j * slots + slot] += bracket * a.conj();
+        for (o, a) in out[slot * wheels..(slot + 1) * wheels].iter_mut().zip(&sc.a) {
+            *o += bracket * a;
         }
     }
 }
@@ -296,7 +312,7 @@ pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     for k in pt.m_lo..=pt.m_hi {
         let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
         let r = k.rem_euclid(n) as usize;
-        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
+        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[r * n as usize + r] / grid.span);
     }
 }
 

@@ -195,7 +195,7 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Ve
             *a += v;
         }
     }
-    tables.postmultiply(&mut acc);
+    let acc = tables.postmultiply(&acc);
     let kk = grid.k_max;
     let mut y = vec![ZERO; j_n * slots];
     for j in 0..j_n {

@@ -207,7 +207,7 @@ pub struct SolverSettings {
     /// Extra subdivision of every beam element of the lower structure (default 1: nodes only at
     /// fasteners, supports, bearings and ends; the exact dynamic stiffness needs no more).
     pub beam_subdivision: usize,
-    /// Relative residual at which the iterative wheel-force solve stops (default 1e-9).
+    /// Relative residual at which the iterative wheel-force solve stops (default 1e-7).
     pub tolerance: f64,
     /// Iteration limit of the wheel-force solve (default 300).
     pub max_iterations: usize,
@@ -220,7 +220,7 @@ impl Default for SolverSettings {
             max_frequency: 200.0,
             wavenumber_factor: 3.0,
             beam_subdivision: 1,
-            tolerance: 1e-9,
+            tolerance: 1e-7,
             max_iterations: 300,
         }
     }

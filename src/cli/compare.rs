@@ -6,7 +6,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
-use rayon::prelude::*;
 
 use super::{EXIT_INPUT, Ui, out};
 use crate::model::Design;
@@ -121,7 +120,9 @@ pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<So
     if !ok {
         return None;
     }
-    let results: Vec<_> = designs.par_iter().map(crate::solve::solve).collect();
+    // One design at a time: each solve already runs its frequency sweep on every core, and
+    // solving designs side by side would multiply the peak memory.
+    let results: Vec<_> = designs.iter().map(crate::solve::solve).collect();
     let mut solutions = Vec::new();
     for (d, r) in designs.iter().zip(results) {
         match r {

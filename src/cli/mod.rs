@@ -15,6 +15,7 @@ pub mod explain;
 pub mod init;
 pub mod presets;
 pub mod rules;
+pub mod solve;
 pub mod validate;
 
 pub(crate) use crate::report::table::wrap as table_wrap;
@@ -84,6 +85,8 @@ pub enum Command {
     /// Write an annotated design file, started from a preset, to edit.
     #[command(long_about = init::LONG_ABOUT, after_help = init::AFTER_HELP)]
     Init(init::InitArgs),
+    /// Solve one design: print the maxima, write histories and spectra as CSV.
+    Solve(solve::SolveArgs),
     /// Solve one design and judge it against the design rules.
     Check(check::CheckArgs),
     /// Solve several designs and print a ranked comparison against the design rules.
@@ -131,6 +134,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::run(&args, &ui),
         Command::Presets(args) => presets::run(&args, &ui),
         Command::Init(args) => init::run(&args, &ui),
+        Command::Solve(args) => solve::run(&args, &ui),
         Command::Check(args) => check::run(&args, &ui),
         Command::Compare(args) => compare::run(&args, &ui),
         Command::Rules(args) => rules::run(&args, &ui),

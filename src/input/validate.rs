@@ -1408,7 +1408,7 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         0.0,
         Some(1.0),
         d.tolerance,
-        "a relative residual between 0 and 1 (default 1e-9)",
+        "a relative residual between 0 and 1 (default 1e-7)",
     );
     let mut count_or = |q: &S<Count>, path: &str, default: usize| match q {
         None => default,

@@ -136,3 +136,9 @@ mod tests {
         assert_eq!(round_sig(-1.23456789e-5, 6), -1.23457e-5);
     }
 }
+
+/// A value for a data file (histories and spectra in SI units): six significant figures in
+/// exponent notation, so columns line up and files are stable under last-digit noise.
+pub fn data(v: f64) -> String {
+    format!("{v:.5e}")
+}

@@ -62,8 +62,8 @@ impl Grid {
 pub(crate) struct Point {
     pub(crate) omega: f64,
     pub(crate) rail: FreeRail,
-    /// `Ã = N·Â⁻¹`, row-major `N×N`.
-    a_tilde: Vec<c64>,
+    /// `Ã = N·Â⁻¹`.
+    a_tilde: Mat<c64>,
     /// Circulant eigenvalues `Λ`.
     lambda: Vec<c64>,
     /// `1/k_rp*`.
@@ -197,15 +197,14 @@ pub(crate) fn setup_point(
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
-    let inv = a.partial_piv_lu().inverse();
-    let mut a_tilde = vec![ZERO; n * n];
+    let mut a_tilde = a.partial_piv_lu().inverse();
     for j in 0..n {
         for i in 0..n {
-            let v = inv[(i, j)] * n as f64;
+            let v = a_tilde[(i, j)] * n as f64;
             if !v.is_finite() {
                 return Err(SolveError::Singular { what: "cell", freq_hz });
             }
-            a_tilde[i * n + j] = v;
+            a_tilde[(i, j)] = v;
         }
     }
     let k = grid.k_max as i64;
@@ -271,10 +270,9 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
         sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
     }
     let inv_c = 1.0 / grid.c;
-    for (d, row) in sc.d.iter_mut().zip(pt.a_tilde.chunks_exact(n)) {
-        let acc: c64 = row.iter().zip(&sc.b).map(|(a, b)| a * b).sum();
-        *d = acc * inv_c;
-    }
+    let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
+    let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
+    faer::linalg::matmul::matmul(d, faer::Accum::Replace, pt.a_tilde.as_ref(), b, c64::new(inv_c, 0.0), faer::Par::Seq);
 }
 
 /// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
@@ -312,7 +310,7 @@ pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     for k in pt.m_lo..=pt.m_hi {
         let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
         let r = k.rem_euclid(n) as usize;
-        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[r * n as usize + r] / grid.span);
+        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
     }
 }
 

@@ -513,8 +513,8 @@ fn location_span(loc: &serde_saphyr::Location, src: SrcId, text: &str) -> Span {
     // Fall back to line and column (1-based, in characters).
     let (line, col) = (loc.line() as usize, loc.column() as usize);
     let mut offset = text.len();
-    if line >= 1 {
-        if let Some(start) = text
+    if line >= 1
+        && let Some(start) = text
             .split_inclusive('\n')
             .scan(0usize, |acc, l| {
                 let s = *acc;
@@ -522,15 +522,14 @@ fn location_span(loc: &serde_saphyr::Location, src: SrcId, text: &str) -> Span {
                 Some(s)
             })
             .nth(line - 1)
-        {
-            let rest = &text[start..];
-            offset = start
-                + rest
-                    .char_indices()
-                    .nth(col.saturating_sub(1))
-                    .map(|(i, _)| i)
-                    .unwrap_or(rest.len());
-        }
+    {
+        let rest = &text[start..];
+        offset = start
+            + rest
+                .char_indices()
+                .nth(col.saturating_sub(1))
+                .map(|(i, _)| i)
+                .unwrap_or(rest.len());
     }
     Span {
         src,
@@ -559,6 +558,9 @@ fn convert(raw: RawNode, src: SrcId, text: &str) -> Node {
 
 /// Parses the text of source `src` of `sources` into a tree. An empty document is an empty
 /// mapping. A syntax error is returned as a [`Problem`] at its location.
+// A problem is returned by value: it is the diagnostic the caller renders, and syntax errors
+// are rare enough that the size of the `Err` does not matter.
+#[allow(clippy::result_large_err)]
 pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
     let text = sources.text(src).clone();
     let opts = serde_saphyr::options! { with_snippet: false, strict_booleans: true };
@@ -694,7 +696,7 @@ struct Loc {
 pub struct DeError {
     msg: String,
     kind: ErrKind,
-    loc: Option<Loc>,
+    loc: Option<Box<Loc>>,
 }
 
 impl fmt::Display for DeError {
@@ -786,12 +788,12 @@ fn describe_unexpected(u: &de::Unexpected<'_>) -> String {
 impl DeError {
     fn at(mut self, path: &[Seg], span: Span, key: Option<Span>, at_key: bool) -> Self {
         if self.loc.is_none() {
-            self.loc = Some(Loc {
+            self.loc = Some(Box::new(Loc {
                 path: path.to_vec(),
                 span,
                 key,
                 at_key,
-            });
+            }));
         }
         self
     }

@@ -147,3 +147,21 @@ fn help_snapshots() {
         insta::assert_snapshot!(format!("help_{cmd}"), String::from_utf8_lossy(&out.stdout));
     }
 }
+
+/// Every example design validates with exit 0.
+#[test]
+fn examples_validate() {
+    let mut files: Vec<String> = std::fs::read_dir("examples/designs")
+        .unwrap()
+        .map(|e| e.unwrap().path().display().to_string())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    let out = trackcheck().arg("validate").args(&files).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

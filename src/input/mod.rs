@@ -204,6 +204,7 @@ fn top(src: SrcId) -> Span {
 
 /// Merges `tree` over the preset it extends (recursively); problems with `extends:` itself
 /// are errors at its value.
+#[allow(clippy::result_large_err)] // the problem is the diagnostic the caller reports
 fn resolve_extends(
     sources: &mut SourceMap,
     tree: Node,

@@ -16,6 +16,32 @@
 //! Every problem is a [`Problem`]: a miette diagnostic with a stable code
 //! (`trackcheck::yaml::unknown_key`, …), a label at the value, and a help line. [`Problems`]
 //! bundles the problems of one file into one diagnostic.
+//!
+//! ```
+//! use serde::Deserialize;
+//! use trackcheck::units::{Quantity, dim};
+//! use trackcheck::yaml::{self, Problem, Spanned};
+//!
+//! #[derive(Debug, Deserialize)]
+//! #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+//! struct Limit {
+//!     max: Option<Spanned<Quantity<dim::Length>>>,
+//! }
+//!
+//! let (limit, sources) = yaml::parse::<Limit>("rule.yaml", "max: 4 mm\n").unwrap();
+//! let max = limit.max.unwrap();
+//! assert!((max.value.si - 0.004).abs() < 1e-15);
+//! assert_eq!(sources.slice(max.span), "4 mm");
+//! // A later semantic check points at the value in the file:
+//! let p = Problem::error("trackcheck::rules::example", "limit below the code's minimum")
+//!     .at(&sources, max.span, "too small")
+//!     .help("the code requires at least 5 mm");
+//! assert!(yaml::render(&p, false, 80).contains("rule.yaml:1:6"));
+//!
+//! // Structural problems are all reported, with suggestions:
+//! let err = yaml::parse::<Limit>("rule.yaml", "mx: 4 kg\n").unwrap_err();
+//! assert_eq!(err.problems[0].code, "trackcheck::yaml::unknown_key");
+//! ```
 
 use std::cell::Cell;
 use std::fmt;

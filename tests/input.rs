@@ -312,3 +312,26 @@ fn ssfs_table3_alternatives() {
         assert!(help.contains(alt), "{help}");
     }
 }
+
+/// docs/input-reference.md states the solver defaults the model actually uses.
+#[test]
+fn documented_solver_defaults() {
+    let doc = std::fs::read_to_string("docs/input-reference.md").unwrap();
+    let d = trackcheck::model::SolverSettings::default();
+    let row = |key: &str| {
+        doc.lines()
+            .find(|l| l.starts_with(&format!("| `{key}` |")))
+            .unwrap_or_else(|| panic!("no row for {key}"))
+            .rsplit('|')
+            .nth(1)
+            .unwrap()
+            .trim()
+            .to_string()
+    };
+    assert_eq!(row("max-frequency"), format!("{}", d.max_frequency));
+    assert_eq!(row("wavenumber-factor"), format!("{}", d.wavenumber_factor));
+    assert_eq!(row("beam-subdivision"), format!("{}", d.beam_subdivision));
+    assert_eq!(row("tolerance"), format!("{:e}", d.tolerance));
+    assert_eq!(row("max-iterations"), format!("{}", d.max_iterations));
+    assert!(d.ring_spans.is_none() && row("ring-spans").starts_with("`auto`"));
+}

@@ -15,6 +15,12 @@ use super::raw::*;
 /// slab). Presets write exact rationals such as 34.8/7 to 8 significant digits.
 pub const GEOMETRY_TOLERANCE: f64 = 1e-6;
 
+/// Most fasteners per cell a design may have (a bound on the solver's problem size).
+pub const MAX_FASTENERS_PER_CELL: usize = 10_000;
+
+/// Most wheels a train may have.
+pub const MAX_WHEELS: usize = 400;
+
 /// A number for a diagnostic: `sig` significant digits, trailing zeros trimmed but one
 /// decimal kept (`35.0`, `4.971`, `9.0e7`).
 pub(crate) fn num_sig(x: f64, sig: usize) -> String {
@@ -691,6 +697,23 @@ fn geometry(
     let d = f.spacing;
     let n = f.per_slab;
     let close = |a: f64, b: f64| (a - b).abs() <= tol * b.abs();
+    let per_cell = match (kind, slab) {
+        (TrackKind::DirectFixation, _) | (_, None) => n,
+        (_, Some(s)) => n.saturating_mul(s.count),
+    };
+    if per_cell > MAX_FASTENERS_PER_CELL {
+        let at = fr
+            .and_then(|r| r.per_slab.as_ref().map(|p| p.span))
+            .unwrap_or(ctx.top);
+        ctx.error(
+            "too_large",
+            format!("{per_cell} fasteners per cell is more than the solver handles"),
+            at,
+            format!("at most {MAX_FASTENERS_PER_CELL} fasteners per cell"),
+            Some("model one girder span (or one sleeper bay on rigid ground) with realistic spacings".into()),
+        );
+        return;
+    }
 
     if kind == TrackKind::DirectFixation {
         let total = n as f64 * d;
@@ -974,6 +997,16 @@ pub(crate) fn wheel_list(
     at: Span,
     path: &str,
 ) -> Option<Vec<Wheel>> {
+    if list.len() > MAX_WHEELS {
+        ctx.error(
+            "too_large",
+            format!("{} wheels is more than the solver handles", list.len()),
+            at,
+            format!("at most {MAX_WHEELS} wheels"),
+            None,
+        );
+        return None;
+    }
     if list.is_empty() {
         ctx.error(
             "missing",
@@ -1066,6 +1099,16 @@ pub(crate) fn consist(ctx: &mut Ctx, c: &Spanned<RawConsist>, path: &str) -> Opt
     let wb = ctx.pos(&v.wheelbase, &format!("{path}.wheelbase"), at);
     let load = ctx.pos(&v.axle_load, &format!("{path}.axle-load"), at);
     let (cars, car, bs, wb, load) = (cars?, car?, bs?, wb?, load?);
+    if 4 * cars > MAX_WHEELS {
+        ctx.error(
+            "too_large",
+            format!("{cars} cars is more than the solver handles"),
+            v.cars.as_ref().map(|c| c.span).unwrap_or(at),
+            format!("at most {} cars", MAX_WHEELS / 4),
+            None,
+        );
+        return None;
+    }
     let mut ok = true;
     if bs <= wb {
         ctx.error(
@@ -1380,7 +1423,13 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         |q: &S<f64>, path: &str, lo_open: f64, hi: Option<f64>, default: f64, hint: &str| -> f64 {
             match q {
                 None => default,
-                Some(x) if x.value > lo_open && hi.is_none_or(|h| x.value < h) => x.value,
+                Some(x)
+                    if x.value.is_finite()
+                        && x.value > lo_open
+                        && hi.is_none_or(|h| x.value < h) =>
+                {
+                    x.value
+                }
                 Some(x) => {
                     ctx.error(
                         "solver",
@@ -1400,7 +1449,10 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         0.0,
         None,
         d.wavenumber_factor,
-        "a multiple of 2π/d_rp greater than 0 (default 6)",
+        &format!(
+            "a multiple of 2π/d_rp greater than 0 (default {})",
+            d.wavenumber_factor
+        ),
     );
     let tolerance = plain(
         &v.tolerance,
@@ -1408,7 +1460,10 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         0.0,
         Some(1.0),
         d.tolerance,
-        "a relative residual between 0 and 1 (default 1e-9)",
+        &format!(
+            "a relative residual between 0 and 1 (default {:e})",
+            d.tolerance
+        ),
     );
     let mut count_or = |q: &S<Count>, path: &str, default: usize| match q {
         None => default,

@@ -79,7 +79,9 @@ impl LowerStructure {
             let left = 0.5 * (bay - s.length);
             let fast_x: Vec<f64> = (0..n_rp).map(|j| (j as f64 + 0.5) * d - left).collect();
             let sup_x: Vec<f64> = (0..sp.per_slab)
-                .map(|j| 0.5 * s.length + (j as f64 - (sp.per_slab as f64 - 1.0) / 2.0) * sp.spacing)
+                .map(|j| {
+                    0.5 * s.length + (j as f64 - (sp.per_slab as f64 - 1.0) / 2.0) * sp.spacing
+                })
                 .collect();
             let mut pts = vec![0.0, s.length];
             pts.extend(&fast_x);
@@ -112,7 +114,9 @@ impl LowerStructure {
                 design.fastener_positions()
             };
             let (b0, b1) = (g.bearing.offset, l - g.bearing.offset);
-            let profile_x: Vec<f64> = (0..PROFILE).map(|q| l * q as f64 / (PROFILE - 1) as f64).collect();
+            let profile_x: Vec<f64> = (0..PROFILE)
+                .map(|q| l * q as f64 / (PROFILE - 1) as f64)
+                .collect();
             let mut pts = vec![0.0, l, 0.5 * l, b0, b1];
             pts.extend(&load_x);
             pts.extend(&profile_x);
@@ -128,7 +132,12 @@ impl LowerStructure {
                 bearing_eta: g.bearing.loss_factor,
             }
         });
-        LowerStructure { n_fast, slab, girder, law }
+        LowerStructure {
+            n_fast,
+            slab,
+            girder,
+            law,
+        }
     }
 
     /// Whether a girder (and so the observed girder and bearing quantities) exists.
@@ -143,13 +152,25 @@ impl LowerStructure {
         // Girder receptance at its load points, plus the observed rows.
         let girder = match &self.girder {
             Some(g) => {
-                let ei = law.complex(g.beam.bending_stiffness, g.beam.loss_factor, Part::Girder, omega);
+                let ei = law.complex(
+                    g.beam.bending_stiffness,
+                    g.beam.loss_factor,
+                    Part::Girder,
+                    omega,
+                );
                 let kb = law.complex(g.bearing_k, g.bearing_eta, Part::Bearing, omega);
                 let ground = [(g.bearings[0], kb), (g.bearings[1], kb)];
                 let mut obs = g.loads.clone();
                 obs.extend([g.mid, g.bearings[0], g.bearings[1]]);
                 obs.extend(&g.profile);
-                let h = g.line.receptance(ei, g.beam.mass_per_length, omega, &ground, &g.loads, &obs)?;
+                let h = g.line.receptance(
+                    ei,
+                    g.beam.mass_per_length,
+                    omega,
+                    &ground,
+                    &g.loads,
+                    &obs,
+                )?;
                 Some((h, kb))
             }
             None => None,
@@ -166,7 +187,11 @@ impl LowerStructure {
                     }
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
                     for o in 0..N_OBS {
-                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
+                        let scale = if o == 1 || o == 2 {
+                            *kb
+                        } else {
+                            c64::new(1.0, 0.0)
+                        };
                         for j in 0..n {
                             transfer[o * n + j] = scale * h[n + o][j];
                         }
@@ -174,11 +199,18 @@ impl LowerStructure {
                 }
             }
             Some(s) => {
-                let ei = law.complex(s.beam.bending_stiffness, s.beam.loss_factor, Part::Slab, omega);
+                let ei = law.complex(
+                    s.beam.bending_stiffness,
+                    s.beam.loss_factor,
+                    Part::Slab,
+                    omega,
+                );
                 let ks = law.complex(s.support_k, s.support_eta, Part::Support, omega);
                 let mut pts = s.fast.clone();
                 pts.extend(&s.sup);
-                let hs = s.line.receptance(ei, s.beam.mass_per_length, omega, &[], &pts, &pts)?;
+                let hs = s
+                    .line
+                    .receptance(ei, s.beam.mass_per_length, omega, &[], &pts, &pts)?;
                 let (nf, na) = (s.fast.len(), s.sup.len());
                 let n_a = na * s.count;
                 // M = I/k + blockdiag(H_s,aa) + H_g,aa
@@ -232,7 +264,11 @@ impl LowerStructure {
                 if let Some((h, kb)) = &girder {
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
                     for o in 0..N_OBS {
-                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
+                        let scale = if o == 1 || o == 2 {
+                            *kb
+                        } else {
+                            c64::new(1.0, 0.0)
+                        };
                         for col in 0..n {
                             let mut acc = c64::new(0.0, 0.0);
                             for a in 0..n_a {

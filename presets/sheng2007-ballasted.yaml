@@ -13,6 +13,7 @@ rail:
   loss-factor: 0.01
 
 fastener:                      # rail pads
+  type: rail pad
   stiffness: 3.50e8 N/m
   loss-factor: 0.25
   spacing: 0.6 m

@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+mod common;
+
 use trackcheck::input::preset::{PRESETS, PresetKind};
 use trackcheck::input::{self, FileKind};
 use trackcheck::model::{Damping, TrackKind};
@@ -334,4 +336,49 @@ fn documented_solver_defaults() {
     assert_eq!(row("tolerance"), format!("{:e}", d.tolerance));
     assert_eq!(row("max-iterations"), format!("{}", d.max_iterations));
     assert!(d.ring_spans.is_none() && row("ring-spans").starts_with("`auto`"));
+}
+
+/// Numbers of two JSON values agree within `rel` (strings and structure exactly).
+fn assert_json_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, path: &str) {
+    use serde_json::Value::*;
+    match (a, b) {
+        (Number(x), Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= rel * y.abs().max(1e-300), "{path}: {x} != {y}");
+        }
+        (Array(x), Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}: lengths differ");
+            for (i, (x, y)) in x.iter().zip(y).enumerate() {
+                assert_json_close(x, y, rel, &format!("{path}[{i}]"));
+            }
+        }
+        (Object(x), Object(y)) => {
+            assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>(), "{path}");
+            for (k, v) in x {
+                assert_json_close(v, &y[k], rel, &format!("{path}.{k}"));
+            }
+        }
+        (x, y) => assert_eq!(x, y, "{path}"),
+    }
+}
+
+/// The preset files and the solver tests' designs built in code (tests/common) are two
+/// independent transcriptions of reference-cases.md; they agree to 1e-7 (SSFS's rationals are
+/// written to 8 digits in the preset).
+#[test]
+fn presets_match_reference_designs() {
+    for (name, reference) in [
+        ("rpfs", common::rpfs()),
+        ("ssfs", common::ssfs()),
+        ("dbb", common::dbb()),
+        ("sheng2007-ballasted", common::sheng()),
+    ] {
+        let mut d = load("p.yaml", input::preset::find(name).unwrap().text).design;
+        d.name = reference.name.clone();
+        d.description = reference.description.clone();
+        d.fastener.type_name = reference.fastener.type_name.clone();
+        let a = serde_json::to_value(&d).unwrap();
+        let b = serde_json::to_value(&reference).unwrap();
+        assert_json_close(&a, &b, 1e-7, name);
+    }
 }

@@ -615,6 +615,15 @@ pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
                     offset: 0,
                     len: 0,
                 });
+            if let serde_saphyr::Error::DuplicateMappingKey { key, .. } = e.without_snippet() {
+                let key = key.as_deref().unwrap_or("?");
+                return Err(Problem::error(
+                    "trackcheck::yaml::duplicate_key",
+                    format!("duplicate key `{key}`"),
+                )
+                .at(sources, span, "given again here")
+                .help("each key may appear once in a mapping; remove one of the two"));
+            }
             let msg = e.without_snippet().to_string();
             // serde-saphyr appends " at line L column C"; the label shows that already.
             let msg = match msg.find(" at line ") {

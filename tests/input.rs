@@ -344,7 +344,10 @@ fn assert_json_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, pat
     match (a, b) {
         (Number(x), Number(y)) => {
             let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            assert!((x - y).abs() <= rel * y.abs().max(1e-300), "{path}: {x} != {y}");
+            assert!(
+                (x - y).abs() <= rel * y.abs().max(1e-300),
+                "{path}: {x} != {y}"
+            );
         }
         (Array(x), Array(y)) => {
             assert_eq!(x.len(), y.len(), "{path}: lengths differ");
@@ -353,7 +356,11 @@ fn assert_json_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, pat
             }
         }
         (Object(x), Object(y)) => {
-            assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>(), "{path}");
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{path}"
+            );
             for (k, v) in x {
                 assert_json_close(v, &y[k], rel, &format!("{path}.{k}"));
             }

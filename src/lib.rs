@@ -9,5 +9,8 @@ pub mod cli;
 pub mod input;
 pub mod model;
 pub mod solve;
+pub mod metrics;
+pub mod report;
+pub mod rules;
 pub mod units;
 pub mod yaml;

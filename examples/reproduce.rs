@@ -42,9 +42,13 @@ fn girder_acc(s: &Solution) -> f64 {
 
 fn main() -> miette::Result<()> {
     let mut sols = Vec::new();
+    let mut single = Vec::new();
     for name in ["dbb", "rpfs", "ssfs"] {
-        let d = trackcheck::input::load_design(Path::new(&format!("presets/{name}.yaml")))?.design;
+        let mut d = trackcheck::input::load_design(Path::new(&format!("presets/{name}.yaml")))?.design;
         sols.push(trackcheck::solve::solve(&d)?);
+        // The same track under the leading wheel alone: how much the train's other wheels add.
+        d.train.wheels.truncate(1);
+        single.push(trackcheck::solve::solve(&d)?);
     }
     let row = |q: &str, unit: &str, paper: [Option<f64>; 3], f: &dyn Fn(&Solution) -> f64| {
         let mut line = format!("| {q} ({unit}) |");
@@ -61,6 +65,11 @@ fn main() -> miette::Result<()> {
     println!("|---|---|---|---|---|---|---|---|---|---|");
     row("max wheel/rail force, first wheel", "kN", [Some(260.2), Some(222.0), Some(227.8)], &lead_force);
     row("spectrum at c/λ = 60.34 Hz, first wheel", "kN", [Some(25.06), Some(7.56), Some(11.81)], &p63);
+    let single_p63 = |s: &Solution| {
+        let i = sols.iter().position(|x| std::ptr::eq(x, s)).expect("one of the solutions");
+        p63(&single[i])
+    };
+    row("spectrum at c/λ, leading wheel alone", "kN", [Some(25.06), Some(7.56), Some(11.81)], &single_p63);
     row("max rail displacement, first wheel", "mm", [Some(3.43), Some(3.58), Some(5.8)], &lead_rail);
     row("max bearing reaction", "kN", [Some(920.0), Some(803.0), Some(761.0)], &bearing);
     row("fastener uplift at the observed fastener (two-rail)", "kN", [None, None, Some(15.7)], &observed_uplift);

@@ -73,6 +73,8 @@ pub(crate) struct Point {
     /// Harmonics `m` with `|β_m| ≤ β_max`, clipped to `[−K, K]` (empty if `lo > hi`).
     pub(crate) m_lo: i64,
     pub(crate) m_hi: i64,
+    /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi`, evaluated once here for every product.
+    g_band: Vec<c64>,
 }
 
 /// Per-design constant tables shared by all products.
@@ -211,8 +213,12 @@ pub(crate) fn setup_point(
     let span_w = grid.c * grid.beta_max / grid.omega0;
     let m_lo = (((omega / grid.omega0) - span_w).ceil() as i64).max(-k);
     let m_hi = (((omega / grid.omega0) + span_w).floor() as i64).min(k);
+    let g_band = (m_lo..=m_hi)
+        .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
+        .collect();
     Ok(Point {
         omega,
+        g_band,
         rail,
         a_tilde,
         lambda,
@@ -258,13 +264,12 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
     sc.b.iter_mut().for_each(|v| *v = ZERO);
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
-        let beta = beta_star - 2.0 * PI * m as f64 / grid.span;
         let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
             .iter()
             .zip(&sc.a)
             .map(|(p, a)| p * a)
             .sum();
-        let g = pt.rail.g_hat(beta);
+        let g = pt.g_band[(m - pt.m_lo) as usize];
         sc.s[slot] = s;
         sc.g[slot] = g;
         sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];

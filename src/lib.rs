@@ -7,10 +7,10 @@
 
 pub mod cli;
 pub mod input;
-pub mod model;
-pub mod solve;
 pub mod metrics;
+pub mod model;
 pub mod report;
 pub mod rules;
+pub mod solve;
 pub mod units;
 pub mod yaml;

@@ -18,9 +18,16 @@ fn emit(r: &Report, f: Format) -> String {
 fn comparison() -> Report {
     let designs: Vec<_> = ["presets/dbb.yaml", "presets/rpfs.yaml", "presets/ssfs.yaml"]
         .iter()
-        .map(|p| trackcheck::input::load_design(&Path::new(env!("CARGO_MANIFEST_DIR")).join(p)).unwrap().design)
+        .map(|p| {
+            trackcheck::input::load_design(&Path::new(env!("CARGO_MANIFEST_DIR")).join(p))
+                .unwrap()
+                .design
+        })
         .collect();
-    let solutions: Vec<_> = designs.par_iter().map(|d| trackcheck::solve::solve(d).unwrap()).collect();
+    let solutions: Vec<_> = designs
+        .par_iter()
+        .map(|d| trackcheck::solve::solve(d).unwrap())
+        .collect();
     let rules = spec::default_rules();
     let cases: Vec<_> = designs
         .iter()
@@ -28,7 +35,13 @@ fn comparison() -> Report {
         .map(|(design, solution)| eval::Case { design, solution })
         .collect();
     let ev = eval::evaluate(&rules, &cases, Some(0), false);
-    report::build(BuildInput { kind: Kind::Compare, rules: &rules, designs: &designs, solutions: &solutions, evaluation: &ev })
+    report::build(BuildInput {
+        kind: Kind::Compare,
+        rules: &rules,
+        designs: &designs,
+        solutions: &solutions,
+        evaluation: &ev,
+    })
 }
 
 /// Markdown tables are well formed: every row of a table has as many cells as its header, and
@@ -36,7 +49,12 @@ fn comparison() -> Report {
 fn check_markdown(md: &str) {
     let lines: Vec<&str> = md.lines().collect();
     let cells = |l: &str| {
-        let inner = l.trim().strip_prefix('|').unwrap().strip_suffix('|').unwrap();
+        let inner = l
+            .trim()
+            .strip_prefix('|')
+            .unwrap()
+            .strip_suffix('|')
+            .unwrap();
         inner.replace("\\|", "").split('|').count()
     };
     let mut i = 0;
@@ -44,7 +62,12 @@ fn check_markdown(md: &str) {
     while i < lines.len() {
         if lines[i].starts_with('|') {
             let n = cells(lines[i]);
-            assert!(lines[i + 1].split('|').filter(|c| !c.trim().is_empty()).all(|c| c.trim().trim_end_matches(':').chars().all(|x| x == '-')));
+            assert!(
+                lines[i + 1]
+                    .split('|')
+                    .filter(|c| !c.trim().is_empty())
+                    .all(|c| c.trim().trim_end_matches(':').chars().all(|x| x == '-'))
+            );
             assert_eq!(cells(lines[i + 1]), n);
             let mut j = i + 2;
             while j < lines.len() && lines[j].starts_with('|') {
@@ -66,16 +89,27 @@ fn check_latex(tex: &str) {
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
     for env in ["document", "tabular", "itemize"] {
-        assert_eq!(tex.matches(&format!("\\begin{{{env}}}")).count(), tex.matches(&format!("\\end{{{env}}}")).count(), "{env}");
+        assert_eq!(
+            tex.matches(&format!("\\begin{{{env}}}")).count(),
+            tex.matches(&format!("\\end{{{env}}}")).count(),
+            "{env}"
+        );
     }
     let unescaped = tex.replace("\\{", "").replace("\\}", "");
-    assert_eq!(unescaped.matches('{').count(), unescaped.matches('}').count());
+    assert_eq!(
+        unescaped.matches('{').count(),
+        unescaped.matches('}').count()
+    );
     let mut cols = 0;
     for line in tex.lines() {
         if let Some(spec) = line.strip_prefix("\\begin{tabular}{") {
             cols = spec.chars().filter(|c| *c == 'l' || *c == 'r').count();
         } else if line.ends_with("\\\\") && cols > 0 {
-            assert_eq!(line.replace("\\&", "").matches('&').count() + 1, cols, "{line}");
+            assert_eq!(
+                line.replace("\\&", "").matches('&').count() + 1,
+                cols,
+                "{line}"
+            );
         }
     }
 }
@@ -98,7 +132,11 @@ fn three_presets_every_format() {
         assert!(f.utilisation.is_some());
     }
     let rpfs = r.finding("bearing-reaction-reduction", "rpfs").unwrap();
-    assert!(rpfs.reduction.as_ref().unwrap().achieved > 0.10, "{}", rpfs.message);
+    assert!(
+        rpfs.reduction.as_ref().unwrap().achieved > 0.10,
+        "{}",
+        rpfs.message
+    );
     assert_eq!(r.exit_code, 1);
 
     // JSON parses back and carries the report.
@@ -124,9 +162,19 @@ fn three_presets_every_format() {
     check_markdown(&emit(&r, Format::Markdown));
     check_latex(&emit(&r, Format::Latex));
     let html = emit(&r, Format::Html);
-    assert_eq!(html.matches("<table>").count(), html.matches("</table>").count());
+    assert_eq!(
+        html.matches("<table>").count(),
+        html.matches("</table>").count()
+    );
 
-    for f in [Format::Table, Format::Markdown, Format::Csv, Format::Json, Format::Html, Format::Latex] {
+    for f in [
+        Format::Table,
+        Format::Markdown,
+        Format::Csv,
+        Format::Json,
+        Format::Html,
+        Format::Latex,
+    ] {
         let name = format!("three_presets_{f:?}").to_lowercase();
         insta::assert_snapshot!(name, emit(&r, f));
     }

@@ -48,5 +48,12 @@ pub fn run(args: &CheckArgs, ui: &Ui) -> ExitCode {
     let Some((designs, solutions)) = load_and_solve(std::slice::from_ref(&args.design), ui) else {
         return ExitCode::from(EXIT_INPUT);
     };
-    finish(Kind::Check, &rules, &designs, &solutions, None, &args.report)
+    finish(
+        Kind::Check,
+        &rules,
+        &designs,
+        &solutions,
+        None,
+        &args.report,
+    )
 }

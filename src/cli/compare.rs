@@ -173,7 +173,13 @@ pub fn finish(
         .map(|(design, solution)| eval::Case { design, solution })
         .collect();
     let evaluation = eval::evaluate(rules, &cases, baseline, args.deny_warnings);
-    let report = report::build(BuildInput { kind, rules, designs, solutions, evaluation: &evaluation });
+    let report = report::build(BuildInput {
+        kind,
+        rules,
+        designs,
+        solutions,
+        evaluation: &evaluation,
+    });
     if !write_report(&report, args.format, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
     }
@@ -208,5 +214,12 @@ pub fn run(args: &CompareArgs, ui: &Ui) -> ExitCode {
             }
         },
     };
-    finish(Kind::Compare, &rules, &designs, &solutions, Some(baseline), &args.report)
+    finish(
+        Kind::Compare,
+        &rules,
+        &designs,
+        &solutions,
+        Some(baseline),
+        &args.report,
+    )
 }

@@ -35,10 +35,18 @@ pub struct ExplainArgs {
 
 fn confidence_meaning(c: Confidence) -> &'static str {
     match c {
-        Confidence::Confirmed => "read in the standard's text or in a source quoting the clause directly",
-        Confidence::SecondHand => "read only in a vendor sheet, paper or implementing code; the standard's text was not seen",
-        Confidence::Unverified => "UNVERIFIED: commonly quoted, but no source for it was found; get the standard's text before relying on it",
-        Confidence::Derived => "an engineering rule derived from physics or a product property, not a code clause",
+        Confidence::Confirmed => {
+            "read in the standard's text or in a source quoting the clause directly"
+        }
+        Confidence::SecondHand => {
+            "read only in a vendor sheet, paper or implementing code; the standard's text was not seen"
+        }
+        Confidence::Unverified => {
+            "UNVERIFIED: commonly quoted, but no source for it was found; get the standard's text before relying on it"
+        }
+        Confidence::Derived => {
+            "an engineering rule derived from physics or a product property, not a code clause"
+        }
         Confidence::Project => "a requirement of the project, not a code clause",
     }
 }
@@ -56,7 +64,11 @@ fn rule_text(r: &Rule) -> String {
     let mut lines = vec![
         format!("{} — {}", r.id, r.title),
         String::new(),
-        format!("Requirement: {} {}", r.metric().title(), report::requirement(r)),
+        format!(
+            "Requirement: {} {}",
+            r.metric().title(),
+            report::requirement(r)
+        ),
         format!("Document:    {}", r.document),
     ];
     if let Some(c) = &r.clause {
@@ -64,14 +76,25 @@ fn rule_text(r: &Rule) -> String {
     }
     lines.push(format!("Severity:    {}", r.severity.as_str()));
     if let Some(w) = r.warn_at {
-        lines.push(format!("Warns at:    utilisation ≥ {}", fmt::utilisation(w)));
+        lines.push(format!(
+            "Warns at:    utilisation ≥ {}",
+            fmt::utilisation(w)
+        ));
     }
     lines.push(format!("Applies to:  {}", report::applies_to(r)));
-    lines.push(format!("Confidence:  {} ({})", r.confidence.as_str(), confidence_meaning(r.confidence)));
+    lines.push(format!(
+        "Confidence:  {} ({})",
+        r.confidence.as_str(),
+        confidence_meaning(r.confidence)
+    ));
     lines.push(format!("Rule file:   {}", r.file));
     let mut s = lines.join("\n");
     s.push('\n');
-    for (label, text) in [("Source", r.source.as_deref()), ("Notes", r.notes.as_deref()), ("Help", Some(r.help.as_str()))] {
+    for (label, text) in [
+        ("Source", r.source.as_deref()),
+        ("Notes", r.notes.as_deref()),
+        ("Help", Some(r.help.as_str())),
+    ] {
         if let Some(t) = text {
             s.push_str(&format!("\n{label}: {}\n", wrap(t, 90, "  ")));
         }
@@ -101,7 +124,11 @@ pub fn run(args: &ExplainArgs, ui: &Ui) -> ExitCode {
     } else if let Some(m) = metrics::find(&args.id) {
         metric_text(m)
     } else {
-        let candidates = set.rules.iter().map(|r| r.id.as_str()).chain(metrics::METRICS.iter().map(|m| m.id()));
+        let candidates = set
+            .rules
+            .iter()
+            .map(|r| r.id.as_str())
+            .chain(metrics::METRICS.iter().map(|m| m.id()));
         let hint = crate::yaml::suggest(&args.id, candidates)
             .map(|s| format!(" Did you mean `{s}`?"))
             .unwrap_or_default();
@@ -111,5 +138,9 @@ pub fn run(args: &ExplainArgs, ui: &Ui) -> ExitCode {
         );
         return ExitCode::from(EXIT_INPUT);
     };
-    if out(&text) { ExitCode::from(EXIT_PASS) } else { ExitCode::from(EXIT_INPUT) }
+    if out(&text) {
+        ExitCode::from(EXIT_PASS)
+    } else {
+        ExitCode::from(EXIT_INPUT)
+    }
 }

@@ -47,12 +47,23 @@ pub fn run(args: &RulesArgs, ui: &Ui) -> ExitCode {
             };
             t.add_row([m.id(), unit, m.title()]);
         }
-        return if out(&format!("{t}\n")) { ExitCode::from(EXIT_PASS) } else { ExitCode::from(EXIT_INPUT) };
+        return if out(&format!("{t}\n")) {
+            ExitCode::from(EXIT_PASS)
+        } else {
+            ExitCode::from(EXIT_INPUT)
+        };
     }
     let Some(set) = load_rules(&args.files, ui) else {
         return ExitCode::from(EXIT_INPUT);
     };
-    t.set_header(["rule", "severity", "confidence", "metric", "requirement", "applies to"]);
+    t.set_header([
+        "rule",
+        "severity",
+        "confidence",
+        "metric",
+        "requirement",
+        "applies to",
+    ]);
     for r in &set.rules {
         let conf = if r.confidence == crate::rules::Confidence::Unverified {
             "UNVERIFIED".to_string()
@@ -72,5 +83,9 @@ pub fn run(args: &RulesArgs, ui: &Ui) -> ExitCode {
         "Rules from {}:\n{t}\n`trackcheck explain RULE` prints a rule's documentation and source.\n",
         set.files.join(", ")
     );
-    if out(&text) { ExitCode::from(EXIT_PASS) } else { ExitCode::from(EXIT_INPUT) }
+    if out(&text) {
+        ExitCode::from(EXIT_PASS)
+    } else {
+        ExitCode::from(EXIT_INPUT)
+    }
 }

@@ -21,7 +21,11 @@ fn bearing_extreme(s: &Solution, sign: f64) -> Result<Measurement, Unavailable> 
         if sig.history.values.is_empty() {
             continue;
         }
-        let i = if sign > 0.0 { sig.history.argmax() } else { sig.history.argmin() };
+        let i = if sign > 0.0 {
+            sig.history.argmax()
+        } else {
+            sig.history.argmin()
+        };
         let v = sig.history.values[i];
         if best.as_ref().is_none_or(|b| sign * v > sign * b.0) {
             let at = Location {
@@ -33,7 +37,10 @@ fn bearing_extreme(s: &Solution, sign: f64) -> Result<Measurement, Unavailable> 
         }
     }
     let (value, at) = best.ok_or(Unavailable("the bearing histories are empty"))?;
-    Ok(Measurement { value, at: Some(at) })
+    Ok(Measurement {
+        value,
+        at: Some(at),
+    })
 }
 
 /// Dead-load reaction of one bearing: `dead_load_per_length · L / 2`, N.
@@ -152,7 +159,10 @@ impl Metric for BearingDeadLoadReaction {
         if d.girder.is_none() {
             return Err(NO_GIRDER);
         }
-        Ok(Measurement { value: dead_load_reaction(d), at: None })
+        Ok(Measurement {
+            value: dead_load_reaction(d),
+            at: None,
+        })
     }
 }
 
@@ -181,7 +191,11 @@ impl Metric for BearingForceBandLevelMax {
     fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let mut best: Option<(f64, Location)> = None;
         for (name, sig) in bearings(s)? {
-            for b in third_octave_levels(&sig.spectrum, FORCE_LEVEL_REFERENCE_N, d.solver.max_frequency) {
+            for b in third_octave_levels(
+                &sig.spectrum,
+                FORCE_LEVEL_REFERENCE_N,
+                d.solver.max_frequency,
+            ) {
                 if b.level_db.is_finite() && best.as_ref().is_none_or(|x| b.level_db > x.0) {
                     let at = Location {
                         item: name.to_string(),
@@ -193,7 +207,10 @@ impl Metric for BearingForceBandLevelMax {
             }
         }
         let (value, at) = best.ok_or(Unavailable("the bearing force spectrum has no energy"))?;
-        Ok(Measurement { value, at: Some(at) })
+        Ok(Measurement {
+            value,
+            at: Some(at),
+        })
     }
 }
 
@@ -206,7 +223,14 @@ mod tests {
     #[test]
     fn reactions_max_min() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { bearing_peak: 900e3, bearing_min: -30e3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                bearing_peak: 900e3,
+                bearing_min: -30e3,
+                ..Knobs::default()
+            },
+        );
         let max = BearingReactionMax.measure(&d, &s).unwrap();
         assert!((max.value - 900e3).abs() < 1e-6 * 900e3);
         assert_eq!(max.at.unwrap().item, "left bearing");
@@ -221,8 +245,17 @@ mod tests {
         let d = rpfs_design("a");
         let expected = (120.0 + 2323.2 + 20163.0) * 9.81 * 34.8 / 2.0;
         assert!((dead_load_reaction(&d) - expected).abs() < 1e-6);
-        let s = solution(&d, &Knobs { bearing_min: -50e3, ..Knobs::default() });
-        let total = BearingReactionMinWithDeadLoad.measure(&d, &s).unwrap().value;
+        let s = solution(
+            &d,
+            &Knobs {
+                bearing_min: -50e3,
+                ..Knobs::default()
+            },
+        );
+        let total = BearingReactionMinWithDeadLoad
+            .measure(&d, &s)
+            .unwrap()
+            .value;
         assert!((total - (expected - 50e3)).abs() < 1e-3);
     }
 
@@ -231,10 +264,21 @@ mod tests {
     #[test]
     fn band_level_of_tone() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { bearing_peak: 800e3, bearing_min: 0.0, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                bearing_peak: 800e3,
+                bearing_min: 0.0,
+                ..Knobs::default()
+            },
+        );
         let m = BearingForceBandLevelMax.measure(&d, &s).unwrap();
         let a: f64 = 400e3; // swing of the left bearing
-        assert!((m.value - 10.0 * (a * a / 2.0).log10()).abs() < 1e-9, "{}", m.value);
+        assert!(
+            (m.value - 10.0 * (a * a / 2.0).log10()).abs() < 1e-9,
+            "{}",
+            m.value
+        );
         assert_eq!(m.at.unwrap().band_hz, Some(2.0));
     }
 

@@ -127,7 +127,13 @@ mod tests {
     #[test]
     fn envelope_picks_worst_fastener_and_halves() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { uplift_model: 31e3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                uplift_model: 31e3,
+                ..Knobs::default()
+            },
+        );
         let m = FastenerUpliftMax.measure(&d, &s).unwrap();
         assert!((m.value - 15.5e3).abs() < 1e-9);
         let at = m.at.unwrap();

@@ -8,10 +8,11 @@ use crate::solve::{Signal, Solution};
 const NO_GIRDER: Unavailable = Unavailable("the design has no girder (rigid ground)");
 
 fn peak_abs(sig: &Signal, values: &[f64]) -> Measurement {
-    let (i, v) = values
-        .iter()
-        .enumerate()
-        .fold((0, 0.0f64), |b, (i, &x)| if x.abs() > b.1 { (i, x.abs()) } else { b });
+    let (i, v) =
+        values.iter().enumerate().fold(
+            (0, 0.0f64),
+            |b, (i, &x)| if x.abs() > b.1 { (i, x.abs()) } else { b },
+        );
     Measurement {
         value: v,
         at: Some(Location {
@@ -186,11 +187,17 @@ impl Metric for GirderAccelerationBandLevelMax {
     }
     fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let sig = s.passage.girder_acceleration.as_ref().ok_or(NO_GIRDER)?;
-        let best = third_octave_levels(&sig.spectrum, ACCELERATION_LEVEL_REFERENCE, d.solver.max_frequency)
-            .into_iter()
-            .filter(|b| b.level_db.is_finite())
-            .max_by(|a, b| a.level_db.total_cmp(&b.level_db))
-            .ok_or(Unavailable("the girder acceleration spectrum has no energy"))?;
+        let best = third_octave_levels(
+            &sig.spectrum,
+            ACCELERATION_LEVEL_REFERENCE,
+            d.solver.max_frequency,
+        )
+        .into_iter()
+        .filter(|b| b.level_db.is_finite())
+        .max_by(|a, b| a.level_db.total_cmp(&b.level_db))
+        .ok_or(Unavailable(
+            "the girder acceleration spectrum has no energy",
+        ))?;
         Ok(Measurement {
             value: best.level_db,
             at: Some(Location {
@@ -211,7 +218,13 @@ mod tests {
     #[test]
     fn band_limited_acceleration() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { accel_tones: (0.4, 1.2), ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                accel_tones: (0.4, 1.2),
+                ..Knobs::default()
+            },
+        );
         let full = GirderAccelerationMax.measure(&d, &s).unwrap().value;
         assert!((full - 1.6).abs() < 1e-9, "{full}");
         let a30 = GIRDER_ACCELERATION_30HZ.measure(&d, &s).unwrap().value;
@@ -234,7 +247,13 @@ mod tests {
     #[test]
     fn acceleration_band_level() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { accel_tones: (0.4, 1.2), ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                accel_tones: (0.4, 1.2),
+                ..Knobs::default()
+            },
+        );
         let m = GirderAccelerationBandLevelMax.measure(&d, &s).unwrap();
         let expected = 10.0 * (1.2f64.powi(2) / 2.0 / 1e-12).log10();
         assert!((m.value - expected).abs() < 1e-9);
@@ -245,7 +264,13 @@ mod tests {
     #[test]
     fn girder_displacement() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { girder_disp: 5e-3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                girder_disp: 5e-3,
+                ..Knobs::default()
+            },
+        );
         assert!((GirderDisplacementMax.measure(&d, &s).unwrap().value - 5e-3).abs() < 1e-12);
     }
 }

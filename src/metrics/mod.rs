@@ -130,7 +130,11 @@ mod tests {
         for m in METRICS {
             assert!(seen.insert(m.id()), "duplicate metric id {}", m.id());
             assert!(m.id().split('.').all(is_kebab), "bad id {}", m.id());
-            assert!(m.id().split('.').count() >= 2, "id {} needs a group", m.id());
+            assert!(
+                m.id().split('.').count() >= 2,
+                "id {} needs a group",
+                m.id()
+            );
         }
     }
 
@@ -141,17 +145,31 @@ mod tests {
             assert!(!m.title().is_empty(), "{} has no title", m.id());
             let doc = m.doc();
             assert!(doc.len() > 80, "{} doc too short", m.id());
-            assert!(doc.contains("Unit:"), "{} doc does not state its unit", m.id());
-            assert!(doc.contains("Computed:"), "{} doc does not say how it is computed", m.id());
+            assert!(
+                doc.contains("Unit:"),
+                "{} doc does not state its unit",
+                m.id()
+            );
+            assert!(
+                doc.contains("Computed:"),
+                "{} doc does not say how it is computed",
+                m.id()
+            );
         }
     }
 
     /// `find` returns the metric asked for and `suggest` repairs a typo.
     #[test]
     fn lookup_and_suggestion() {
-        assert_eq!(find("rail.displacement.max").unwrap().id(), "rail.displacement.max");
+        assert_eq!(
+            find("rail.displacement.max").unwrap().id(),
+            "rail.displacement.max"
+        );
         assert!(find("rail.displacment.max").is_none());
-        assert_eq!(suggest("rail.displacment.max"), Some("rail.displacement.max"));
+        assert_eq!(
+            suggest("rail.displacment.max"),
+            Some("rail.displacement.max")
+        );
         assert_eq!(suggest("zzz"), None);
     }
 }

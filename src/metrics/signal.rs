@@ -34,7 +34,11 @@ pub fn low_pass(history: &Series, grid_offset: f64, cutoff_hz: f64) -> Vec<f64> 
     for (k, b) in buf.iter_mut().enumerate() {
         // Bin k holds frequency (k + a)·Δf for the positive half and (k + a − N)·Δf above it.
         let idx = k as f64 + grid_offset;
-        let f = if idx <= n as f64 / 2.0 { idx } else { idx - n as f64 } * df;
+        let f = if idx <= n as f64 / 2.0 {
+            idx
+        } else {
+            idx - n as f64
+        } * df;
         if f.abs() > cutoff_hz {
             *b = Complex64::new(0.0, 0.0);
         }
@@ -181,11 +185,18 @@ mod tests {
         let values = (0..n)
             .map(|k| if k == k1 { a * window / 2.0 } else { 0.0 })
             .collect();
-        let spec = Spectrum { first_hz: 0.0, step_hz: df, values };
+        let spec = Spectrum {
+            first_hz: 0.0,
+            step_hz: df,
+            values,
+        };
         let bands = third_octave_levels(&spec, xref, f64::INFINITY);
         let expected = 10.0 * (a * a / 2.0 / (xref * xref)).log10();
         let band63 = bands.iter().find(|b| b.nominal_hz == 63.0).unwrap();
-        assert!((band63.level_db - expected).abs() < 1e-9, "{band63:?} vs {expected}");
+        assert!(
+            (band63.level_db - expected).abs() < 1e-9,
+            "{band63:?} vs {expected}"
+        );
         for b in bands.iter().filter(|b| b.nominal_hz != 63.0) {
             assert_eq!(b.level_db, f64::NEG_INFINITY, "{b:?}");
         }
@@ -202,7 +213,11 @@ mod tests {
     #[test]
     fn white_spectrum_rises_one_db_per_band() {
         let df = 0.01;
-        let spec = Spectrum { first_hz: df / 2.0, step_hz: df, values: vec![1.0; 20000] };
+        let spec = Spectrum {
+            first_hz: df / 2.0,
+            step_hz: df,
+            values: vec![1.0; 20000],
+        };
         let bands = third_octave_levels(&spec, 1.0, f64::INFINITY);
         for w in bands.windows(2) {
             assert!((w[1].level_db - w[0].level_db - 1.0).abs() < 1e-3, "{w:?}");

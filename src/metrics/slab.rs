@@ -43,9 +43,21 @@ mod tests {
     #[test]
     fn slab_envelope() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { slab: Some(2e-3), ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                slab: Some(2e-3),
+                ..Knobs::default()
+            },
+        );
         assert_eq!(SlabDisplacementMax.measure(&d, &s).unwrap().value, 2e-3);
-        let s = solution(&d, &Knobs { slab: None, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                slab: None,
+                ..Knobs::default()
+            },
+        );
         assert!(SlabDisplacementMax.measure(&d, &s).is_err());
     }
 }

@@ -6,10 +6,17 @@ use crate::solve::*;
 
 /// The paper's RPFS track on the paper's girder (reference-cases.md §1), one 16-wheel train.
 pub fn rpfs_design(name: &str) -> Design {
-    let beam = |ei, m, eta| Beam { bending_stiffness: ei, mass_per_length: m, loss_factor: eta };
+    let beam = |ei, m, eta| Beam {
+        bending_stiffness: ei,
+        mass_per_length: m,
+        loss_factor: eta,
+    };
     let wheels = (0..4)
         .flat_map(|i| [0.0, 2.5, 15.7, 18.2].map(move |o| -(22.8 * i as f64 + o)))
-        .map(|offset| Wheel { offset, load: 200e3 })
+        .map(|offset| Wheel {
+            offset,
+            load: 200e3,
+        })
         .collect();
     Design {
         name: name.to_string(),
@@ -25,11 +32,24 @@ pub fn rpfs_design(name: &str) -> Design {
             type_name: "WJ-7B".into(),
             clip_force_per_seat: Some(18e3),
         },
-        slab: Some(Slab { beam: beam(2.34e8, 2323.2, 0.05), length: 5.8, count: 6 }),
-        support: Some(SlabSupport { stiffness: 1.74e8, loss_factor: 0.25, spacing: 1.45, per_slab: 4 }),
+        slab: Some(Slab {
+            beam: beam(2.34e8, 2323.2, 0.05),
+            length: 5.8,
+            count: 6,
+        }),
+        support: Some(SlabSupport {
+            stiffness: 1.74e8,
+            loss_factor: 0.25,
+            spacing: 1.45,
+            per_slab: 4,
+        }),
         girder: Some(Girder {
             beam: beam(1.533e11, 2.0163e4, 0.05),
-            bearing: Bearing { stiffness: 1e13, loss_factor: 0.01, offset: 0.65 },
+            bearing: Bearing {
+                stiffness: 1e13,
+                loss_factor: 0.01,
+                offset: 0.65,
+            },
         }),
         train: Train {
             name: Some("metro-a-4car".into()),
@@ -96,7 +116,10 @@ fn tones(parts: &[(f64, f64)]) -> Series {
         values: (0..NT)
             .map(|i| {
                 let t = i as f64 * dt;
-                parts.iter().map(|&(a, f)| a * (std::f64::consts::TAU * f * t).cos()).sum()
+                parts
+                    .iter()
+                    .map(|&(a, f)| a * (std::f64::consts::TAU * f * t).cos())
+                    .sum()
             })
             .collect(),
     }
@@ -109,11 +132,18 @@ fn tone_spectrum(parts: &[(f64, f64)]) -> Spectrum {
     for &(a, f) in parts {
         values[(f / df).round() as usize] += a.abs() * WINDOW / 2.0;
     }
-    Spectrum { first_hz: 0.0, step_hz: df, values }
+    Spectrum {
+        first_hz: 0.0,
+        step_hz: df,
+        values,
+    }
 }
 
 fn signal(parts: &[(f64, f64)]) -> Signal {
-    Signal { history: tones(parts), spectrum: tone_spectrum(parts) }
+    Signal {
+        history: tones(parts),
+        spectrum: tone_spectrum(parts),
+    }
 }
 
 fn shifted(base: f64, s: Signal) -> Signal {
@@ -135,9 +165,16 @@ pub fn solution(design: &Design, k: &Knobs) -> Solution {
             let dt = period / n as f64;
             let f0 = 1.0 / period;
             let force: Vec<f64> = (0..n)
-                .map(|i| w.load + k.force_swing * (std::f64::consts::TAU * 3.0 * f0 * i as f64 * dt).cos())
+                .map(|i| {
+                    w.load
+                        + k.force_swing * (std::f64::consts::TAU * 3.0 * f0 * i as f64 * dt).cos()
+                })
                 .collect();
-            let peak = if j == 2 { k.rail_peak } else { 0.8 * k.rail_peak };
+            let peak = if j == 2 {
+                k.rail_peak
+            } else {
+                0.8 * k.rail_peak
+            };
             let disp = (0..n)
                 .map(|i| peak * (0.75 + 0.25 * (std::f64::consts::TAU * f0 * i as f64 * dt).cos()))
                 .collect();
@@ -145,9 +182,21 @@ pub fn solution(design: &Design, k: &Knobs) -> Solution {
                 offset: w.offset,
                 static_load: w.load,
                 force_harmonics: Vec::new(),
-                force_spectrum: Spectrum { first_hz: 0.0, step_hz: f0, values: vec![w.load, 0.0, 0.0, k.force_swing / 2.0] },
-                force: Series { start: 0.0, step: dt, values: force },
-                rail_displacement: Series { start: 0.0, step: dt, values: disp },
+                force_spectrum: Spectrum {
+                    first_hz: 0.0,
+                    step_hz: f0,
+                    values: vec![w.load, 0.0, 0.0, k.force_swing / 2.0],
+                },
+                force: Series {
+                    start: 0.0,
+                    step: dt,
+                    values: force,
+                },
+                rail_displacement: Series {
+                    start: 0.0,
+                    step: dt,
+                    values: disp,
+                },
             }
         })
         .collect();
@@ -157,9 +206,17 @@ pub fn solution(design: &Design, k: &Knobs) -> Solution {
         .enumerate()
         .map(|(i, &x)| FastenerEnvelope {
             position: x,
-            max_compression: if i == 3 { k.compression_model } else { 0.9 * k.compression_model },
+            max_compression: if i == 3 {
+                k.compression_model
+            } else {
+                0.9 * k.compression_model
+            },
             time_of_max_compression: 1.0 + i as f64 * 0.01,
-            max_uplift: if i == 7 { k.uplift_model } else { 0.5 * k.uplift_model },
+            max_uplift: if i == 7 {
+                k.uplift_model
+            } else {
+                0.5 * k.uplift_model
+            },
             time_of_max_uplift: 0.5 + i as f64 * 0.01,
         })
         .collect();

@@ -56,7 +56,10 @@ impl Metric for RailDisplacementMax {
     fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let (j, i, v) = wheel_extreme(s, |w| &w.rail_displacement, |_, x| x)
             .ok_or(Unavailable("the solution has no wheels"))?;
-        Ok(Measurement { value: v, at: Some(wheel_location(s, j, i)) })
+        Ok(Measurement {
+            value: v,
+            at: Some(wheel_location(s, j, i)),
+        })
     }
 }
 
@@ -85,7 +88,10 @@ impl Metric for WheelForceMax {
     fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let (j, i, v) = wheel_extreme(s, |w| &w.force, |_, x| x)
             .ok_or(Unavailable("the solution has no wheels"))?;
-        Ok(Measurement { value: v, at: Some(wheel_location(s, j, i)) })
+        Ok(Measurement {
+            value: v,
+            at: Some(wheel_location(s, j, i)),
+        })
     }
 }
 
@@ -111,13 +117,12 @@ impl Metric for WheelUnloadingRate {
          rail (the linear model does not stop it)."
     }
     fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
-        let (j, i, v) = wheel_extreme(
-            s,
-            |w| &w.force,
-            |w, x| (w.static_load - x) / w.static_load,
-        )
-        .ok_or(Unavailable("the solution has no wheels"))?;
-        Ok(Measurement { value: v, at: Some(wheel_location(s, j, i)) })
+        let (j, i, v) = wheel_extreme(s, |w| &w.force, |w, x| (w.static_load - x) / w.static_load)
+            .ok_or(Unavailable("the solution has no wheels"))?;
+        Ok(Measurement {
+            value: v,
+            at: Some(wheel_location(s, j, i)),
+        })
     }
 }
 
@@ -130,7 +135,13 @@ mod tests {
     #[test]
     fn rail_displacement_picks_worst_wheel() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { rail_peak: 4.2e-3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                rail_peak: 4.2e-3,
+                ..Knobs::default()
+            },
+        );
         let m = RailDisplacementMax.measure(&d, &s).unwrap();
         assert!((m.value - 4.2e-3).abs() < 1e-12);
         assert_eq!(m.at.unwrap().item, "wheel 3");
@@ -140,7 +151,13 @@ mod tests {
     #[test]
     fn unloading_rate_of_known_series() {
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { force_swing: 50e3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                force_swing: 50e3,
+                ..Knobs::default()
+            },
+        );
         let u = WheelUnloadingRate.measure(&d, &s).unwrap().value;
         assert!((u - 0.25).abs() < 1e-9, "{u}");
         let f = WheelForceMax.measure(&d, &s).unwrap().value;

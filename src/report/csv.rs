@@ -8,9 +8,28 @@ use std::io;
 use super::Report;
 
 const HEADER: [&str; 22] = [
-    "rank", "design", "verdict", "baseline", "rule", "title", "document", "clause", "confidence",
-    "severity", "status", "effect", "measured", "limit", "unit", "utilisation", "margin",
-    "reduction_percent", "required_reduction_percent", "location", "reason", "message",
+    "rank",
+    "design",
+    "verdict",
+    "baseline",
+    "rule",
+    "title",
+    "document",
+    "clause",
+    "confidence",
+    "severity",
+    "status",
+    "effect",
+    "measured",
+    "limit",
+    "unit",
+    "utilisation",
+    "margin",
+    "reduction_percent",
+    "required_reduction_percent",
+    "location",
+    "reason",
+    "message",
 ];
 
 /// Quotes one field if needed.
@@ -34,9 +53,22 @@ fn num(v: Option<f64>) -> String {
 pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
     writeln!(out, "{}", HEADER.join(","))?;
     for f in &report.findings {
-        let d = report.designs.iter().find(|d| d.name == f.design).expect("finding of a listed design");
-        let r = report.rules.iter().find(|r| r.id == f.rule).expect("finding of a listed rule");
-        let unit = f.measured.as_ref().or(f.limit.as_ref()).map(|v| v.unit).unwrap_or("");
+        let d = report
+            .designs
+            .iter()
+            .find(|d| d.name == f.design)
+            .expect("finding of a listed design");
+        let r = report
+            .rules
+            .iter()
+            .find(|r| r.id == f.rule)
+            .expect("finding of a listed rule");
+        let unit = f
+            .measured
+            .as_ref()
+            .or(f.limit.as_ref())
+            .map(|v| v.unit)
+            .unwrap_or("");
         let row = [
             f.rank.to_string(),
             d.name.clone(),
@@ -55,8 +87,14 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             unit.to_string(),
             num(f.utilisation),
             num(f.margin.as_ref().map(|v| v.value)),
-            num(f.reduction.as_ref().map(|x| super::fmt::round_sig(x.achieved * 100.0, 6))),
-            f.reduction.as_ref().map(|x| x.required_text.trim_end_matches(" %").to_string()).unwrap_or_default(),
+            num(f
+                .reduction
+                .as_ref()
+                .map(|x| super::fmt::round_sig(x.achieved * 100.0, 6))),
+            f.reduction
+                .as_ref()
+                .map(|x| x.required_text.trim_end_matches(" %").to_string())
+                .unwrap_or_default(),
             f.at.clone().unwrap_or_default(),
             f.reason.clone().unwrap_or_default(),
             f.message.clone(),

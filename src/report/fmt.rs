@@ -18,13 +18,21 @@ pub fn round_sig(v: f64, sig: i32) -> f64 {
     let scale = 10f64.powi(sig - 1 - mag);
     let r = (v * scale).round() / scale;
     // Print-and-parse removes the binary noise left by the division.
-    format!("{:.*e}", (sig - 1).max(0) as usize, r).parse().unwrap_or(r)
+    format!("{:.*e}", (sig - 1).max(0) as usize, r)
+        .parse()
+        .unwrap_or(r)
 }
 
 /// Three significant figures, plain notation.
 pub fn number(v: f64) -> String {
     if !v.is_finite() {
-        return if v.is_nan() { "—".into() } else if v > 0.0 { "∞".into() } else { "−∞".into() };
+        return if v.is_nan() {
+            "—".into()
+        } else if v > 0.0 {
+            "∞".into()
+        } else {
+            "−∞".into()
+        };
     }
     if v == 0.0 {
         return "0".into();
@@ -34,7 +42,10 @@ pub fn number(v: f64) -> String {
     let decimals = (2 - mag).clamp(0, 6) as usize;
     let s = format!("{r:.decimals$}");
     // "-0.00" never appears: a value that rounds to zero is zero.
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         "0".into()
     } else {
         s

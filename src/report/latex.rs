@@ -71,9 +71,17 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             writeln!(out, "{}\n", escape(p))?;
         }
         if let Some(g) = &s.grid {
-            let spec: String = g.numeric.iter().map(|&n| if n { 'r' } else { 'l' }).collect();
+            let spec: String = g
+                .numeric
+                .iter()
+                .map(|&n| if n { 'r' } else { 'l' })
+                .collect();
             writeln!(out, "{{\\small")?;
-            writeln!(out, "\\begin{{tabular}}{{|{}|}}", spec.chars().map(String::from).collect::<Vec<_>>().join("|"))?;
+            writeln!(
+                out,
+                "\\begin{{tabular}}{{|{}|}}",
+                spec.chars().map(String::from).collect::<Vec<_>>().join("|")
+            )?;
             writeln!(out, "\\hline")?;
             let h: Vec<String> = g.header.iter().map(|c| escape(c)).collect();
             writeln!(out, "{} \\\\", h.join(" & "))?;

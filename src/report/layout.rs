@@ -31,7 +31,9 @@ pub struct Section {
 }
 
 fn cell_for(report: &Report, rule: &str, design: &str) -> String {
-    let Some(f) = report.finding(rule, design) else { return "—".into() };
+    let Some(f) = report.finding(rule, design) else {
+        return "—".into();
+    };
     let base = match (&f.reduction, &f.measured) {
         (Some(r), _) if r.is_baseline => "0 % (baseline)".to_string(),
         (Some(r), _) => r.achieved_text.clone(),
@@ -48,17 +50,28 @@ fn cell_for(report: &Report, rule: &str, design: &str) -> String {
 /// The report as sections, in reading order.
 pub fn sections(report: &Report) -> Vec<Section> {
     let mut out = Vec::new();
-    let mut head = Section { title: report.title.clone(), level: 1, ..Section::default() };
+    let mut head = Section {
+        title: report.title.clone(),
+        level: 1,
+        ..Section::default()
+    };
     let mut line = format!("Rules: {}.", report.rule_files.join(", "));
     if let Some(b) = &report.baseline {
         line.push_str(&format!(" Baseline: {b}."));
     }
     head.paragraphs.push(line);
-    head.paragraphs.push(format!("Produced by {}.", report.tool));
+    head.paragraphs
+        .push(format!("Produced by {}.", report.tool));
     out.push(head);
 
     // Ranking / verdict: one row per design, one column per rule.
-    let mut header = vec!["#".to_string(), "design".into(), "track".into(), "verdict".into(), "worst utilisation".into()];
+    let mut header = vec![
+        "#".to_string(),
+        "design".into(),
+        "track".into(),
+        "verdict".into(),
+        "worst utilisation".into(),
+    ];
     header.extend(report.rules.iter().map(|r| r.id.clone()));
     let rows = report
         .designs
@@ -68,12 +81,22 @@ pub fn sections(report: &Report) -> Vec<Section> {
             if d.baseline {
                 name.push_str(" (baseline)");
             }
-            let mut row = vec![d.rank.to_string(), name, d.track.to_string(), d.verdict_label.to_string()];
+            let mut row = vec![
+                d.rank.to_string(),
+                name,
+                d.track.to_string(),
+                d.verdict_label.to_string(),
+            ];
             row.push(match &d.worst_rule {
                 Some(r) => format!("{} ({r})", d.worst_utilisation_text),
                 None => d.worst_utilisation_text.clone(),
             });
-            row.extend(report.rules.iter().map(|r| cell_for(report, &r.id, &d.name)));
+            row.extend(
+                report
+                    .rules
+                    .iter()
+                    .map(|r| cell_for(report, &r.id, &d.name)),
+            );
             row
         })
         .collect();
@@ -98,21 +121,38 @@ pub fn sections(report: &Report) -> Vec<Section> {
             "{} — {}{}. Requirement: {}. Metric: `{}` ({}). Severity: {}{}. Source confidence: {}{}. Applies to: {}.",
             r.title,
             r.document,
-            r.clause.as_ref().map(|c| format!(", {c}")).unwrap_or_default(),
+            r.clause
+                .as_ref()
+                .map(|c| format!(", {c}"))
+                .unwrap_or_default(),
             r.requirement,
             r.metric,
             r.metric_title,
             r.severity.as_str(),
-            r.warn_at.map(|w| format!(", warning at utilisation ≥ {}", super::fmt::utilisation(w))).unwrap_or_default(),
+            r.warn_at
+                .map(|w| format!(", warning at utilisation ≥ {}", super::fmt::utilisation(w)))
+                .unwrap_or_default(),
             r.confidence.as_str(),
-            if r.unverified { " (UNVERIFIED: get the standard's text before relying on this limit)" } else { "" },
+            if r.unverified {
+                " (UNVERIFIED: get the standard's text before relying on this limit)"
+            } else {
+                ""
+            },
             r.applies_to,
         )];
         let rows: Vec<Vec<String>> = report
             .findings_of(&r.id)
             .map(|f| {
                 let measured = match (&f.measured, &f.reduction) {
-                    (Some(m), Some(red)) => format!("{} (reduction {})", m.text, if red.is_baseline { "0 %, baseline".to_string() } else { red.achieved_text.clone() }),
+                    (Some(m), Some(red)) => format!(
+                        "{} (reduction {})",
+                        m.text,
+                        if red.is_baseline {
+                            "0 %, baseline".to_string()
+                        } else {
+                            red.achieved_text.clone()
+                        }
+                    ),
                     (Some(m), None) => m.text.clone(),
                     (None, _) => "—".into(),
                 };
@@ -120,10 +160,21 @@ pub fn sections(report: &Report) -> Vec<Section> {
                     f.design.clone(),
                     format!("{} {}", f.mark, f.status.as_str()),
                     measured,
-                    f.limit.as_ref().map(|l| l.text.clone()).unwrap_or_else(|| "—".into()),
+                    f.limit
+                        .as_ref()
+                        .map(|l| l.text.clone())
+                        .unwrap_or_else(|| "—".into()),
                     f.utilisation_text.clone(),
-                    f.margin.as_ref().map(|m| m.text.clone()).unwrap_or_else(|| "—".into()),
-                    if f.effect == "skipped" { f.reason.clone() } else { f.at.clone() }.unwrap_or_default(),
+                    f.margin
+                        .as_ref()
+                        .map(|m| m.text.clone())
+                        .unwrap_or_else(|| "—".into()),
+                    if f.effect == "skipped" {
+                        f.reason.clone()
+                    } else {
+                        f.at.clone()
+                    }
+                    .unwrap_or_default(),
                 ]
             })
             .collect();
@@ -138,7 +189,17 @@ pub fn sections(report: &Report) -> Vec<Section> {
             level: 3,
             paragraphs,
             grid: Some(Grid {
-                header: ["design", "status", "measured", "limit", "utilisation", "margin", "where / why"].map(String::from).to_vec(),
+                header: [
+                    "design",
+                    "status",
+                    "measured",
+                    "limit",
+                    "utilisation",
+                    "margin",
+                    "where / why",
+                ]
+                .map(String::from)
+                .to_vec(),
                 rows,
                 numeric: vec![false, false, true, true, true, true, false],
             }),
@@ -154,7 +215,12 @@ pub fn sections(report: &Report) -> Vec<Section> {
         .iter()
         .map(|m| {
             let mut row = vec![m.title.to_string(), m.id.to_string()];
-            row.extend(m.values.iter().map(|c| c.value.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "n/a".into())));
+            row.extend(m.values.iter().map(|c| {
+                c.value
+                    .as_ref()
+                    .map(|v| v.text.clone())
+                    .unwrap_or_else(|| "n/a".into())
+            }));
             row
         })
         .collect();
@@ -176,7 +242,11 @@ pub fn sections(report: &Report) -> Vec<Section> {
             .iter()
             .map(|r| {
                 let mut row = vec![r.band_text.clone()];
-                row.extend(r.levels.iter().map(|l| l.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "—".into())));
+                row.extend(r.levels.iter().map(|l| {
+                    l.as_ref()
+                        .map(|v| v.text.clone())
+                        .unwrap_or_else(|| "—".into())
+                }));
                 row
             })
             .collect();
@@ -185,8 +255,15 @@ pub fn sections(report: &Report) -> Vec<Section> {
         out.push(Section {
             title: format!("One-third-octave band levels: {}", b.quantity),
             level: 3,
-            paragraphs: vec![format!("Band levels in {} (mean square over the passage window per band).", b.reference)],
-            grid: Some(Grid { header, rows, numeric }),
+            paragraphs: vec![format!(
+                "Band levels in {} (mean square over the passage window per band).",
+                b.reference
+            )],
+            grid: Some(Grid {
+                header,
+                rows,
+                numeric,
+            }),
             bullets: Vec::new(),
         });
     }

@@ -38,7 +38,11 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             writeln!(out)?;
             let cells: Vec<String> = g.header.iter().map(|h| escape(h)).collect();
             writeln!(out, "| {} |", cells.join(" | "))?;
-            let align: Vec<&str> = g.numeric.iter().map(|&n| if n { "---:" } else { "---" }).collect();
+            let align: Vec<&str> = g
+                .numeric
+                .iter()
+                .map(|&n| if n { "---:" } else { "---" })
+                .collect();
             writeln!(out, "| {} |", align.join(" | "))?;
             for r in &g.rows {
                 let cells: Vec<String> = r.iter().map(|c| escape(c)).collect();

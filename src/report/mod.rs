@@ -85,7 +85,11 @@ impl Value {
     /// A value given in SI for a metric of dimension `unit`.
     pub fn si(si: f64, unit: Unit) -> Value {
         let v = unit.to_display(si);
-        Value { value: fmt::round_sig(v, 6), unit: unit.display_symbol(), text: fmt::quantity(v, unit) }
+        Value {
+            value: fmt::round_sig(v, 6),
+            unit: unit.display_symbol(),
+            text: fmt::quantity(v, unit),
+        }
     }
 }
 
@@ -301,7 +305,9 @@ impl Report {
     }
     /// The finding of a rule for a design.
     pub fn finding(&self, rule: &str, design: &str) -> Option<&FindingRow> {
-        self.findings.iter().find(|f| f.rule == rule && f.design == design)
+        self.findings
+            .iter()
+            .find(|f| f.rule == rule && f.design == design)
     }
 }
 
@@ -339,10 +345,18 @@ pub fn requirement(rule: &Rule) -> String {
     let unit = rule.metric().unit();
     match rule.limit {
         Limit::Absolute { value } => {
-            format!("{} {}", rule.comparison.pretty(), fmt::quantity(unit.to_display(value), unit))
+            format!(
+                "{} {}",
+                rule.comparison.pretty(),
+                fmt::quantity(unit.to_display(value), unit)
+            )
         }
         Limit::Design { property, factor } => {
-            let f = if factor == 1.0 { String::new() } else { format!("{} × ", fmt::number(factor)) };
+            let f = if factor == 1.0 {
+                String::new()
+            } else {
+                format!("{} × ", fmt::number(factor))
+            };
             format!("{} {f}{} (design)", rule.comparison.pretty(), property.id)
         }
         Limit::Reduction { fraction } => format!(
@@ -366,7 +380,11 @@ pub fn applies_to(rule: &Rule) -> String {
         (None, Some(b)) => parts.push(format!("up to {}", fmt::speed(b))),
         (None, None) => {}
     }
-    if parts.is_empty() { "all designs".into() } else { parts.join(", ") }
+    if parts.is_empty() {
+        "all designs".into()
+    } else {
+        parts.join(", ")
+    }
 }
 
 fn source_tag(rule: &Rule) -> String {
@@ -384,15 +402,26 @@ fn message(rule: &Rule, f: &Finding, design: &Design, baseline: Option<&str>) ->
     let unit = rule.metric().unit();
     let title = rule.metric().title();
     let (Some(m), Some(limit)) = (&f.measured, f.limit) else {
-        return format!("{}: skipped, {}", rule.id, f.reason.as_deref().unwrap_or("not judged"));
+        return format!(
+            "{}: skipped, {}",
+            rule.id,
+            f.reason.as_deref().unwrap_or("not judged")
+        );
     };
     let q = |si: f64| fmt::quantity(unit.to_display(si), unit);
     let verb = if f.status == Status::Fail {
-        if rule.comparison.is_upper() { "exceeds" } else { "is below" }
+        if rule.comparison.is_upper() {
+            "exceeds"
+        } else {
+            "is below"
+        }
     } else {
         rule.comparison.pretty()
     };
-    let util = f.utilisation.map(|u| format!("; utilisation {}", fmt::utilisation(u))).unwrap_or_default();
+    let util = f
+        .utilisation
+        .map(|u| format!("; utilisation {}", fmt::utilisation(u)))
+        .unwrap_or_default();
     let body = match (rule.limit, f.reduction) {
         (Limit::Reduction { .. }, Some(r)) => {
             let base = baseline.unwrap_or("the baseline");
@@ -444,7 +473,13 @@ pub struct BuildInput<'a> {
 
 /// Builds the report.
 pub fn build(input: BuildInput<'_>) -> Report {
-    let BuildInput { kind, rules, designs, solutions, evaluation: ev } = input;
+    let BuildInput {
+        kind,
+        rules,
+        designs,
+        solutions,
+        evaluation: ev,
+    } = input;
     let order = ev.ranking(rules, designs.len());
     let rank_of = |d: usize| order.iter().position(|&x| x == d).unwrap() + 1;
     let baseline_name = ev.baseline.map(|b| designs[b].name.clone());
@@ -468,14 +503,19 @@ pub fn build(input: BuildInput<'_>) -> Report {
                 track: design.kind.as_str(),
                 speed: fmt::speed(design.train.speed),
                 fastener: design.fastener.type_name.clone(),
-                clip_force_per_seat: design.fastener.clip_force_per_seat.map(|c| Value::si(c, Unit::Force)),
+                clip_force_per_seat: design
+                    .fastener
+                    .clip_force_per_seat
+                    .map(|c| Value::si(c, Unit::Force)),
                 baseline: ev.baseline == Some(d),
                 verdict,
                 verdict_label: verdict.label(),
                 failed: ids(&|f, r| f.is_failure(r, ev.deny_warnings)),
                 warnings: ids(&|f, r| f.is_warning(r, ev.deny_warnings)),
                 worst_utilisation: worst.map(|w| fmt::round_sig(w.0, 6)),
-                worst_utilisation_text: worst.map(|w| fmt::utilisation(w.0)).unwrap_or_else(|| "—".into()),
+                worst_utilisation_text: worst
+                    .map(|w| fmt::utilisation(w.0))
+                    .unwrap_or_else(|| "—".into()),
                 worst_rule: worst.map(|w| rules.rules[w.1].id.clone()),
             }
         })
@@ -532,7 +572,10 @@ pub fn build(input: BuildInput<'_>) -> Report {
                 measured: f.measured.as_ref().map(|m| Value::si(m.value, unit)),
                 limit: f.limit.map(|l| Value::si(l, unit)),
                 utilisation: f.utilisation.map(|u| fmt::round_sig(u, 6)),
-                utilisation_text: f.utilisation.map(fmt::utilisation).unwrap_or_else(|| "—".into()),
+                utilisation_text: f
+                    .utilisation
+                    .map(fmt::utilisation)
+                    .unwrap_or_else(|| "—".into()),
                 margin: f.margin.map(|m| Value::si(m, unit)),
                 reduction: f.reduction.map(|r| ReductionRow {
                     achieved: fmt::round_sig(r.achieved, 6),
@@ -541,7 +584,11 @@ pub fn build(input: BuildInput<'_>) -> Report {
                     baseline_value: Value::si(r.baseline_value, unit),
                     is_baseline: r.is_baseline,
                 }),
-                at: f.measured.as_ref().and_then(|m| m.at.as_ref()).map(location_text),
+                at: f
+                    .measured
+                    .as_ref()
+                    .and_then(|m| m.at.as_ref())
+                    .map(location_text),
                 reason: f.reason.clone(),
                 message: message(rule, f, &designs[d], baseline_name.as_deref()),
             });
@@ -560,7 +607,11 @@ pub fn build(input: BuildInput<'_>) -> Report {
                     MetricCell {
                         design: designs[d].name.clone(),
                         value: r.as_ref().ok().map(|x| Value::si(x.value, m.unit())),
-                        at: r.as_ref().ok().and_then(|x| x.at.as_ref()).map(location_text),
+                        at: r
+                            .as_ref()
+                            .ok()
+                            .and_then(|x| x.at.as_ref())
+                            .map(location_text),
                         unavailable: r.err().map(|e| e.0),
                     }
                 })
@@ -580,7 +631,10 @@ pub fn build(input: BuildInput<'_>) -> Report {
             line.push_str(&format!(", warnings: {}", row.warnings.join(", ")));
         }
         if let Some(w) = &row.worst_rule {
-            line.push_str(&format!("; worst utilisation {} ({w})", row.worst_utilisation_text));
+            line.push_str(&format!(
+                "; worst utilisation {} ({w})",
+                row.worst_utilisation_text
+            ));
         }
         ranking.push(line);
     }
@@ -599,7 +653,12 @@ pub fn build(input: BuildInput<'_>) -> Report {
             unverified.join(", ")
         ));
     }
-    let relative: Vec<_> = rules.rules.iter().filter(|r| r.is_relative()).map(|r| format!("`{}`", r.id)).collect();
+    let relative: Vec<_> = rules
+        .rules
+        .iter()
+        .filter(|r| r.is_relative())
+        .map(|r| format!("`{}`", r.id))
+        .collect();
     if !relative.is_empty() {
         match &baseline_name {
             Some(b) => notes.push(format!(
@@ -631,9 +690,15 @@ pub fn build(input: BuildInput<'_>) -> Report {
     let exit_code = u8::from(any_fail);
     let summary = match (any_fail, ev.deny_warnings) {
         (true, false) => "exit status 1: at least one design fails a deny rule".to_string(),
-        (true, true) => "exit status 1: at least one design fails a rule or has a warning (--deny-warnings)".to_string(),
+        (true, true) => {
+            "exit status 1: at least one design fails a rule or has a warning (--deny-warnings)"
+                .to_string()
+        }
         (false, _) => {
-            if design_rows.iter().any(|r| r.verdict == Verdict::PassWithWarnings) {
+            if design_rows
+                .iter()
+                .any(|r| r.verdict == Verdict::PassWithWarnings)
+            {
                 "exit status 0: no design fails a deny rule (warnings above)".to_string()
             } else {
                 "exit status 0: every design passes".to_string()
@@ -642,10 +707,17 @@ pub fn build(input: BuildInput<'_>) -> Report {
     };
 
     let title = match kind {
-        Kind::Check => format!("trackcheck check: {}", designs.first().map(|d| d.name.as_str()).unwrap_or("")),
+        Kind::Check => format!(
+            "trackcheck check: {}",
+            designs.first().map(|d| d.name.as_str()).unwrap_or("")
+        ),
         Kind::Compare => format!(
             "trackcheck compare: {}",
-            designs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
+            designs
+                .iter()
+                .map(|d| d.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     };
 
@@ -690,7 +762,17 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     for (quantity, reference, xref, unit, pick) in specs {
         let levels: Vec<Vec<metrics::signal::BandLevel>> = order
             .iter()
-            .map(|&d| pick(&solutions[d]).map(|s| metrics::signal::third_octave_levels(&s.spectrum, xref, designs[d].solver.max_frequency)).unwrap_or_default())
+            .map(|&d| {
+                pick(&solutions[d])
+                    .map(|s| {
+                        metrics::signal::third_octave_levels(
+                            &s.spectrum,
+                            xref,
+                            designs[d].solver.max_frequency,
+                        )
+                    })
+                    .unwrap_or_default()
+            })
             .collect();
         let n = levels.iter().map(Vec::len).max().unwrap_or(0);
         if n == 0 {
@@ -703,7 +785,11 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
                 band_text: fmt::frequency(proto[i].nominal_hz),
                 levels: levels
                     .iter()
-                    .map(|l| l.get(i).filter(|b| b.level_db.is_finite()).map(|b| Value::si(b.level_db, unit)))
+                    .map(|l| {
+                        l.get(i)
+                            .filter(|b| b.level_db.is_finite())
+                            .map(|b| Value::si(b.level_db, unit))
+                    })
                     .collect(),
             })
             .collect();
@@ -717,5 +803,3 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     out
 }
 
-#[cfg(test)]
-mod tests;

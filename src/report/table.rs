@@ -57,7 +57,11 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             _ => '·',
         };
         writeln!(out, "{}", s.title)?;
-        writeln!(out, "{}", underline.to_string().repeat(s.title.chars().count()))?;
+        writeln!(
+            out,
+            "{}",
+            underline.to_string().repeat(s.title.chars().count())
+        )?;
         for p in &s.paragraphs {
             writeln!(out, "{}", wrap(p, 100, ""))?;
         }

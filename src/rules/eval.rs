@@ -155,7 +155,9 @@ impl Evaluation {
 
     /// The finding of one rule for one design.
     pub fn get(&self, design: usize, rule: usize) -> Option<&Finding> {
-        self.findings.iter().find(|f| f.design == design && f.rule == rule)
+        self.findings
+            .iter()
+            .find(|f| f.design == design && f.rule == rule)
     }
 
     /// A design's verdict.
@@ -195,8 +197,14 @@ impl Evaluation {
         order.sort_by(|&a, &b| {
             let key = |d| (self.verdict(rules, d), self.failures(rules, d));
             key(a).cmp(&key(b)).then_with(|| {
-                let ua = self.worst_utilisation(a).map(|u| u.0).unwrap_or(f64::INFINITY);
-                let ub = self.worst_utilisation(b).map(|u| u.0).unwrap_or(f64::INFINITY);
+                let ua = self
+                    .worst_utilisation(a)
+                    .map(|u| u.0)
+                    .unwrap_or(f64::INFINITY);
+                let ub = self
+                    .worst_utilisation(b)
+                    .map(|u| u.0)
+                    .unwrap_or(f64::INFINITY);
                 ua.total_cmp(&ub)
             })
         });
@@ -234,12 +242,18 @@ pub fn evaluate(
     for (d, case) in cases.iter().enumerate() {
         for (ri, rule) in rules.rules.iter().enumerate() {
             let mi = metric_index(rule.metric);
-            let base = baseline.and_then(|b| measured[b][mi].clone()).and_then(Result::ok);
+            let base = baseline
+                .and_then(|b| measured[b][mi].clone())
+                .and_then(Result::ok);
             let m = measured[d][mi].clone().expect("measured above");
             findings.push(judge(rule, ri, d, case.design, m, baseline, base));
         }
     }
-    Evaluation { baseline, findings, deny_warnings }
+    Evaluation {
+        baseline,
+        findings,
+        deny_warnings,
+    }
 }
 
 fn skipped(rule: usize, design: usize, reason: impl Into<String>) -> Finding {
@@ -295,12 +309,20 @@ fn judge(
             let Some(base) = base.filter(|b| b.value > 0.0) else {
                 return Finding {
                     measured: Some(m),
-                    ..skipped(ri, d, "the baseline design has no positive value of this metric")
+                    ..skipped(
+                        ri,
+                        d,
+                        "the baseline design has no positive value of this metric",
+                    )
                 };
             };
             let is_baseline = b == d;
             // The baseline's reduction against itself is exactly zero.
-            let achieved = if is_baseline { 0.0 } else { 1.0 - m.value / base.value };
+            let achieved = if is_baseline {
+                0.0
+            } else {
+                1.0 - m.value / base.value
+            };
             if is_baseline {
                 reason = Some(
                     "this is the baseline: its reduction is 0 % by definition, so it cannot meet \
@@ -336,7 +358,11 @@ fn judge(
     } else {
         (limit > 0.0 && value > 0.0).then(|| limit / value)
     };
-    let margin = Some(if comparison.is_upper() { limit - value } else { value - limit });
+    let margin = Some(if comparison.is_upper() {
+        limit - value
+    } else {
+        value - limit
+    });
     let status = if !holds {
         Status::Fail
     } else if let (Some(u), Some(w)) = (utilisation, rule.warn_at)
@@ -365,7 +391,13 @@ mod tests {
     use crate::metrics::synthetic::*;
     use crate::rules::*;
 
-    fn rule(id: &str, metric: &'static str, c: Comparison, limit: Limit, warn_at: Option<f64>) -> Rule {
+    fn rule(
+        id: &str,
+        metric: &'static str,
+        c: Comparison,
+        limit: Limit,
+        warn_at: Option<f64>,
+    ) -> Rule {
         Rule {
             id: id.into(),
             title: id.into(),
@@ -386,7 +418,10 @@ mod tests {
     }
 
     fn set(rules: Vec<Rule>) -> RuleSet {
-        RuleSet { files: vec!["test.yaml".into()], rules }
+        RuleSet {
+            files: vec!["test.yaml".into()],
+            rules,
+        }
     }
 
     /// 4.2 mm against ≤ 4 mm fails with utilisation 1.05; 3.7 mm passes but warns at 0.9.
@@ -400,13 +435,40 @@ mod tests {
             Some(0.9),
         )]);
         let d = rpfs_design("a");
-        let s1 = solution(&d, &Knobs { rail_peak: 4.2e-3, ..Knobs::default() });
-        let s2 = solution(&d, &Knobs { rail_peak: 3.7e-3, ..Knobs::default() });
-        let s3 = solution(&d, &Knobs { rail_peak: 2.0e-3, ..Knobs::default() });
+        let s1 = solution(
+            &d,
+            &Knobs {
+                rail_peak: 4.2e-3,
+                ..Knobs::default()
+            },
+        );
+        let s2 = solution(
+            &d,
+            &Knobs {
+                rail_peak: 3.7e-3,
+                ..Knobs::default()
+            },
+        );
+        let s3 = solution(
+            &d,
+            &Knobs {
+                rail_peak: 2.0e-3,
+                ..Knobs::default()
+            },
+        );
         let cases = [
-            Case { design: &d, solution: &s1 },
-            Case { design: &d, solution: &s2 },
-            Case { design: &d, solution: &s3 },
+            Case {
+                design: &d,
+                solution: &s1,
+            },
+            Case {
+                design: &d,
+                solution: &s2,
+            },
+            Case {
+                design: &d,
+                solution: &s3,
+            },
         ];
         let e = evaluate(&rs, &cases, None, false);
         let f = e.get(0, 0).unwrap();
@@ -432,15 +494,38 @@ mod tests {
             "fastener-uplift",
             "fastener.uplift.max",
             Comparison::Below,
-            Limit::Design { property: design_property("fastener.clip-force-per-seat").unwrap(), factor: 1.0 },
+            Limit::Design {
+                property: design_property("fastener.clip-force-per-seat").unwrap(),
+                factor: 1.0,
+            },
             Some(0.9),
         )]);
         let mut d = rpfs_design("a");
         d.fastener.clip_force_per_seat = Some(16.5e3);
-        let s = solution(&d, &Knobs { uplift_model: 31e3, ..Knobs::default() });
+        let s = solution(
+            &d,
+            &Knobs {
+                uplift_model: 31e3,
+                ..Knobs::default()
+            },
+        );
         let mut d2 = d.clone();
         d2.fastener.clip_force_per_seat = None;
-        let e = evaluate(&rs, &[Case { design: &d, solution: &s }, Case { design: &d2, solution: &s }], None, false);
+        let e = evaluate(
+            &rs,
+            &[
+                Case {
+                    design: &d,
+                    solution: &s,
+                },
+                Case {
+                    design: &d2,
+                    solution: &s,
+                },
+            ],
+            None,
+            false,
+        );
         let f = e.get(0, 0).unwrap();
         assert_eq!(f.status, Status::Near);
         assert!((f.utilisation.unwrap() - 15.5 / 16.5).abs() < 1e-12);
@@ -461,13 +546,40 @@ mod tests {
             None,
         )]);
         let d = rpfs_design("a");
-        let sb = solution(&d, &Knobs { bearing_peak: 800e3, ..Knobs::default() });
-        let s1 = solution(&d, &Knobs { bearing_peak: 700e3, ..Knobs::default() });
-        let s2 = solution(&d, &Knobs { bearing_peak: 760e3, ..Knobs::default() });
+        let sb = solution(
+            &d,
+            &Knobs {
+                bearing_peak: 800e3,
+                ..Knobs::default()
+            },
+        );
+        let s1 = solution(
+            &d,
+            &Knobs {
+                bearing_peak: 700e3,
+                ..Knobs::default()
+            },
+        );
+        let s2 = solution(
+            &d,
+            &Knobs {
+                bearing_peak: 760e3,
+                ..Knobs::default()
+            },
+        );
         let cases = [
-            Case { design: &d, solution: &sb },
-            Case { design: &d, solution: &s1 },
-            Case { design: &d, solution: &s2 },
+            Case {
+                design: &d,
+                solution: &sb,
+            },
+            Case {
+                design: &d,
+                solution: &s1,
+            },
+            Case {
+                design: &d,
+                solution: &s2,
+            },
         ];
         let e = evaluate(&rs, &cases, Some(0), false);
         let b = e.get(0, 0).unwrap();
@@ -497,24 +609,56 @@ mod tests {
             None,
         )]);
         let d = rpfs_design("a");
-        let s = solution(&d, &Knobs { bearing_min: -50e3, ..Knobs::default() });
-        let e = evaluate(&rs, &[Case { design: &d, solution: &s }], None, false);
+        let s = solution(
+            &d,
+            &Knobs {
+                bearing_min: -50e3,
+                ..Knobs::default()
+            },
+        );
+        let e = evaluate(
+            &rs,
+            &[Case {
+                design: &d,
+                solution: &s,
+            }],
+            None,
+            false,
+        );
         let f = e.get(0, 0).unwrap();
         assert_eq!(f.status, Status::Pass);
         assert_eq!(f.utilisation, None);
-        let dead = crate::metrics::find("bearing.dead-load-reaction").unwrap().measure(&d, &s).unwrap().value;
+        let dead = crate::metrics::find("bearing.dead-load-reaction")
+            .unwrap()
+            .measure(&d, &s)
+            .unwrap()
+            .value;
         assert!((f.margin.unwrap() - (dead - 50e3)).abs() < 1e-3);
     }
 
     /// A track-kind condition that does not match skips the rule with the reason.
     #[test]
     fn conditions_skip() {
-        let mut r = rule("acc", "girder.acceleration.max", Comparison::AtMost, Limit::Absolute { value: 3.5 }, None);
+        let mut r = rule(
+            "acc",
+            "girder.acceleration.max",
+            Comparison::AtMost,
+            Limit::Absolute { value: 3.5 },
+            None,
+        );
         r.when.tracks = Some(vec![crate::model::TrackKind::Sleeper]);
         let rs = set(vec![r]);
         let d = rpfs_design("a");
         let s = solution(&d, &Knobs::default());
-        let e = evaluate(&rs, &[Case { design: &d, solution: &s }], None, false);
+        let e = evaluate(
+            &rs,
+            &[Case {
+                design: &d,
+                solution: &s,
+            }],
+            None,
+            false,
+        );
         let f = e.get(0, 0).unwrap();
         assert_eq!(f.status, Status::Skipped);
         assert!(f.reason.as_ref().unwrap().contains("floating-slab"));

@@ -100,6 +100,7 @@ struct RawLimitMap {
 
 /// `limit: 4 mm` or `limit: {design: …, factor: …}` or `limit: {reduction: 10 %}`.
 #[derive(Debug)]
+#[allow(clippy::large_enum_variant)] // parsed once per rule; boxing buys nothing
 enum RawLimit {
     Scalar(Scalar),
     Map(RawLimitMap),
@@ -111,7 +112,9 @@ impl<'de> Deserialize<'de> for RawLimit {
         impl<'de> Visitor<'de> for V {
             type Value = RawLimit;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a value with a unit (`4 mm`), or a mapping with `design:` or `reduction:`")
+                f.write_str(
+                    "a value with a unit (`4 mm`), or a mapping with `design:` or `reduction:`",
+                )
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<RawLimit, E> {
                 Ok(RawLimit::Scalar(Scalar(v.to_string())))
@@ -126,7 +129,8 @@ impl<'de> Deserialize<'de> for RawLimit {
                 Ok(RawLimit::Scalar(Scalar(v.to_string())))
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RawLimit, A::Error> {
-                RawLimitMap::deserialize(de::value::MapAccessDeserializer::new(map)).map(RawLimit::Map)
+                RawLimitMap::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(RawLimit::Map)
             }
         }
         d.deserialize_any(V)
@@ -137,15 +141,22 @@ impl<'de> Deserialize<'de> for RawLimit {
 fn parse_value(text: &str) -> Result<(f64, Unit), String> {
     let t = text.trim();
     if let Some(n) = t.strip_suffix('%') {
-        let v: f64 = n.trim().parse().map_err(|_| format!("`{t}` is not a number followed by `%`"))?;
+        let v: f64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{t}` is not a number followed by `%`"))?;
         return Ok((v / 100.0, Unit::Ratio));
     }
     if let Some(n) = t.strip_suffix("dB") {
-        let v: f64 = n.trim().parse().map_err(|_| format!("`{t}` is not a number followed by `dB`"))?;
+        let v: f64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{t}` is not a number followed by `dB`"))?;
         return Ok((v, Unit::Decibel));
     }
     let (si, d) = units::parse_quantity_any(t).map_err(|e| e.to_string())?;
-    let unit = Unit::from_dim(d).ok_or_else(|| format!("`{t}` is {d}: no metric has that dimension"))?;
+    let unit =
+        Unit::from_dim(d).ok_or_else(|| format!("`{t}` is {d}: no metric has that dimension"))?;
     Ok((si, unit))
 }
 
@@ -164,10 +175,15 @@ fn is_kebab(s: &str) -> bool {
         && s.starts_with(|c: char| c.is_ascii_lowercase())
         && !s.ends_with('-')
         && !s.contains("--")
-        && s.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+        && s.chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
 }
 
-const TRACKS: [TrackKind; 3] = [TrackKind::DirectFixation, TrackKind::FloatingSlab, TrackKind::Sleeper];
+const TRACKS: [TrackKind; 3] = [
+    TrackKind::DirectFixation,
+    TrackKind::FloatingSlab,
+    TrackKind::Sleeper,
+];
 
 struct Ctx<'a> {
     sources: &'a SourceMap,
@@ -175,8 +191,19 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn err(&mut self, code: &str, msg: impl Into<String>, span: Span, label: impl Into<String>, help: Option<String>) {
-        let mut p = Problem::error(&format!("trackcheck::rules::{code}"), msg).at(self.sources, span, label);
+    fn err(
+        &mut self,
+        code: &str,
+        msg: impl Into<String>,
+        span: Span,
+        label: impl Into<String>,
+        help: Option<String>,
+    ) {
+        let mut p = Problem::error(&format!("trackcheck::rules::{code}"), msg).at(
+            self.sources,
+            span,
+            label,
+        );
         if let Some(h) = help {
             p = p.help(h);
         }
@@ -189,31 +216,48 @@ impl Ctx<'_> {
 pub fn parse_file(name: &str, text: &str, taken: &[Rule]) -> Result<Vec<Rule>, Problems> {
     let mut sources = SourceMap::new();
     let id = sources.add(name, text);
-    let fail = |problems: Vec<Problem>| Problems { name: name.to_string(), problems };
+    let fail = |problems: Vec<Problem>| Problems {
+        name: name.to_string(),
+        problems,
+    };
     let root = yaml::parse_tree(&sources, id).map_err(|p| fail(vec![p]))?;
     let r = yaml::from_tree::<RawFile>(root, &sources);
-    let mut cx = Ctx { sources: &sources, problems: r.problems };
+    let mut cx = Ctx {
+        sources: &sources,
+        problems: r.problems,
+    };
     let mut out = Vec::new();
     if let Some(file) = r.value {
         if let Some(s) = &file.schema
             && s.value != SCHEMA
         {
-            cx.err("schema", format!("unknown rule-file schema `{}`", s.value), s.span, "not supported", Some(format!("write `schema: {SCHEMA}` or leave it out")));
+            cx.err(
+                "schema",
+                format!("unknown rule-file schema `{}`", s.value),
+                s.span,
+                "not supported",
+                Some(format!("write `schema: {SCHEMA}` or leave it out")),
+            );
         }
         let _ = (&file.title, &file.description);
         match file.rules {
             None => {
                 if !r.removed.iter().any(|p| p == "rules") {
                     cx.problems.push(
-                        Problem::error("trackcheck::rules::missing", "the file has no `rules:` list")
-                            .help("add `rules:` with one entry per rule (see docs/rule-reference.md)"),
+                        Problem::error(
+                            "trackcheck::rules::missing",
+                            "the file has no `rules:` list",
+                        )
+                        .help("add `rules:` with one entry per rule (see docs/rule-reference.md)"),
                     );
                 }
             }
             Some(rules) => {
                 for (i, raw) in rules.value.into_iter().enumerate() {
                     let prefix = format!("rules[{i}]");
-                    if let Some(rule) = validate(&mut cx, raw, name, &out, taken, &r.removed, &prefix) {
+                    if let Some(rule) =
+                        validate(&mut cx, raw, name, &out, taken, &r.removed, &prefix)
+                    {
                         out.push(rule);
                     }
                 }
@@ -243,7 +287,13 @@ fn validate(
     let before = cx.problems.len();
     let require = |cx: &mut Ctx<'_>, key: &str, present: bool| {
         if !present && !was_removed(key) {
-            cx.err("missing", format!("rule is missing `{key}`"), at, format!("this rule has no `{key}`"), Some(format!("add `{key}:` (see docs/rule-reference.md)")));
+            cx.err(
+                "missing",
+                format!("rule is missing `{key}`"),
+                at,
+                format!("this rule has no `{key}`"),
+                Some(format!("add `{key}:` (see docs/rule-reference.md)")),
+            );
         }
     };
     for (key, present) in [
@@ -262,9 +312,24 @@ fn validate(
 
     if let Some(id) = &r.id {
         if !is_kebab(&id.value) {
-            cx.err("bad_id", format!("rule id `{}` is not kebab-case", id.value), id.span, "use lower-case words joined by `-`", Some("for example `rail-displacement`".into()));
+            cx.err(
+                "bad_id",
+                format!("rule id `{}` is not kebab-case", id.value),
+                id.span,
+                "use lower-case words joined by `-`",
+                Some("for example `rail-displacement`".into()),
+            );
         } else if let Some(prev) = earlier.iter().chain(taken).find(|p| p.id == id.value) {
-            cx.err("duplicate_id", format!("rule id `{}` is already defined", id.value), id.span, "duplicate", Some(format!("the first definition is in {}; rule ids must be unique across every rule file", prev.file)));
+            cx.err(
+                "duplicate_id",
+                format!("rule id `{}` is already defined", id.value),
+                id.span,
+                "duplicate",
+                Some(format!(
+                    "the first definition is in {}; rule ids must be unique across every rule file",
+                    prev.file
+                )),
+            );
         }
     }
 
@@ -283,7 +348,13 @@ fn validate(
     let comparison = r.comparison.as_ref().and_then(|c| {
         let parsed = Comparison::parse(&c.value);
         if parsed.is_none() {
-            cx.err("bad_comparison", format!("unknown comparison `{}`", c.value), c.span, "expected `<=`, `<`, `>=` or `>`", None);
+            cx.err(
+                "bad_comparison",
+                format!("unknown comparison `{}`", c.value),
+                c.span,
+                "expected `<=`, `<`, `>=` or `>`",
+                None,
+            );
         }
         parsed
     });
@@ -292,7 +363,13 @@ fn validate(
         "deny" => Some(Severity::Deny),
         "warn" => Some(Severity::Warn),
         _ => {
-            cx.err("bad_severity", format!("unknown severity `{}`", s.value), s.span, "expected `deny` or `warn`", None);
+            cx.err(
+                "bad_severity",
+                format!("unknown severity `{}`", s.value),
+                s.span,
+                "expected `deny` or `warn`",
+                None,
+            );
             None
         }
     });
@@ -316,20 +393,59 @@ fn validate(
         let value_limit = |cx: &mut Ctx<'_>, s: &Spanned<Scalar>| -> Option<f64> {
             match parse_value(&s.value.0) {
                 Err(e) => {
-                    cx.err("bad_limit", format!("cannot read the limit `{}`", s.value.0), s.span, e, Some(format!("`{}` is in {}; write for example {}", m.id(), unit.display_symbol_or_ratio(), example(unit))));
+                    cx.err(
+                        "bad_limit",
+                        format!("cannot read the limit `{}`", s.value.0),
+                        s.span,
+                        e,
+                        Some(format!(
+                            "`{}` is in {}; write for example {}",
+                            m.id(),
+                            unit.display_symbol_or_ratio(),
+                            example(unit)
+                        )),
+                    );
                     None
                 }
                 Ok((_, u)) if u != unit => {
-                    cx.err("limit_unit", format!("impossible comparison: the limit `{}` is {} but `{}` is {}", s.value.0.trim(), u.dimension_name(), m.id(), unit.dimension_name()), s.span, format!("expected {}", unit.dimension_name()), Some(format!("write the limit in {}, for example {}", unit.display_symbol_or_ratio(), example(unit))));
+                    cx.err(
+                        "limit_unit",
+                        format!(
+                            "impossible comparison: the limit `{}` is {} but `{}` is {}",
+                            s.value.0.trim(),
+                            u.dimension_name(),
+                            m.id(),
+                            unit.dimension_name()
+                        ),
+                        s.span,
+                        format!("expected {}", unit.dimension_name()),
+                        Some(format!(
+                            "write the limit in {}, for example {}",
+                            unit.display_symbol_or_ratio(),
+                            example(unit)
+                        )),
+                    );
                     None
                 }
                 Ok((v, _)) => Some(v),
             }
         };
         limit = match &l.value {
-            RawLimit::Scalar(s) => value_limit(cx, &Spanned { value: s.clone(), span: l.span, key: l.key }).map(|value| Limit::Absolute { value }),
+            RawLimit::Scalar(s) => value_limit(
+                cx,
+                &Spanned {
+                    value: s.clone(),
+                    span: l.span,
+                    key: l.key,
+                },
+            )
+            .map(|value| Limit::Absolute { value }),
             RawLimit::Map(map) => {
-                let kinds = [map.value.is_some(), map.design.is_some(), map.reduction.is_some()];
+                let kinds = [
+                    map.value.is_some(),
+                    map.design.is_some(),
+                    map.reduction.is_some(),
+                ];
                 if kinds.iter().filter(|&&k| k).count() != 1 {
                     cx.err("bad_limit", "a limit needs exactly one of `value`, `design` or `reduction`", l.span, "ambiguous or empty limit", Some("write `limit: 4 mm`, `limit: {design: fastener.clip-force-per-seat}` or `limit: {reduction: 10 %}`".into()));
                     None
@@ -338,16 +454,40 @@ fn validate(
                 } else if let Some(p) = &map.design {
                     match design_property(&p.value) {
                         None => {
-                            let sugg = yaml::suggest(&p.value, super::DESIGN_PROPERTIES.iter().map(|d| d.id));
-                            let all: Vec<_> = super::DESIGN_PROPERTIES.iter().map(|d| format!("`{}`", d.id)).collect();
-                            cx.err("unknown_property", format!("unknown design property `{}`", p.value), p.span, "not a design property", Some(match sugg {
-                                Some(s) => format!("did you mean `{s}`?"),
-                                None => format!("design properties: {}", all.join(", ")),
-                            }));
+                            let sugg = yaml::suggest(
+                                &p.value,
+                                super::DESIGN_PROPERTIES.iter().map(|d| d.id),
+                            );
+                            let all: Vec<_> = super::DESIGN_PROPERTIES
+                                .iter()
+                                .map(|d| format!("`{}`", d.id))
+                                .collect();
+                            cx.err(
+                                "unknown_property",
+                                format!("unknown design property `{}`", p.value),
+                                p.span,
+                                "not a design property",
+                                Some(match sugg {
+                                    Some(s) => format!("did you mean `{s}`?"),
+                                    None => format!("design properties: {}", all.join(", ")),
+                                }),
+                            );
                             None
                         }
                         Some(prop) if prop.unit != unit => {
-                            cx.err("limit_unit", format!("impossible comparison: `{}` is {} but `{}` is {}", prop.id, prop.unit.dimension_name(), m.id(), unit.dimension_name()), p.span, "wrong dimension", None);
+                            cx.err(
+                                "limit_unit",
+                                format!(
+                                    "impossible comparison: `{}` is {} but `{}` is {}",
+                                    prop.id,
+                                    prop.unit.dimension_name(),
+                                    m.id(),
+                                    unit.dimension_name()
+                                ),
+                                p.span,
+                                "wrong dimension",
+                                None,
+                            );
                             None
                         }
                         Some(prop) => {
@@ -355,9 +495,18 @@ fn validate(
                             if let Some(f) = &map.factor
                                 && !(f.value.is_finite() && f.value > 0.0)
                             {
-                                cx.err("bad_limit", "the factor must be positive", f.span, "must be > 0", None);
+                                cx.err(
+                                    "bad_limit",
+                                    "the factor must be positive",
+                                    f.span,
+                                    "must be > 0",
+                                    None,
+                                );
                             }
-                            Some(Limit::Design { property: prop, factor })
+                            Some(Limit::Design {
+                                property: prop,
+                                factor,
+                            })
                         }
                     }
                 } else {
@@ -379,7 +528,8 @@ fn validate(
                 }
             }
         };
-        if let (Some(Limit::Reduction { .. }), Some(c), Some(cs)) = (limit, comparison, &r.comparison)
+        if let (Some(Limit::Reduction { .. }), Some(c), Some(cs)) =
+            (limit, comparison, &r.comparison)
             && c.is_upper()
         {
             cx.err("impossible_comparison", format!("impossible comparison: a reduction target is a lower bound, but the comparison is `{}`", c.symbol()), cs.span, "use `>=` (at least this reduction)", Some("`comparison: \">=\"` with `limit: {reduction: 10 %}` means at least 10 % below the baseline".into()));
@@ -396,9 +546,21 @@ fn validate(
 
     if let Some(w) = &r.warn_at {
         if !(w.value > 0.0 && w.value <= 1.0) {
-            cx.err("bad_warn_at", "`warn-at` is a utilisation between 0 and 1", w.span, "expected for example 0.9", None);
+            cx.err(
+                "bad_warn_at",
+                "`warn-at` is a utilisation between 0 and 1",
+                w.span,
+                "expected for example 0.9",
+                None,
+            );
         } else if metric.is_some_and(|m| !m.unit().is_ratio_scale()) {
-            cx.err("impossible_comparison", "a warning threshold needs a utilisation, and a level in dB has none", w.span, "remove `warn-at`", None);
+            cx.err(
+                "impossible_comparison",
+                "a warning threshold needs a utilisation, and a level in dB has none",
+                w.span,
+                "remove `warn-at`",
+                None,
+            );
         }
     }
 
@@ -410,8 +572,15 @@ fn validate(
                 match TRACKS.iter().find(|k| k.as_str() == t.value) {
                     Some(&k) => kinds.push(k),
                     None => {
-                        let sugg = yaml::suggest(&t.value, TRACKS.iter().map(|k| k.as_str())).map(|s| format!("did you mean `{s}`?"));
-                        cx.err("bad_track", format!("unknown track kind `{}`", t.value), t.span, "expected `direct-fixation`, `floating-slab` or `sleeper`", sugg);
+                        let sugg = yaml::suggest(&t.value, TRACKS.iter().map(|k| k.as_str()))
+                            .map(|s| format!("did you mean `{s}`?"));
+                        cx.err(
+                            "bad_track",
+                            format!("unknown track kind `{}`", t.value),
+                            t.span,
+                            "expected `direct-fixation`, `floating-slab` or `sleeper`",
+                            sugg,
+                        );
                     }
                 }
             }
@@ -423,7 +592,13 @@ fn validate(
             if let (Some(a), Some(b)) = (when.speed_min, when.speed_max)
                 && a > b
             {
-                cx.err("bad_speed_range", "the speed range is empty: `min` is above `max`", s.span, "min > max", None);
+                cx.err(
+                    "bad_speed_range",
+                    "the speed range is empty: `min` is above `max`",
+                    s.span,
+                    "min > max",
+                    None,
+                );
             }
         }
     }
@@ -465,8 +640,11 @@ pub fn load(files: &[(String, String)]) -> Result<RuleSet, Problems> {
 
 /// The embedded default rule set (`rules/metro-elevated.yaml`).
 pub fn default_rules() -> RuleSet {
-    load(&[(super::DEFAULT_RULES_NAME.to_string(), super::DEFAULT_RULES.to_string())])
-        .expect("the shipped rule file is valid (tested)")
+    load(&[(
+        super::DEFAULT_RULES_NAME.to_string(),
+        super::DEFAULT_RULES.to_string(),
+    )])
+    .expect("the shipped rule file is valid (tested)")
 }
 
 #[cfg(test)]

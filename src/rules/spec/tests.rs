@@ -68,8 +68,16 @@ fn unknown_metric_points_at_it() {
     let p = &e.problems[0];
     assert_eq!(p.code, "trackcheck::rules::unknown_metric");
     let label = &p.labels[0];
-    assert_eq!(&text[label.offset()..label.offset() + label.len()], "rail.displacment.max");
-    assert!(p.help.as_ref().unwrap().contains("did you mean `rail.displacement.max`"));
+    assert_eq!(
+        &text[label.offset()..label.offset() + label.len()],
+        "rail.displacment.max"
+    );
+    assert!(
+        p.help
+            .as_ref()
+            .unwrap()
+            .contains("did you mean `rail.displacement.max`")
+    );
     insta::assert_snapshot!("unknown_metric", render(&e));
 }
 
@@ -96,7 +104,11 @@ fn collects_every_problem() {
     let codes: Vec<_> = e.problems.iter().map(|p| p.code.as_str()).collect();
     assert_eq!(
         codes,
-        ["trackcheck::rules::limit_unit", "trackcheck::rules::impossible_comparison", "trackcheck::rules::bad_severity"]
+        [
+            "trackcheck::rules::limit_unit",
+            "trackcheck::rules::impossible_comparison",
+            "trackcheck::rules::bad_severity"
+        ]
     );
     let l = &e.problems[0].labels[0];
     assert_eq!(&text[l.offset()..l.offset() + l.len()], "4 kN");
@@ -123,7 +135,10 @@ fn structural_problems() {
     );
     let e = parse_file("r.yaml", &text, &[]).unwrap_err();
     let codes: Vec<_> = e.problems.iter().map(|p| p.code.as_str()).collect();
-    assert!(codes.contains(&"trackcheck::rules::duplicate_id"), "{codes:?}");
+    assert!(
+        codes.contains(&"trackcheck::rules::duplicate_id"),
+        "{codes:?}"
+    );
     assert!(codes.contains(&"trackcheck::rules::bad_track"), "{codes:?}");
     assert!(codes.iter().any(|c| c.contains("unknown_key")), "{codes:?}");
     assert!(codes.contains(&"trackcheck::rules::missing"), "{codes:?}");
@@ -137,6 +152,37 @@ fn db_metric_rejects_ratio_rules() {
         .replace("comparison: \"<=\"", "comparison: \">=\"")
         .replace("limit: 4 mm", "limit: {reduction: 10 %}\n    warn-at: 0.9");
     let e = parse_file("r.yaml", &text, &[]).unwrap_err();
-    let n = e.problems.iter().filter(|p| p.code == "trackcheck::rules::impossible_comparison").count();
+    let n = e
+        .problems
+        .iter()
+        .filter(|p| p.code == "trackcheck::rules::impossible_comparison")
+        .count();
     assert_eq!(n, 2, "{:?}", e.problems);
+}
+
+/// docs/rule-reference.md documents every metric, every design property and every shipped rule.
+#[test]
+fn reference_documents_registry() {
+    let doc = include_str!("../../../docs/rule-reference.md");
+    for m in crate::metrics::METRICS {
+        assert!(
+            doc.contains(&format!("`{}`", m.id())),
+            "metric {} undocumented",
+            m.id()
+        );
+    }
+    for p in crate::rules::DESIGN_PROPERTIES {
+        assert!(
+            doc.contains(&format!("`{}`", p.id)),
+            "property {} undocumented",
+            p.id
+        );
+    }
+    for r in default_rules().rules {
+        assert!(
+            doc.contains(&format!("`{}`", r.id)),
+            "rule {} undocumented",
+            r.id
+        );
+    }
 }

@@ -9,10 +9,10 @@ schema: trackcheck-rules/1
 title: Elevated metro track, vertical dynamics
 rules:
   - id: rail-displacement
-    title: Max vertical rail displacement at the wheel (floating slab track)
+    title: Max vertical rail displacement at the wheel, relative to the girder (floating slab track)
     document: CJJ/T 191-2012 Technical code for floating slab track
     clause: clause not seen
-    metric: rail.displacement.max
+    metric: track.deflection.max
     comparison: "<="
     limit: 4 mm
     severity: deny
@@ -21,7 +21,7 @@ rules:
       track: [floating-slab]
     confidence: unverified
     source: "codes.md T1: commonly quoted 4 mm; the code's scope page (yunbiaozhun.com/detail/1311914.html) was seen, the clause was not. Indirect support: Shenzhen line 6 rubber-spring FST, 3.4 mm 'meets the limit'."
-    notes: Rated axle load, operating speed; any floating slab type. Get the clause before relying on the value.
+    notes: "Rated axle load, operating speed; any floating slab type. Judged on the rail's displacement relative to the girder (the track's own deflection): the limit comes from floating slabs on a rigid base, and the girder's deflection is a bridge-code matter; `rail.displacement.max` (absolute) is reported beside it. Get the clause before relying on the value or this reading." 
     help: Stiffen the slab supports or the fasteners, or shorten the support spacing, to reduce the rail's dynamic deflection.
 
   - id: fastener-uplift

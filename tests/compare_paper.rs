@@ -118,9 +118,8 @@ fn check_latex(tex: &str) {
 fn three_presets_every_format() {
     let r = comparison();
 
-    // Acceptance facts that hold whatever the solver's fine detail: SSFS fails the 4 mm rule,
-    // DBB (the baseline) fails the reduction target with 0 %, every design's uplift is judged
-    // against its own clip force per rail seat.
+    // Acceptance (issue 4): SSFS fails the 4 mm rule, DBB (the baseline) fails the reduction
+    // target with 0 %, every design's uplift is judged against its own clip force per rail seat.
     let f = r.finding("rail-displacement", "ssfs").unwrap();
     assert_eq!(f.effect, "fail");
     let f = r.finding("bearing-reaction-reduction", "dbb").unwrap();
@@ -131,6 +130,10 @@ fn three_presets_every_format() {
         assert_eq!(f.limit.as_ref().unwrap().value, clip, "{design}");
         assert!(f.utilisation.is_some());
     }
+    // RPFS, the paper's balanced choice, ranks first and fails no deny rule.
+    assert_eq!(r.designs[0].name, "rpfs", "{:?}", r.ranking);
+    assert_ne!(r.designs[0].verdict_label, "FAIL", "{:?}", r.ranking);
+    assert_ne!(r.finding("rail-displacement", "rpfs").unwrap().effect, "fail");
     let rpfs = r.finding("bearing-reaction-reduction", "rpfs").unwrap();
     assert!(
         rpfs.reduction.as_ref().unwrap().achieved > 0.10,

@@ -121,6 +121,9 @@ pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<So
     if !ok {
         return None;
     }
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        eprintln!("solving {} design(s) in parallel…", designs.len());
+    }
     let results: Vec<_> = designs.par_iter().map(crate::solve::solve).collect();
     let mut solutions = Vec::new();
     for (d, r) in designs.iter().zip(results) {

@@ -182,11 +182,11 @@ impl Metric for BearingForceBandLevelMax {
     fn doc(&self) -> &'static str {
         "Highest one-third-octave band level of the train-induced bearing force, either bearing, \
          over the bands from 1 Hz up to the solver's frequency limit.\n\
-         Unit: dB re 1 N.\n\
+         Unit: dB re (1 N)²·s.\n\
          Computed: from the bearing force spectrum |F(f)| (N·s on the ω grid): band energy \
-         E_b = 2·∫_band |F(f)|² df, band level 10·log10(E_b/(T_w · (1 N)²)) with T_w the passage \
-         window (`1/Δf`), i.e. the mean-square force over the window carried by the band. Base-10 \
-         bands, centres 10^(n/10) Hz, reported by their nominal centre."
+         E_b = 2·∫_band |F(f)|² df, band exposure level 10·log10(E_b/((1 N)²·1 s)): the band's \
+         share of ∫F² dt over the whole passage (independent of the solver's window length). \
+         Base-10 bands, centres 10^(n/10) Hz, reported by their nominal centre."
     }
     fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let mut best: Option<(f64, Location)> = None;
@@ -259,8 +259,8 @@ mod tests {
         assert!((total - (expected - 50e3)).abs() < 1e-3);
     }
 
-    /// A 2 Hz tone of amplitude A in the bearing force lands in the 2 Hz band at
-    /// 10·log10(A²/2) dB re 1 N.
+    /// A 2 Hz tone of amplitude A over the 16 s window lands in the 2 Hz band at
+    /// 10·log10(A²·16/2) dB re (1 N)²·s.
     #[test]
     fn band_level_of_tone() {
         let d = rpfs_design("a");
@@ -275,7 +275,7 @@ mod tests {
         let m = BearingForceBandLevelMax.measure(&d, &s).unwrap();
         let a: f64 = 400e3; // swing of the left bearing
         assert!(
-            (m.value - 10.0 * (a * a / 2.0).log10()).abs() < 1e-9,
+            (m.value - 10.0 * (a * a * 16.0 / 2.0).log10()).abs() < 1e-9,
             "{}",
             m.value
         );

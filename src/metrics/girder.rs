@@ -180,10 +180,11 @@ impl Metric for GirderAccelerationBandLevelMax {
     fn doc(&self) -> &'static str {
         "Highest one-third-octave band level of the girder mid-span acceleration over the bands \
          from 1 Hz up to the solver's frequency limit (unweighted; not a VLz receiver level).\n\
-         Unit: dB re 10⁻⁶ m/s².\n\
+         Unit: dB re (10⁻⁶ m/s²)²·s.\n\
          Computed: from the acceleration spectrum |A(f)| (m/s on the ω grid): band energy \
-         E_b = 2·∫_band |A(f)|² df, level 10·log10(E_b/(T_w·a₀²)), T_w the passage window, \
-         a₀ = 10⁻⁶ m/s². Base-10 bands, reported by their nominal centre."
+         E_b = 2·∫_band |A(f)|² df, band exposure level 10·log10(E_b/(a₀²·1 s)), a₀ = 10⁻⁶ m/s²: \
+         the band's share of ∫a² dt over the whole passage. Base-10 bands, reported by their \
+         nominal centre."
     }
     fn measure(&self, d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
         let sig = s.passage.girder_acceleration.as_ref().ok_or(NO_GIRDER)?;
@@ -243,7 +244,8 @@ mod tests {
         assert!((fc - 9.0 * f1).abs() < 1e-12);
     }
 
-    /// The 60 Hz tone of 1.2 m/s² is the loudest band: 10·log10(1.2²/2/1e-12) dB in the 63 Hz band.
+    /// The 60 Hz tone of 1.2 m/s² over the 16 s window is the loudest band:
+    /// 10·log10(1.2²·16/2/1e-12) dB in the 63 Hz band.
     #[test]
     fn acceleration_band_level() {
         let d = rpfs_design("a");
@@ -255,7 +257,7 @@ mod tests {
             },
         );
         let m = GirderAccelerationBandLevelMax.measure(&d, &s).unwrap();
-        let expected = 10.0 * (1.2f64.powi(2) / 2.0 / 1e-12).log10();
+        let expected = 10.0 * (1.2f64.powi(2) * 16.0 / 2.0 / 1e-12).log10();
         assert!((m.value - expected).abs() < 1e-9);
         assert_eq!(m.at.unwrap().band_hz, Some(63.0));
     }

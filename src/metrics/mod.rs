@@ -69,6 +69,7 @@ pub trait Metric: Sync {
 /// Every metric, in report order.
 pub static METRICS: &[&dyn Metric] = &[
     &wheel::RailDisplacementMax,
+    &wheel::TrackDeflectionMax,
     &wheel::WheelForceMax,
     &wheel::WheelUnloadingRate,
     &fastener::FastenerCompressionMax,

@@ -62,6 +62,9 @@ pub fn grid_offset(spectrum: &Spectrum) -> f64 {
     if (r - 0.5).abs() < 0.25 { 0.5 } else { 0.0 }
 }
 
+/// Reference time of the band exposure levels, s.
+pub const EXPOSURE_TIME_S: f64 = 1.0;
+
 /// One one-third-octave band and its level.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct BandLevel {
@@ -73,7 +76,7 @@ pub struct BandLevel {
     pub lower_hz: f64,
     /// Upper band edge `centre·10^(1/20)`, Hz.
     pub upper_hz: f64,
-    /// Band level `10·log10(x²_rms,band / x²_ref)`, dB.
+    /// Band exposure level `10·log10(E_b / (x_ref²·1 s))`, dB.
     pub level_db: f64,
 }
 
@@ -82,12 +85,13 @@ const NOMINAL: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
 
 /// One-third-octave band levels of a passage quantity from its spectrum.
 ///
-/// `spectrum` holds `|X(f)|` (SI × s) on a uniform grid of step `Δf`; the window length is
-/// `T_w = 1/Δf`. The band energy is `E_b = 2·∫_band |X(f)|² df` (the factor 2 adds the
-/// negative frequencies; by Parseval `∫x² dt = ∫|X|² df` over all f), integrated with each
-/// value standing for the interval `f ± Δf/2`, split across band edges in proportion. The
-/// band level is `10·log10(E_b/(T_w·x_ref²))`: the mean-square value over the window carried by
-/// the band, against `x_ref` (SI). Bands are base-10 (centres `10^(n/10)` Hz) from the 1 Hz band
+/// `spectrum` holds `|X(f)|` (SI × s) on a uniform grid of step `Δf`. The band energy is
+/// `E_b = 2·∫_band |X(f)|² df` (the factor 2 adds the negative frequencies; by Parseval
+/// `∫x² dt = ∫|X|² df` over all f), integrated with each value standing for the interval
+/// `f ± Δf/2`, split across band edges in proportion. The band level is the exposure level
+/// `10·log10(E_b/(x_ref²·1 s))`: the band's share of `∫x² dt` over the whole passage, against
+/// `x_ref` (SI) and 1 s. Unlike a mean square over the window it does not depend on the
+/// solver's window length `1/Δf`, so designs solved with different ring sizes compare fairly. Bands are base-10 (centres `10^(n/10)` Hz) from the 1 Hz band
 /// up to the last band whose upper edge lies inside the spectrum and at or below `max_hz` (the
 /// solver's frequency limit: above it the spectrum holds no resolved wheel/rail force). A band with no energy has level
 /// −∞ and is reported as such by the caller.
@@ -96,7 +100,6 @@ pub fn third_octave_levels(spectrum: &Spectrum, reference: f64, max_hz: f64) -> 
     if spectrum.values.is_empty() || df <= 0.0 {
         return Vec::new();
     }
-    let window = 1.0 / df;
     let f_max = (spectrum.frequency(spectrum.values.len() - 1) + df / 2.0).min(max_hz);
     let mut bands = Vec::new();
     for n in 0.. {
@@ -119,7 +122,7 @@ pub fn third_octave_levels(spectrum: &Spectrum, reference: f64, max_hz: f64) -> 
             centre_hz: centre,
             lower_hz: lower,
             upper_hz: upper,
-            level_db: 10.0 * (energy / (window * reference * reference)).log10(),
+            level_db: 10.0 * (energy / (reference * reference * EXPOSURE_TIME_S)).log10(),
         });
     }
     bands
@@ -173,8 +176,9 @@ mod tests {
         assert!((peak - 1.5).abs() < 1e-9, "peak {peak}");
     }
 
-    /// A pure tone `A·cos(2πf₁t)` over a window `T_w` has `|X(f₁)| = A·T_w/2`; its band level is
-    /// `10·log10(A²/2 / x_ref²)` in the band holding f₁ and nothing elsewhere.
+    /// A pure tone `A·cos(2πf₁t)` over a window `T_w` has `|X(f₁)| = A·T_w/2` and energy
+    /// `∫x² dt = A²·T_w/2`; its band exposure level is `10·log10(A²·T_w/2 / (x_ref²·1 s))` in the
+    /// band holding f₁, and no other band has energy.
     #[test]
     fn third_octave_level_of_pure_tone() {
         let window = 20.0;
@@ -191,7 +195,7 @@ mod tests {
             values,
         };
         let bands = third_octave_levels(&spec, xref, f64::INFINITY);
-        let expected = 10.0 * (a * a / 2.0 / (xref * xref)).log10();
+        let expected = 10.0 * (a * a * window / 2.0 / (xref * xref)).log10();
         let band63 = bands.iter().find(|b| b.nominal_hz == 63.0).unwrap();
         assert!(
             (band63.level_db - expected).abs() < 1e-9,

@@ -70,6 +70,9 @@ pub fn rpfs_design(name: &str) -> Design {
 pub struct Knobs {
     /// Peak rail displacement of wheel 2 (others 80 % of it), m.
     pub rail_peak: f64,
+    /// Girder displacement under every wheel (constant), m; `rail_peak − girder_under_wheel` is
+    /// the track deflection of wheel 2.
+    pub girder_under_wheel: f64,
     /// Dynamic force swing of every wheel (cosine amplitude), N.
     pub force_swing: f64,
     /// Model (two-rail) uplift of fastener 7 (others half), N.
@@ -92,6 +95,7 @@ impl Default for Knobs {
     fn default() -> Self {
         Knobs {
             rail_peak: 3.5e-3,
+            girder_under_wheel: 1.0e-3,
             force_swing: 20e3,
             uplift_model: 8e3,
             compression_model: 150e3,
@@ -197,6 +201,11 @@ pub fn solution(design: &Design, k: &Knobs) -> Solution {
                     step: dt,
                     values: disp,
                 },
+                girder_displacement: Some(Series {
+                    start: 0.0,
+                    step: dt,
+                    values: vec![k.girder_under_wheel; n],
+                }),
             }
         })
         .collect();

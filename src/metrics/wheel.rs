@@ -63,6 +63,50 @@ impl Metric for RailDisplacementMax {
     }
 }
 
+/// Largest deflection of the track itself (rail relative to girder) under any wheel.
+pub struct TrackDeflectionMax;
+
+impl Metric for TrackDeflectionMax {
+    fn id(&self) -> &'static str {
+        "track.deflection.max"
+    }
+    fn title(&self) -> &'static str {
+        "max rail displacement relative to the girder"
+    }
+    fn unit(&self) -> Unit {
+        Unit::Length
+    }
+    fn doc(&self) -> &'static str {
+        "Largest deflection of the track itself under any wheel: the rail's downward \
+         displacement minus the girder's displacement under the same wheel at the same instant, \
+         i.e. the compression of fasteners, slab and supports (with the slab's bending). This is \
+         what a floating slab track's rail-displacement limit bounds (those limits come from \
+         tracks on a rigid base, where rail and track deflection coincide); the girder's own \
+         deflection is limited separately by bridge codes. On rigid ground it equals \
+         `rail.displacement.max`.\n\
+         Unit: mm (computed in m).\n\
+         Computed: maximum over every wheel and sample of `WheelResult::track_deflection()` \
+         (`rail_displacement − girder_displacement` under the wheel) over one span period; the \
+         location names the wheel and its position in the span."
+    }
+    fn measure(&self, _d: &Design, s: &Solution) -> Result<Measurement, Unavailable> {
+        let deflections: Vec<Series> = s.wheels.iter().map(WheelResult::track_deflection).collect();
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (j, d) in deflections.iter().enumerate() {
+            for (i, &v) in d.values.iter().enumerate() {
+                if v.is_finite() && best.is_none_or(|b| v > b.2) {
+                    best = Some((j, i, v));
+                }
+            }
+        }
+        let (j, i, v) = best.ok_or(Unavailable("the solution has no wheels"))?;
+        Ok(Measurement {
+            value: v,
+            at: Some(wheel_location(s, j, i)),
+        })
+    }
+}
+
 /// Largest wheel/rail contact force of any wheel.
 pub struct WheelForceMax;
 
@@ -145,6 +189,28 @@ mod tests {
         let m = RailDisplacementMax.measure(&d, &s).unwrap();
         assert!((m.value - 4.2e-3).abs() < 1e-12);
         assert_eq!(m.at.unwrap().item, "wheel 3");
+    }
+
+    /// Track deflection is rail minus girder displacement under the wheel: 4.2 − 1.5 mm.
+    #[test]
+    fn track_deflection_subtracts_girder() {
+        let d = rpfs_design("a");
+        let s = solution(
+            &d,
+            &Knobs {
+                rail_peak: 4.2e-3,
+                girder_under_wheel: 1.5e-3,
+                ..Knobs::default()
+            },
+        );
+        let m = TrackDeflectionMax.measure(&d, &s).unwrap();
+        assert!((m.value - 2.7e-3).abs() < 1e-12, "{}", m.value);
+        assert_eq!(m.at.unwrap().item, "wheel 3");
+        let mut s2 = s.clone();
+        s2.wheels
+            .iter_mut()
+            .for_each(|w| w.girder_displacement = None);
+        assert!((TrackDeflectionMax.measure(&d, &s2).unwrap().value - 4.2e-3).abs() < 1e-12);
     }
 
     /// A force `P̄ + A·cos` has unloading rate `A/P̄` and maximum `P̄ + A`.

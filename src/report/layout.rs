@@ -256,7 +256,7 @@ pub fn sections(report: &Report) -> Vec<Section> {
             title: format!("One-third-octave band levels: {}", b.quantity),
             level: 3,
             paragraphs: vec![format!(
-                "Band levels in {} (mean square over the passage window per band).",
+                "Band exposure levels in {}: each band's share of the integral of the squared signal over the whole passage.",
                 b.reference
             )],
             grid: Some(Grid {
@@ -268,13 +268,15 @@ pub fn sections(report: &Report) -> Vec<Section> {
         });
     }
 
-    out.push(Section {
-        title: "How the designs are ranked".into(),
-        level: 2,
-        paragraphs: vec![report.ranking[0].clone()],
-        grid: None,
-        bullets: report.ranking[1..].to_vec(),
-    });
+    if report.kind == Kind::Compare {
+        out.push(Section {
+            title: "How the designs are ranked".into(),
+            level: 2,
+            paragraphs: vec![report.ranking[0].clone()],
+            grid: None,
+            bullets: report.ranking[1..].to_vec(),
+        });
+    }
     out.push(Section {
         title: "Notes".into(),
         level: 2,

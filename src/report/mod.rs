@@ -246,7 +246,7 @@ pub struct MetricCell {
 pub struct BandTable {
     /// What (`left bearing force`).
     pub quantity: String,
-    /// dB reference (`dB re 1 N`).
+    /// dB reference (`dB re (1 N)²·s`).
     pub reference: String,
     /// Design names, ranked order.
     pub designs: Vec<String>,
@@ -745,14 +745,14 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     let specs: [(&str, String, f64, Unit, Pick); 2] = [
         (
             "left bearing force",
-            format!("dB re {} N", fmt::number(FORCE_LEVEL_REFERENCE_N)),
+            format!("dB re ({} N)²·s", fmt::number(FORCE_LEVEL_REFERENCE_N)),
             FORCE_LEVEL_REFERENCE_N,
             Unit::Decibel,
             |s| s.passage.bearing_left.as_ref(),
         ),
         (
             "girder mid-span acceleration",
-            "dB re 1e-6 m/s²".to_string(),
+            "dB re (1e-6 m/s²)²·s".to_string(),
             ACCELERATION_LEVEL_REFERENCE,
             Unit::Decibel,
             |s| s.passage.girder_acceleration.as_ref(),
@@ -802,4 +802,3 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     }
     out
 }
-

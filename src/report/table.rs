@@ -28,12 +28,30 @@ pub fn wrap(text: &str, width: usize, indent: &str) -> String {
     out
 }
 
+/// Breaks a long kebab-case header after its hyphens so that wide rule tables stay narrow:
+/// `bearing-reaction-reduction` → `bearing-` / `reaction-` / `reduction`.
+fn header_lines(h: &str) -> String {
+    if h.chars().count() <= 12 || !h.contains('-') {
+        return h.to_string();
+    }
+    let mut lines: Vec<String> = vec![String::new()];
+    for part in h.split_inclusive('-') {
+        let last = lines.last_mut().expect("one line");
+        if !last.is_empty() && last.chars().count() + part.chars().count() > 13 {
+            lines.push(part.to_string());
+        } else {
+            last.push_str(part);
+        }
+    }
+    lines.join("\n")
+}
+
 fn grid_table(g: &Grid) -> Table {
     let mut t = Table::new();
     t.load_style(UTF8_FULL_CONDENSED)
         .force_no_tty()
         .set_content_arrangement(ContentArrangement::Disabled)
-        .set_header(g.header.clone());
+        .set_header(g.header.iter().map(|h| header_lines(h)).collect::<Vec<_>>());
     for r in &g.rows {
         t.add_row(r.clone());
     }

@@ -133,7 +133,10 @@ fn three_presets_every_format() {
     // RPFS, the paper's balanced choice, ranks first and fails no deny rule.
     assert_eq!(r.designs[0].name, "rpfs", "{:?}", r.ranking);
     assert_ne!(r.designs[0].verdict_label, "FAIL", "{:?}", r.ranking);
-    assert_ne!(r.finding("rail-displacement", "rpfs").unwrap().effect, "fail");
+    assert_ne!(
+        r.finding("rail-displacement", "rpfs").unwrap().effect,
+        "fail"
+    );
     let rpfs = r.finding("bearing-reaction-reduction", "rpfs").unwrap();
     assert!(
         rpfs.reduction.as_ref().unwrap().achieved > 0.10,

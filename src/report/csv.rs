@@ -7,7 +7,7 @@ use std::io;
 
 use super::Report;
 
-const HEADER: [&str; 22] = [
+const HEADER: [&str; 23] = [
     "rank",
     "design",
     "verdict",
@@ -22,6 +22,7 @@ const HEADER: [&str; 22] = [
     "effect",
     "measured",
     "limit",
+    "limit_basis",
     "unit",
     "utilisation",
     "margin",
@@ -84,6 +85,7 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             f.effect.to_string(),
             num(f.measured.as_ref().map(|v| v.value)),
             num(f.limit.as_ref().map(|v| v.value)),
+            f.limit_basis.clone().unwrap_or_default(),
             unit.to_string(),
             num(f.utilisation),
             num(f.margin.as_ref().map(|v| v.value)),

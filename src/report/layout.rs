@@ -160,10 +160,11 @@ pub fn sections(report: &Report) -> Vec<Section> {
                     f.design.clone(),
                     format!("{} {}", f.mark, f.status.as_str()),
                     measured,
-                    f.limit
-                        .as_ref()
-                        .map(|l| l.text.clone())
-                        .unwrap_or_else(|| "—".into()),
+                    match (&f.limit, &f.limit_basis) {
+                        (Some(l), Some(b)) => format!("{} ({b})", l.text),
+                        (Some(l), None) => l.text.clone(),
+                        (None, _) => "—".into(),
+                    },
                     f.utilisation_text.clone(),
                     f.margin
                         .as_ref()

@@ -201,6 +201,8 @@ pub struct FindingRow {
     pub measured: Option<Value>,
     /// Limit the value was compared with.
     pub limit: Option<Value>,
+    /// Where a limit taken from the design comes from (`WJ-7B clip force per rail seat`).
+    pub limit_basis: Option<String>,
     /// Utilisation.
     pub utilisation: Option<f64>,
     /// Its text (`0.90`, `—`).
@@ -571,6 +573,16 @@ pub fn build(input: BuildInput<'_>) -> Report {
                 mark,
                 measured: f.measured.as_ref().map(|m| Value::si(m.value, unit)),
                 limit: f.limit.map(|l| Value::si(l, unit)),
+                limit_basis: match rule.limit {
+                    Limit::Design { property, .. } if f.limit.is_some() => {
+                        Some(if property.id == "fastener.clip-force-per-seat" {
+                            format!("{} clip force per rail seat", designs[d].fastener.type_name)
+                        } else {
+                            format!("design {}", property.id)
+                        })
+                    }
+                    _ => None,
+                },
                 utilisation: f.utilisation.map(|u| fmt::round_sig(u, 6)),
                 utilisation_text: f
                     .utilisation

@@ -1,12 +1,11 @@
 //! `trackcheck compare DESIGN...`: solve several designs, evaluate the rules, print a ranked
 //! report. Also holds what `check` shares with it: loading rules and designs, solving in
-//! parallel, writing the report.
+//! sequence, writing the report.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
-use rayon::prelude::*;
 
 use super::{EXIT_INPUT, Ui, out};
 use crate::model::Design;
@@ -17,7 +16,7 @@ use crate::solve::Solution;
 /// Arguments of `trackcheck compare`.
 #[derive(Debug, Args)]
 #[command(
-    long_about = "Solve several designs (in parallel), evaluate the design rules on each, and \
+    long_about = "Solve several designs (one after the other, each solve using every core), evaluate the design rules on each, and \
 print a ranked comparison: one row per design with its verdict and the value of every rule, \
 one table per rule across the designs, every metric, one-third-octave band levels, and how \
 the ranking was made.\n\n\
@@ -99,7 +98,7 @@ pub fn load_rules(paths: &[PathBuf], ui: &Ui) -> Option<RuleSet> {
     }
 }
 
-/// Loads every design (printing all their problems), then solves them in parallel; results
+/// Loads every design (printing all their problems), then solves them one at a time (each solve uses every core); results
 /// come back in input order.
 pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<Solution>)> {
     let mut designs = Vec::new();
@@ -122,9 +121,11 @@ pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<So
         return None;
     }
     if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        eprintln!("solving {} design(s) in parallel…", designs.len());
+        eprintln!("solving {} design(s)…", designs.len());
     }
-    let results: Vec<_> = designs.par_iter().map(crate::solve::solve).collect();
+    // One design at a time: each solve already runs its frequency sweep on every core, and
+    // solving designs side by side would multiply the peak memory.
+    let results: Vec<_> = designs.iter().map(crate::solve::solve).collect();
     let mut solutions = Vec::new();
     for (d, r) in designs.iter().zip(results) {
         match r {

@@ -115,6 +115,12 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A value for a data file (histories and spectra in SI units): six significant figures in
+/// exponent notation, so columns line up and files are stable under last-digit noise.
+pub fn data(v: f64) -> String {
+    format!("{v:.5e}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,10 +152,4 @@ mod tests {
         assert_eq!(round_sig(0.1 + 0.2, 6), 0.3);
         assert_eq!(round_sig(-1.23456789e-5, 6), -1.23457e-5);
     }
-}
-
-/// A value for a data file (histories and spectra in SI units): six significant figures in
-/// exponent notation, so columns line up and files are stable under last-digit noise.
-pub fn data(v: f64) -> String {
-    format!("{v:.5e}")
 }

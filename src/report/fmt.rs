@@ -18,13 +18,21 @@ pub fn round_sig(v: f64, sig: i32) -> f64 {
     let scale = 10f64.powi(sig - 1 - mag);
     let r = (v * scale).round() / scale;
     // Print-and-parse removes the binary noise left by the division.
-    format!("{:.*e}", (sig - 1).max(0) as usize, r).parse().unwrap_or(r)
+    format!("{:.*e}", (sig - 1).max(0) as usize, r)
+        .parse()
+        .unwrap_or(r)
 }
 
 /// Three significant figures, plain notation.
 pub fn number(v: f64) -> String {
     if !v.is_finite() {
-        return if v.is_nan() { "—".into() } else if v > 0.0 { "∞".into() } else { "−∞".into() };
+        return if v.is_nan() {
+            "—".into()
+        } else if v > 0.0 {
+            "∞".into()
+        } else {
+            "−∞".into()
+        };
     }
     if v == 0.0 {
         return "0".into();
@@ -34,7 +42,10 @@ pub fn number(v: f64) -> String {
     let decimals = (2 - mag).clamp(0, 6) as usize;
     let s = format!("{r:.decimals$}");
     // "-0.00" never appears: a value that rounds to zero is zero.
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         "0".into()
     } else {
         s
@@ -104,6 +115,12 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A value for a data file (histories and spectra in SI units): six significant figures in
+/// exponent notation, so columns line up and files are stable under last-digit noise.
+pub fn data(v: f64) -> String {
+    format!("{v:.5e}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,10 +152,4 @@ mod tests {
         assert_eq!(round_sig(0.1 + 0.2, 6), 0.3);
         assert_eq!(round_sig(-1.23456789e-5, 6), -1.23457e-5);
     }
-}
-
-/// A value for a data file (histories and spectra in SI units): six significant figures in
-/// exponent notation, so columns line up and files are stable under last-digit noise.
-pub fn data(v: f64) -> String {
-    format!("{v:.5e}")
 }

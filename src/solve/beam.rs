@@ -183,7 +183,8 @@ impl BeamLine {
         for (li, &load) in loads.iter().enumerate() {
             rhs.iter_mut().for_each(|v| *v = [Z; 2]);
             rhs[load][0] = c64::new(1.0, 0.0);
-            for i in 1..n {
+            // The forward sweep leaves the zeros ahead of the unit load untouched.
+            for i in load + 1..n {
                 let t = mulv(&lmul[i], rhs[i - 1]);
                 rhs[i][0] -= t[0];
                 rhs[i][1] -= t[1];

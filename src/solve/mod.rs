@@ -31,7 +31,7 @@ use damping::{DampingLaw, Part};
 use lower::LowerStructure;
 
 /// Grid points per parallel work item (fixed, so results do not depend on the thread count).
-const CHUNK: usize = 16;
+const CHUNK: usize = 64;
 /// Decay the ring period must cover, dB (method.md §3).
 const RING_DECAY_DB: f64 = 60.0;
 /// Minimum ring length beyond twice the train length, m.

@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod figures;
 pub mod input;
 pub mod model;
 pub mod solve;

@@ -68,6 +68,12 @@ pub struct ReportArgs {
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
+    /// Also write a tender annex to DIR: a self-contained DIR/index.html (every figure inline as
+    /// SVG, input parameter tables, rule sources; prints on A4), the report as DIR/report.md,
+    /// DIR/report.csv and DIR/report.tex, and each figure as an SVG file under DIR/figures/.
+    #[arg(long = "report", value_name = "DIR")]
+    pub report_dir: Option<PathBuf>,
+
     /// Count warnings (a warn rule failing, or a rule at or above its warning threshold) as
     /// failures: exit 1 if any.
     #[arg(long)]
@@ -122,7 +128,16 @@ pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<So
     }
     // One design at a time: each solve already runs its frequency sweep on every core, and
     // solving designs side by side would multiply the peak memory.
-    let results: Vec<_> = designs.iter().map(crate::solve::solve).collect();
+    let progress = Progress::new(designs.len());
+    let results: Vec<_> = designs
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            progress.start(i, &d.name);
+            crate::solve::solve(d)
+        })
+        .collect();
+    progress.done();
     let mut solutions = Vec::new();
     for (d, r) in designs.iter().zip(results) {
         match r {
@@ -159,6 +174,76 @@ pub fn write_report(report: &report::Report, format: Format, output: Option<&Pat
     }
 }
 
+/// A one-line progress indicator on stderr, shown only when stderr is a terminal.
+struct Progress {
+    total: usize,
+    on: bool,
+    started: std::time::Instant,
+}
+
+impl Progress {
+    fn new(total: usize) -> Progress {
+        use std::io::IsTerminal;
+        Progress { total, on: std::io::stderr().is_terminal(), started: std::time::Instant::now() }
+    }
+    fn start(&self, i: usize, name: &str) {
+        if self.on {
+            eprint!(
+                "\r\x1b[Ksolving {}/{}: {name} ({:.0} s elapsed)",
+                i + 1,
+                self.total,
+                self.started.elapsed().as_secs_f64()
+            );
+        }
+    }
+    fn done(&self) {
+        if self.on {
+            eprint!("\r\x1b[K");
+        }
+    }
+}
+
+/// Writes the annex directory (figures per design and overlaid, tables, parameters).
+pub fn write_annex(
+    dir: &Path,
+    report: &report::Report,
+    rules: &RuleSet,
+    designs: &[Design],
+    solutions: &[Solution],
+    baseline: Option<usize>,
+) -> bool {
+    let overlay = crate::figures::figures(designs, solutions, baseline, Some(rules));
+    let per_design: Vec<Vec<crate::figures::Figure>> = if designs.len() > 1 {
+        designs
+            .iter()
+            .zip(solutions)
+            .enumerate()
+            .map(|(i, (d, s))| {
+                let mut figs =
+                    crate::figures::figures(std::slice::from_ref(d), std::slice::from_ref(s), None, Some(rules));
+                // Element ids stay unique in the page that inlines every figure.
+                for f in &mut figs {
+                    f.chart.id = format!("d{}-{}", i + 1, f.chart.id);
+                }
+                figs
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let input = report::annex::AnnexInput { report, designs, overlay: &overlay, per_design: &per_design };
+    match report::annex::write_dir(dir, &input) {
+        Ok(files) => {
+            eprintln!("wrote {} ({} files)", dir.join("index.html").display(), files.len());
+            true
+        }
+        Err(e) => {
+            eprintln!("error: cannot write the annex to {}: {e}", dir.display());
+            false
+        }
+    }
+}
+
 /// Evaluates, builds, writes; returns the exit code.
 pub fn finish(
     kind: Kind,
@@ -177,6 +262,11 @@ pub fn finish(
     let report = report::build(BuildInput { kind, rules, designs, solutions, evaluation: &evaluation });
     if !write_report(&report, args.format, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
+    }
+    if let Some(dir) = &args.report_dir {
+        if !write_annex(dir, &report, rules, designs, solutions, baseline) {
+            return ExitCode::from(EXIT_INPUT);
+        }
     }
     if args.output.is_some() || !args.format.is_human_readable() {
         eprintln!("{}", report.summary);

@@ -35,6 +35,15 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
     writeln!(out, "<style>{STYLE}</style>")?;
     writeln!(out, "</head>")?;
     writeln!(out, "<body>")?;
+    write_sections(report, out)?;
+    writeln!(out, "</body>")?;
+    writeln!(out, "</html>")?;
+    Ok(())
+}
+
+/// Writes the report's sections (headings, paragraphs, tables, lists) as well-formed HTML
+/// elements, for [`emit`] and the annex.
+pub fn write_sections(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
     for s in sections(report) {
         let h = s.level.clamp(1, 6);
         writeln!(out, "<h{h}>{}</h{h}>", escape(&s.title))?;
@@ -71,7 +80,5 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             writeln!(out, "</ul>")?;
         }
     }
-    writeln!(out, "</body>")?;
-    writeln!(out, "</html>")?;
     Ok(())
 }

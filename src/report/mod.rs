@@ -5,6 +5,7 @@
 //! emitters only lay text out and cannot disagree on digits. Same input → byte-identical
 //! output: the report holds no maps, no timestamps and no paths other than those given.
 
+pub mod annex;
 pub mod csv;
 pub mod fmt;
 pub mod html;

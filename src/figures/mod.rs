@@ -1,0 +1,495 @@
+//! SVG figures of solutions, after the paper's Figures 6–12: one design alone, or several
+//! overlaid for a comparison (one colour per design, in input order).
+//!
+//! Every figure is a [`svg::Chart`]; each curve is a `<g class="series">` and each limit a
+//! `<g class="limit">`, both with a `<title>` naming them. Axes are in engineering units (kN,
+//! mm, m/s², Hz, dB); values are converted from the solution's SI units here.
+
+pub mod svg;
+
+use crate::metrics::FORCE_LEVEL_REFERENCE_N;
+use crate::metrics::signal::third_octave_levels;
+use crate::model::Design;
+use crate::report::fmt;
+use crate::rules::{Limit, RuleSet};
+use crate::solve::{Series, Signal, Solution};
+use svg::{Chart, Curve, LimitLine, PALETTE, decimate};
+
+/// Points kept per passage curve (min/max per bucket): enough for print, small files.
+const BUCKETS: usize = 700;
+
+/// The rail displacement limit used when no rule gives one: CJJ/T 191-2012 as quoted in
+/// rules/metro-elevated.yaml (unverified there).
+const RAIL_DISPLACEMENT_LIMIT_M: f64 = 4e-3;
+
+/// One figure: a file stem, a caption and the chart.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File stem and element id (`fig-rail-displacement`).
+    pub id: String,
+    /// Caption for the report.
+    pub caption: String,
+    /// The chart.
+    pub chart: Chart,
+}
+
+impl Figure {
+    /// The SVG text.
+    pub fn svg(&self) -> String {
+        self.chart.to_svg()
+    }
+}
+
+/// A design with its solution and its colour index.
+struct Item<'a> {
+    design: &'a Design,
+    solution: &'a Solution,
+    color: &'static str,
+}
+
+fn history_points(s: &Series, scale: f64) -> Vec<(f64, f64)> {
+    let pts: Vec<_> = s
+        .values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (s.abscissa(i), v * scale))
+        .collect();
+    decimate(&pts, BUCKETS)
+}
+
+/// Points of a wheel series against the wheel's position in its span, sorted by position.
+fn position_points(s: &Solution, wheel: usize, series: &Series, scale: f64) -> Vec<(f64, f64)> {
+    let w = &s.wheels[wheel];
+    let mut pts: Vec<_> = series
+        .values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (w.position_in_span(i, s.speed, s.span), v * scale))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts
+}
+
+fn curve(label: String, points: Vec<(f64, f64)>, color: &'static str) -> Curve {
+    Curve {
+        label,
+        points,
+        color,
+        dashed: false,
+        markers: false,
+    }
+}
+
+/// The rail displacement limit line: from the first rule on `rail.displacement.max` with an
+/// absolute limit, else the 4 mm of CJJ/T 191-2012.
+fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
+    let rule = rules.and_then(|r| {
+        r.rules.iter().find_map(|rule| match rule.limit {
+            Limit::Absolute { value } if rule.metric == "rail.displacement.max" => {
+                Some((rule, value))
+            }
+            _ => None,
+        })
+    });
+    match rule {
+        Some((rule, value)) => LimitLine {
+            label: format!(
+                "limit {} (rule {})",
+                crate::report::requirement(rule),
+                rule.id
+            ),
+            y: value * 1e3,
+            color: "#B00000",
+        },
+        None => LimitLine {
+            label: format!(
+                "limit ≤ {} mm (CJJ/T 191-2012)",
+                fmt::number(RAIL_DISPLACEMENT_LIMIT_M * 1e3)
+            ),
+            y: RAIL_DISPLACEMENT_LIMIT_M * 1e3,
+            color: "#B00000",
+        },
+    }
+}
+
+/// The wheel with the largest rail displacement (the one the rail-displacement metric reports).
+fn worst_rail_wheel(s: &Solution) -> usize {
+    let mut best = 0;
+    for (j, w) in s.wheels.iter().enumerate() {
+        if w.rail_displacement.max() > s.wheels[best].rail_displacement.max() {
+            best = j;
+        }
+    }
+    best
+}
+
+/// Every figure for `designs` (with their `solutions`, same order), overlaid; `baseline` is
+/// the design the insertion loss is measured against. `rules` supplies limit lines.
+pub fn figures(
+    designs: &[Design],
+    solutions: &[Solution],
+    baseline: Option<usize>,
+    rules: Option<&RuleSet>,
+) -> Vec<Figure> {
+    let items: Vec<Item> = designs
+        .iter()
+        .zip(solutions)
+        .enumerate()
+        .map(|(i, (design, solution))| Item {
+            design,
+            solution,
+            color: PALETTE[i % PALETTE.len()],
+        })
+        .collect();
+    let chart = |id: &str, title: &str, x: &str, y: &str| Chart {
+        id: id.to_string(),
+        title: title.to_string(),
+        x_label: x.to_string(),
+        y_label: y.to_string(),
+        curves: Vec::new(),
+        limits: Vec::new(),
+        categories: None,
+        include_zero: false,
+    };
+    let mut out = Vec::new();
+    let with_wheels: Vec<&Item> = items
+        .iter()
+        .filter(|it| !it.solution.wheels.is_empty())
+        .collect();
+
+    // Fig. 6: wheel/rail force spectrum of the leading wheel, k ≥ 1.
+    let mut c = chart(
+        "fig-force-spectrum",
+        "Wheel/rail force spectrum, leading wheel (cf. paper Fig. 6)",
+        "frequency (Hz)",
+        "wheel/rail force amplitude |P_k| (kN)",
+    );
+    c.include_zero = true;
+    for it in &with_wheels {
+        let sp = &it.solution.wheels[0].force_spectrum;
+        let max_hz = it.design.solver.max_frequency;
+        let pts = sp
+            .values
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(i, v)| (sp.frequency(i), v * 1e-3))
+            .filter(|p| p.0 <= max_hz)
+            .collect();
+        c.curves
+            .push(curve(format!("{}, wheel 1", it.design.name), pts, it.color));
+    }
+    out.push(Figure {
+        id: c.id.clone(),
+        caption:
+            "Two-sided harmonic magnitudes |P_k| of the leading wheel's wheel/rail force at k·f₀ \
+                  (f₀ = speed/span), k ≥ 1; the static load P₀ is left out."
+                .into(),
+        chart: c,
+    });
+
+    // Fig. 7: force against wheel position in the span.
+    let mut c = chart(
+        "fig-force-position",
+        "Wheel/rail force against wheel position in the span (cf. paper Fig. 7)",
+        "position of the leading wheel in the span, from the girder's left end (m)",
+        "wheel/rail force, compression + (kN)",
+    );
+    for it in &with_wheels {
+        let w = &it.solution.wheels[0];
+        c.curves.push(curve(
+            format!("{}, wheel 1", it.design.name),
+            position_points(it.solution, 0, &w.force, 1e-3),
+            it.color,
+        ));
+    }
+    out.push(Figure {
+        id: c.id.clone(),
+        caption: "Steady-state wheel/rail force of the leading wheel over one span, including the static load.".into(),
+        chart: c,
+    });
+
+    // Fig. 8: rail displacement at the wheel with the limit.
+    let mut c = chart(
+        "fig-rail-displacement",
+        "Rail displacement at the wheel (cf. paper Fig. 8)",
+        "position of the wheel in the span, from the girder's left end (m)",
+        "rail displacement under the wheel, downward + (mm)",
+    );
+    c.include_zero = true;
+    for it in &with_wheels {
+        let j = worst_rail_wheel(it.solution);
+        let w = &it.solution.wheels[j];
+        c.curves.push(curve(
+            format!("{}, wheel {}", it.design.name, j + 1),
+            position_points(it.solution, j, &w.rail_displacement, 1e3),
+            it.color,
+        ));
+    }
+    c.limits.push(rail_limit(rules));
+    out.push(Figure {
+        id: c.id.clone(),
+        caption: "Train-induced rail displacement under the wheel with the largest value, over one span, \
+                  against the rail displacement limit."
+            .into(),
+        chart: c,
+    });
+
+    // Fig. 9: fastener force history per seat, with the clip installation forces.
+    let mut c = chart(
+        "fig-fastener-force",
+        "Fastener force at the observed fastener (cf. paper Fig. 9)",
+        "time (s)",
+        "force per rail seat = ½ two-rail model force, compression + (kN)",
+    );
+    c.include_zero = true;
+    for it in &items {
+        let p = &it.solution.passage;
+        c.curves.push(curve(
+            format!(
+                "{}, fastener {} at {}",
+                it.design.name,
+                p.observed_fastener + 1,
+                fmt::position(p.observed_fastener_position)
+            ),
+            history_points(&p.fastener_force.history, 0.5e-3),
+            it.color,
+        ));
+        if let Some(clip) = it.design.fastener.clip_force_per_seat {
+            c.limits.push(LimitLine {
+                label: format!(
+                    "clip installation force {} per seat, {} (uplift limit)",
+                    fmt::quantity(clip * 1e-3, crate::metrics::Unit::Force),
+                    it.design.name
+                ),
+                y: -clip * 1e-3,
+                color: it.color,
+            });
+        }
+    }
+    out.push(Figure {
+        id: c.id.clone(),
+        caption: "Force of the observed fastener during the train passage, per rail seat (half the merged \
+                  two-rail model force; negative is uplift). Each dotted line is a design's clip installation \
+                  force as an uplift: a seat force below it means the clip lifts off."
+            .into(),
+        chart: c,
+    });
+
+    // Figs. 10–12: girder and bearings.
+    let signal_fig = |id: &str,
+                      title: &str,
+                      y: &str,
+                      caption: &str,
+                      pick: fn(&Solution) -> Option<&Signal>,
+                      scale: f64| {
+        let mut c = chart(id, title, "time (s)", y);
+        c.include_zero = true;
+        for it in &items {
+            if let Some(sig) = pick(it.solution) {
+                c.curves.push(curve(
+                    it.design.name.clone(),
+                    history_points(&sig.history, scale),
+                    it.color,
+                ));
+            }
+        }
+        (!c.curves.is_empty()).then(|| Figure {
+            id: id.to_string(),
+            caption: caption.to_string(),
+            chart: c,
+        })
+    };
+    out.extend(signal_fig(
+        "fig-girder-displacement",
+        "Girder mid-span displacement (cf. paper Fig. 10)",
+        "girder mid-span displacement, downward + (mm)",
+        "Train-induced girder displacement at mid-span during the passage (dead load not included).",
+        |s| s.passage.girder_displacement.as_ref(),
+        1e3,
+    ));
+    out.extend(signal_fig(
+        "fig-girder-acceleration",
+        "Girder mid-span acceleration (cf. paper Fig. 11)",
+        "girder mid-span acceleration, downward + (m/s²)",
+        "Girder acceleration at mid-span during the passage, unfiltered (the EN 1990 rule filters it at 30 Hz).",
+        |s| s.passage.girder_acceleration.as_ref(),
+        1.0,
+    ));
+
+    let mut c = chart(
+        "fig-bearing-reactions",
+        "Bearing reactions (cf. paper Fig. 12)",
+        "time (s)",
+        "train-induced bearing reaction, compression + (kN)",
+    );
+    c.include_zero = true;
+    for it in &items {
+        let p = &it.solution.passage;
+        for (side, sig, dashed) in [
+            ("left", &p.bearing_left, false),
+            ("right", &p.bearing_right, true),
+        ] {
+            if let Some(sig) = sig {
+                let mut cv = curve(
+                    format!("{}, {side} bearing", it.design.name),
+                    history_points(&sig.history, 1e-3),
+                    it.color,
+                );
+                cv.dashed = dashed;
+                c.curves.push(cv);
+            }
+        }
+    }
+    if !c.curves.is_empty() {
+        out.push(Figure {
+            id: c.id.clone(),
+            caption: "Reactions of both bearings of the girder during the passage (dead load not included); \
+                      solid left, dashed right."
+                .into(),
+            chart: c,
+        });
+    }
+
+    out.extend(band_figures(&items, baseline));
+    out
+}
+
+/// One-third-octave levels of both bearing forces, and the insertion loss of each design's left
+/// bearing force against the baseline's.
+fn band_figures(items: &[Item], baseline: Option<usize>) -> Vec<Figure> {
+    type Pick = fn(&Solution) -> Option<&Signal>;
+    let sides: [(&str, Pick, bool); 2] = [
+        ("left", |s| s.passage.bearing_left.as_ref(), false),
+        ("right", |s| s.passage.bearing_right.as_ref(), true),
+    ];
+    let levels = |it: &Item, pick: Pick| {
+        pick(it.solution)
+            .map(|sig| {
+                third_octave_levels(
+                    &sig.spectrum,
+                    FORCE_LEVEL_REFERENCE_N,
+                    it.design.solver.max_frequency,
+                )
+            })
+            .unwrap_or_default()
+    };
+    let all: Vec<[Vec<crate::metrics::signal::BandLevel>; 2]> = items
+        .iter()
+        .map(|it| [levels(it, sides[0].1), levels(it, sides[1].1)])
+        .collect();
+    let n = all
+        .iter()
+        .flat_map(|l| l.iter().map(Vec::len))
+        .max()
+        .unwrap_or(0);
+    if n == 0 {
+        return Vec::new();
+    }
+    let proto = all
+        .iter()
+        .flat_map(|l| l.iter())
+        .find(|l| l.len() == n)
+        .expect("a longest band list");
+    let categories: Vec<String> = proto
+        .iter()
+        .map(|b| {
+            fmt::frequency(b.nominal_hz)
+                .trim_end_matches(" Hz")
+                .to_string()
+        })
+        .collect();
+    let mut c = Chart {
+        id: "fig-bearing-bands".into(),
+        title: "One-third-octave bearing force levels".into(),
+        x_label: "one-third-octave band centre frequency (Hz)".into(),
+        y_label: format!(
+            "bearing force level (dB re {} N)",
+            fmt::number(FORCE_LEVEL_REFERENCE_N)
+        ),
+        curves: Vec::new(),
+        limits: Vec::new(),
+        categories: Some(categories.clone()),
+        include_zero: false,
+    };
+    for (it, lv) in items.iter().zip(&all) {
+        for (k, (side, _, dashed)) in sides.iter().enumerate() {
+            if lv[k].is_empty() {
+                continue;
+            }
+            let pts = lv[k]
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.level_db.is_finite())
+                .map(|(i, b)| (i as f64, b.level_db))
+                .collect();
+            c.curves.push(Curve {
+                label: format!("{}, {side} bearing", it.design.name),
+                points: pts,
+                color: it.color,
+                dashed: *dashed,
+                markers: true,
+            });
+        }
+    }
+    let mut out = vec![Figure {
+        id: c.id.clone(),
+        caption: "Band levels of the train-induced bearing force over the passage window (mean square carried by \
+                  each base-10 one-third-octave band), up to the solver's frequency limit."
+            .into(),
+        chart: c,
+    }];
+
+    if let Some(b) = baseline.filter(|_| items.len() > 1) {
+        let base = &all[b][0];
+        let mut c = Chart {
+            id: "fig-insertion-loss".into(),
+            title: format!(
+                "Insertion loss of the left bearing force against {}",
+                items[b].design.name
+            ),
+            x_label: "one-third-octave band centre frequency (Hz)".into(),
+            y_label: "insertion loss = baseline level − design level (dB)".into(),
+            curves: Vec::new(),
+            limits: vec![LimitLine {
+                label: format!("0 dB: same as {}", items[b].design.name),
+                y: 0.0,
+                color: "#555555",
+            }],
+            categories: Some(categories),
+            include_zero: true,
+        };
+        for (i, (it, lv)) in items.iter().zip(&all).enumerate() {
+            if i == b {
+                continue;
+            }
+            let pts = lv[0]
+                .iter()
+                .zip(base)
+                .enumerate()
+                .filter(|(_, (d, r))| d.level_db.is_finite() && r.level_db.is_finite())
+                .map(|(k, (d, r))| (k as f64, r.level_db - d.level_db))
+                .collect();
+            c.curves.push(Curve {
+                label: format!("{} vs {}", it.design.name, items[b].design.name),
+                points: pts,
+                color: it.color,
+                dashed: false,
+                markers: true,
+            });
+        }
+        out.push(Figure {
+            id: c.id.clone(),
+            caption: format!(
+                "Per band, the baseline's ({}) left bearing force level minus the design's: positive means the \
+                 design transmits less force to the bearing in that band.",
+                items[b].design.name
+            ),
+            chart: c,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,255 @@
+//! Figures of synthetic solutions (closed-form signals, no solve): every SVG parses as XML,
+//! carries the expected series and limit lines, escapes design names, and is deterministic.
+
+use super::*;
+use crate::metrics::synthetic::{Knobs, rpfs_design, solution};
+use crate::report::annex;
+
+const ODD_NAME: &str = "B <&> \"quoted\" 'x'";
+
+fn two_designs(rail_peak_b: f64) -> (Vec<Design>, Vec<Solution>) {
+    let a = rpfs_design("A");
+    let mut b = rpfs_design(ODD_NAME);
+    b.fastener.clip_force_per_seat = Some(16.5e3);
+    let sa = solution(&a, &Knobs::default());
+    let sb = solution(
+        &b,
+        &Knobs {
+            rail_peak: rail_peak_b,
+            ..Knobs::default()
+        },
+    );
+    (vec![a, b], vec![sa, sb])
+}
+
+fn titles<'a>(doc: &'a roxmltree::Document, class: &str) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
+        .map(|g| {
+            g.children()
+                .find(|c| c.has_tag_name("title"))
+                .and_then(|t| t.text())
+                .unwrap_or("")
+                .to_string()
+        })
+        .collect()
+}
+
+/// Every figure parses as XML; each design has its series (name escaped on the way in and
+/// read back intact); the limit lines are the rail-displacement limit and each design's clip
+/// force; the band and insertion-loss figures exist for a comparison.
+#[test]
+fn figures_have_series_and_limits() {
+    let (designs, solutions) = two_designs(4.2e-3);
+    let figs = figures(&designs, &solutions, Some(0), None);
+    let ids: Vec<&str> = figs.iter().map(|f| f.id.as_str()).collect();
+    for want in [
+        "fig-force-spectrum",
+        "fig-force-position",
+        "fig-rail-displacement",
+        "fig-fastener-force",
+        "fig-girder-displacement",
+        "fig-girder-acceleration",
+        "fig-bearing-reactions",
+        "fig-bearing-bands",
+        "fig-insertion-loss",
+    ] {
+        assert!(ids.contains(&want), "missing {want} in {ids:?}");
+    }
+    for f in &figs {
+        let text = f.svg();
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", f.id));
+        let series = titles(&doc, "series");
+        assert!(!series.is_empty(), "{}", f.id);
+        let expect_per_design = if f.id == "fig-insertion-loss" {
+            vec![ODD_NAME]
+        } else {
+            vec!["A", ODD_NAME]
+        };
+        for name in expect_per_design {
+            assert!(
+                series.iter().any(|t| t.starts_with(name)),
+                "{}: no series for {name}: {series:?}",
+                f.id
+            );
+        }
+        // Axis labels carry an engineering unit in parentheses.
+        for class in ["x-label", "y-label"] {
+            let label = doc
+                .descendants()
+                .find(|n| n.attribute("class") == Some(class))
+                .and_then(|n| n.text())
+                .unwrap();
+            assert!(
+                ["(Hz)", "(m)", "(s)", "(kN)", "(mm)", "(m/s²)", "(dB)", "N)"]
+                    .iter()
+                    .any(|u| label.ends_with(u)),
+                "{label}"
+            );
+        }
+        assert!(text.contains("&lt;&amp;&gt;"), "{}: name not escaped", f.id);
+    }
+    let limits = |id: &str| {
+        let f = figs.iter().find(|f| f.id == id).unwrap();
+        let text = f.svg();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        titles(&doc, "limit")
+    };
+    assert_eq!(
+        limits("fig-rail-displacement"),
+        vec!["limit ≤ 4.00 mm (CJJ/T 191-2012)".to_string()]
+    );
+    let clips = limits("fig-fastener-force");
+    assert_eq!(clips.len(), 2);
+    assert!(
+        clips[0].contains("18.0 kN") && clips[0].contains(", A "),
+        "{clips:?}"
+    );
+    assert!(
+        clips[1].contains("16.5 kN") && clips[1].contains(ODD_NAME),
+        "{clips:?}"
+    );
+}
+
+/// Parses "x,y x,y …" of the polyline in a series group.
+fn polyline_ys(doc: &roxmltree::Document, series_title_prefix: &str) -> Vec<f64> {
+    let g = doc
+        .descendants()
+        .find(|n| {
+            n.attribute("class") == Some("series")
+                && n.children().any(|c| {
+                    c.has_tag_name("title")
+                        && c.text().is_some_and(|t| t.starts_with(series_title_prefix))
+                })
+        })
+        .unwrap();
+    let pl = g.children().find(|c| c.has_tag_name("polyline")).unwrap();
+    pl.attribute("points")
+        .unwrap()
+        .split(' ')
+        .map(|p| p.split_once(',').unwrap().1.parse().unwrap())
+        .collect()
+}
+
+/// The limit line sits where the data say: design A peaks at 3.5 mm (below the 4 mm line, so
+/// its highest point is drawn lower on the page, larger y), design B at 4.2 mm (above it).
+#[test]
+fn limit_line_is_drawn_at_its_value() {
+    let (designs, solutions) = two_designs(4.2e-3);
+    let figs = figures(&designs, &solutions, Some(0), None);
+    let f = figs
+        .iter()
+        .find(|f| f.id == "fig-rail-displacement")
+        .unwrap();
+    let text = f.svg();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let line = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("limit"))
+        .and_then(|g| g.children().find(|c| c.has_tag_name("line")))
+        .unwrap();
+    let y_limit: f64 = line.attribute("y1").unwrap().parse().unwrap();
+    let top = |prefix: &str| {
+        polyline_ys(&doc, prefix)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(top("A,") > y_limit, "A peaks below the limit");
+    assert!(top(ODD_NAME) < y_limit, "B peaks above the limit");
+    // Linear axis: the 4 mm line lies between the 3.5 mm and 4.2 mm peaks in proportion.
+    let (ya, yb) = (top("A,"), top(ODD_NAME));
+    let expected = ya + (yb - ya) * (4.0 - 3.5) / (4.2 - 3.5);
+    assert!((y_limit - expected).abs() < 0.05, "{y_limit} vs {expected}");
+}
+
+/// The same input gives byte-identical figures and annex page.
+#[test]
+fn deterministic() {
+    let (designs, solutions) = two_designs(4.2e-3);
+    let render = || {
+        let figs = figures(&designs, &solutions, Some(0), None);
+        figs.iter().map(|f| f.svg()).collect::<Vec<_>>().join("")
+    };
+    assert_eq!(render(), render());
+}
+
+/// The annex page parses as XML, inlines every figure, references nothing outside itself and
+/// carries every design's parameter tables with units.
+#[test]
+fn annex_page_is_self_contained() {
+    let (designs, solutions) = two_designs(3.7e-3);
+    let rules = crate::rules::spec::default_rules();
+    let cases: Vec<_> = designs
+        .iter()
+        .zip(&solutions)
+        .map(|(design, solution)| crate::rules::eval::Case { design, solution })
+        .collect();
+    let ev = crate::rules::eval::evaluate(&rules, &cases, Some(0), false);
+    let report = crate::report::build(crate::report::BuildInput {
+        kind: crate::report::Kind::Compare,
+        rules: &rules,
+        designs: &designs,
+        solutions: &solutions,
+        evaluation: &ev,
+    });
+    let overlay = figures(&designs, &solutions, Some(0), Some(&rules));
+    let per_design: Vec<Vec<Figure>> = vec![Vec::new(), Vec::new()];
+    let input = annex::AnnexInput {
+        report: &report,
+        designs: &designs,
+        overlay: &overlay,
+        per_design: &per_design,
+    };
+    let mut buf = Vec::new();
+    annex::write_html(&input, &mut buf).unwrap();
+    let html = String::from_utf8(buf).unwrap();
+    let doc = roxmltree::Document::parse_with_options(
+        &html,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
+    assert_eq!(svgs, overlay.len());
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        for a in n.attributes() {
+            let v = a.value();
+            assert!(
+                !(a.name() == "src" || a.name() == "href")
+                    || v.starts_with("url(#")
+                    || v.starts_with('#'),
+                "{a:?}"
+            );
+        }
+        assert!(
+            !n.has_tag_name("link") && !n.has_tag_name("script") && !n.has_tag_name("img"),
+            "{n:?}"
+        );
+    }
+    // The only URLs are XML namespace names, which are identifiers, not requests.
+    let stripped = html
+        .replace("http://www.w3.org/2000/svg", "")
+        .replace("http://www.w3.org/1999/xhtml", "");
+    assert!(!stripped.contains("http"), "external reference");
+    assert!(!stripped.contains("@import") && !stripped.contains("url(http"));
+    for t in annex::parameter_tables(&designs) {
+        assert!(
+            html.contains(&format!(
+                "<h3>{}</h3>",
+                crate::report::html::escape(t.title)
+            )),
+            "{}",
+            t.title
+        );
+        for (_, _, vals) in &t.rows {
+            assert_eq!(vals.len(), 2);
+        }
+    }
+    // Rail bending stiffness 1.3247e7 N·m² shows as 13.2 MN·m²; fastener 9e7 N/m as 90.0 kN/mm.
+    assert!(html.contains("<td>MN·m²</td><td class=\"num\">13.2</td>"));
+    assert!(html.contains("<td>kN/mm</td><td class=\"num\">90.0</td>"));
+    assert!(html.contains("@media print{@page{size:A4"));
+    assert!(html.contains(&report.tool));
+}

@@ -18,7 +18,7 @@ table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #999;padding:
 th{background:#eee;text-align:left}td.num{text-align:right}\
 figure{margin:1.5em 0}figure svg{max-width:100%;height:auto;display:block}figcaption{font-size:.9em}\
 @media print{@page{size:A4;margin:15mm}body{max-width:none;margin:0;padding:0;font-size:10pt}\
-figure,table{break-inside:avoid;page-break-inside:avoid}h1,h2,h3{break-after:avoid;page-break-after:avoid}\
+table{font-size:8pt}figure,table{break-inside:avoid;page-break-inside:avoid}h1,h2,h3{break-after:avoid;page-break-after:avoid}\
 th{background:#eee;-webkit-print-color-adjust:exact;print-color-adjust:exact}}";
 
 /// One parameter table (a group of the paper's Tables 2–5): rows are parameters, columns designs.

@@ -263,10 +263,10 @@ pub fn finish(
     if !write_report(&report, args.format, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
     }
-    if let Some(dir) = &args.report_dir {
-        if !write_annex(dir, &report, rules, designs, solutions, baseline) {
-            return ExitCode::from(EXIT_INPUT);
-        }
+    if let Some(dir) = &args.report_dir
+        && !write_annex(dir, &report, rules, designs, solutions, baseline)
+    {
+        return ExitCode::from(EXIT_INPUT);
     }
     if args.output.is_some() || !args.format.is_human_readable() {
         eprintln!("{}", report.summary);

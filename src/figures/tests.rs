@@ -22,7 +22,7 @@ fn two_designs(rail_peak_b: f64) -> (Vec<Design>, Vec<Solution>) {
     (vec![a, b], vec![sa, sb])
 }
 
-fn titles<'a>(doc: &'a roxmltree::Document, class: &str) -> Vec<String> {
+fn titles(doc: &roxmltree::Document, class: &str) -> Vec<String> {
     doc.descendants()
         .filter(|n| n.attribute("class") == Some(class))
         .map(|g| {

@@ -9,10 +9,8 @@ use super::compare::{ReportArgs, finish, load_and_solve, load_rules};
 use super::{EXIT_INPUT, Ui};
 use crate::report::Kind;
 
-/// Arguments of `trackcheck check`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Solve one design and judge it against the design rules: for every rule the \
+/// Long description shown by `trackcheck check --help`.
+pub const LONG_ABOUT: &str = "Solve one design and judge it against the design rules: for every rule the \
 measured value, the limit, the utilisation (measured/limit for an upper limit, limit/measured \
 for a lower one), the margin and where it occurs, and the verdict: pass, pass with warnings, \
 or fail.\n\n\
@@ -20,16 +18,20 @@ A rule warns when its utilisation reaches its `warn-at` threshold (0.9 for most 
 rules), or when a `severity: warn` rule fails. Relative rules need a baseline and are \
 skipped here; use `trackcheck compare`.\n\n\
 Without --rules the built-in rules/metro-elevated.yaml is used. Fastener forces are \
-reported per rail seat: half the merged two-rail model force.",
-    after_help = concat!(
-        "Exit codes:\n",
-        "  0  the design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
-        "  1  the design fails a deny rule (or has a warning, under --deny-warnings)\n",
-        "  2  input or tool error: the design or a rule file is invalid (every problem is printed,\n",
-        "     pointing at the value), a file cannot be read or written, or the solve failed\n\n",
-        "Example:\n  trackcheck check designs/viaduct-k12.yaml --rules rules/metro-elevated.yaml --deny-warnings"
-    )
-)]
+reported per rail seat: half the merged two-rail model force.";
+
+/// Text after the options in `trackcheck check --help`: exit codes and an example.
+pub const AFTER_HELP: &str = concat!(
+    "Exit codes:\n",
+    "  0  the design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
+    "  1  the design fails a deny rule (or has a warning, under --deny-warnings)\n",
+    "  2  input or tool error: the design or a rule file is invalid (every problem is printed,\n",
+    "     pointing at the value), a file cannot be read or written, or the solve failed\n\n",
+    "Example:\n  trackcheck check designs/viaduct-k12.yaml --rules rules/metro-elevated.yaml --deny-warnings"
+);
+
+/// Arguments of `trackcheck check`.
+#[derive(Debug, Args)]
 pub struct CheckArgs {
     /// The design file.
     #[arg(value_name = "DESIGN")]

@@ -13,10 +13,8 @@ use crate::report::{self, BuildInput, Format, Kind};
 use crate::rules::{RuleSet, eval, spec};
 use crate::solve::Solution;
 
-/// Arguments of `trackcheck compare`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Solve several designs (one after the other, each solve using every core), evaluate the design rules on each, and \
+/// Long description shown by `trackcheck compare --help`.
+pub const LONG_ABOUT: &str = "Solve several designs (one after the other, each solve using every core), evaluate the design rules on each, and \
 print a ranked comparison: one row per design with its verdict and the value of every rule, \
 one table per rule across the designs, every metric, one-third-octave band levels, and how \
 the ranking was made.\n\n\
@@ -29,16 +27,20 @@ evaluated for every design, the baseline included: its reduction is 0 % by defin
 fails a reduction target (the target is a requirement on the design to be built), and the \
 report says so.\n\n\
 Without --rules the built-in rules/metro-elevated.yaml is used (`trackcheck rules` lists it). \
-Fastener forces are reported per rail seat: half the merged two-rail model force.",
-    after_help = concat!(
-        "Exit codes:\n",
-        "  0  every design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
-        "  1  at least one design fails a deny rule (or has a warning, under --deny-warnings)\n",
-        "  2  input or tool error: a design or rule file is invalid (every problem is printed,\n",
-        "     pointing at the value), a file cannot be read or written, or a solve failed\n\n",
-        "Example:\n  trackcheck compare presets/dbb.yaml presets/rpfs.yaml presets/ssfs.yaml --format markdown --output comparison.md"
-    )
-)]
+Fastener forces are reported per rail seat: half the merged two-rail model force.";
+
+/// Text after the options in `trackcheck compare --help`: exit codes and an example.
+pub const AFTER_HELP: &str = concat!(
+    "Exit codes:\n",
+    "  0  every design passes its deny rules (warnings allowed, unless --deny-warnings)\n",
+    "  1  at least one design fails a deny rule (or has a warning, under --deny-warnings)\n",
+    "  2  input or tool error: a design or rule file is invalid (every problem is printed,\n",
+    "     pointing at the value), a file cannot be read or written, or a solve failed\n\n",
+    "Example:\n  trackcheck compare presets/dbb.yaml presets/rpfs.yaml presets/ssfs.yaml --format markdown --output comparison.md"
+);
+
+/// Arguments of `trackcheck compare`.
+#[derive(Debug, Args)]
 pub struct CompareArgs {
     /// Design files, in the order the report lists them before ranking.
     #[arg(required = true, value_name = "DESIGN")]

@@ -13,16 +13,18 @@ use crate::metrics::{self, Metric};
 use crate::report::{self, fmt};
 use crate::rules::{Confidence, Rule};
 
-/// Arguments of `trackcheck explain`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Print the full documentation of a rule: what it requires, its code document \
+/// Long description shown by `trackcheck explain --help`.
+pub const LONG_ABOUT: &str = "Print the full documentation of a rule: what it requires, its code document \
 and clause, where the value was read and how far that source was verified, when it applies, \
 how to fix a violation, and the documentation of the metric it checks (meaning, unit, how it \
 is computed). A metric id (for example `fastener.uplift.max`) prints that metric's \
-documentation.",
-    after_help = "Exit codes:\n  0  the rule or metric was found\n  2  no rule or metric has that id, or a rule file is invalid\n\nExamples:\n  trackcheck explain rail-displacement\n  trackcheck explain fastener.uplift.max"
-)]
+documentation.";
+
+/// Text after the options in `trackcheck explain --help`: exit codes and an example.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  the rule or metric was found\n  2  no rule or metric has that id, or a rule file is invalid\n\nExamples:\n  trackcheck explain rail-displacement\n  trackcheck explain fastener.uplift.max";
+
+/// Arguments of `trackcheck explain`.
+#[derive(Debug, Args)]
 pub struct ExplainArgs {
     /// Rule id or metric id.
     #[arg(value_name = "ID")]

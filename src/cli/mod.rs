@@ -88,12 +88,16 @@ pub enum Command {
     /// Solve one design: print the maxima, write histories and spectra as CSV.
     Solve(solve::SolveArgs),
     /// Solve one design and judge it against the design rules.
+    #[command(long_about = check::LONG_ABOUT, after_help = check::AFTER_HELP)]
     Check(check::CheckArgs),
     /// Solve several designs and print a ranked comparison against the design rules.
+    #[command(long_about = compare::LONG_ABOUT, after_help = compare::AFTER_HELP)]
     Compare(compare::CompareArgs),
     /// List the rules of rule files (default: the built-in rules), or the metrics.
+    #[command(long_about = rules::LONG_ABOUT, after_help = rules::AFTER_HELP)]
     Rules(rules::RulesArgs),
     /// Print a rule's full documentation and source, or a metric's documentation.
+    #[command(long_about = explain::LONG_ABOUT, after_help = explain::AFTER_HELP)]
     Explain(explain::ExplainArgs),
 }
 

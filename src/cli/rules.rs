@@ -12,16 +12,18 @@ use super::{EXIT_INPUT, EXIT_PASS, Ui, out};
 use crate::metrics::METRICS;
 use crate::report;
 
-/// Arguments of `trackcheck rules`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "List the rules of the given rule files (validating them: every problem is \
+/// Long description shown by `trackcheck rules --help`.
+pub const LONG_ABOUT: &str = "List the rules of the given rule files (validating them: every problem is \
 printed, pointing into the file), or of the built-in rules/metro-elevated.yaml. Each line \
 shows the rule's id, severity, source confidence, metric, requirement and where it applies. \
 `trackcheck explain ID` prints a rule's full documentation.\n\n\
-With --metrics, list the registered metrics a rule can name instead.",
-    after_help = "Exit codes:\n  0  the rule files are valid\n  2  a rule file is invalid or cannot be read\n\nExamples:\n  trackcheck rules\n  trackcheck rules my-rules.yaml\n  trackcheck rules --metrics"
-)]
+With --metrics, list the registered metrics a rule can name instead.";
+
+/// Text after the options in `trackcheck rules --help`: exit codes and an example.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  the rule files are valid\n  2  a rule file is invalid or cannot be read\n\nExamples:\n  trackcheck rules\n  trackcheck rules my-rules.yaml\n  trackcheck rules --metrics";
+
+/// Arguments of `trackcheck rules`.
+#[derive(Debug, Args)]
 pub struct RulesArgs {
     /// Rule files (default: the built-in rules).
     #[arg(value_name = "FILE")]

@@ -82,8 +82,6 @@ pub struct RingModel {
     pub rail_dofs: Vec<[usize; 2]>,
     /// Ring length, m.
     pub ring_length: f64,
-    /// Spans in the ring.
-    pub spans: usize,
     /// Longest slab or girder element, m (0 if there are none).
     pub max_lower_element: f64,
     /// Probes of every span.
@@ -509,7 +507,6 @@ pub fn build(
         rail_nodes,
         rail_dofs: (0..rail_nodes).map(|k| [wd(k), wd(k) + 1]).collect(),
         ring_length,
-        spans,
         max_lower_element: max_lower,
         probes,
     }

@@ -355,14 +355,25 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     let kh = design.train.contact_stiffness;
     let pos = |step: usize, j: usize| (lay.i0 + step) as f64 * dx + wheels[j].offset;
 
-    // Static equilibrium under the static loads.
-    let ks = model
-        .k
-        .factor()
-        .map_err(|pivot| TimeDomainError::NotPositiveDefinite {
-            what: "static stiffness",
-            pivot,
-        })?;
+    // Static equilibrium under the static loads. A structure may have a mode without static
+    // stiffness that the vertical loads do not excite (a sleeper on one central support
+    // rocks freely); then the start uses `K + ε·M` with ε = (2π·0.1 Hz)², which changes the
+    // static deflection of a mode at frequency f by (0.1 Hz/f)², and only seeds the transient
+    // that the lead-in lets die out.
+    let ks = match model.k.factor() {
+        Ok(s) => s,
+        Err(_) => {
+            let eps = (2.0 * std::f64::consts::PI * 0.1_f64).powi(2);
+            model
+                .k
+                .combine(1.0, &model.m, eps)
+                .factor()
+                .map_err(|pivot| TimeDomainError::NotPositiveDefinite {
+                    what: "static stiffness",
+                    pivot,
+                })?
+        }
+    };
     let mut u = vec![0.0; n];
     let mut pts: Vec<mesh::RailPoint> = (0..nw).map(|j| model.rail_point(pos(0, j))).collect();
     for (rp, w) in pts.iter().zip(wheels) {

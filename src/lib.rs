@@ -7,4 +7,9 @@
 
 pub mod model;
 pub mod solve;
+pub mod metrics;
+pub mod report;
+pub mod rules;
 pub mod timedomain;
+pub mod units;
+pub mod yaml;

@@ -72,6 +72,8 @@ pub struct RingModel {
     pub m: RingMatrix,
     /// Viscous damping.
     pub c: RingMatrix,
+    /// Mass and damping for the Newmark right side.
+    mc: MassDampingCsr,
     /// Rail element length `h`, m.
     pub rail_h: f64,
     /// Rail bending stiffness, N·m².
@@ -497,11 +499,14 @@ pub fn build(
         })
         .collect();
 
+    let (k, m, c) = (ring(km, ke), ring(mm, me), ring(cm, ce));
+    let mc = mass_damping_csr(&m, &c);
     RingModel {
         dofs: ndof,
-        k: ring(km, ke),
-        m: ring(mm, me),
-        c: ring(cm, ce),
+        k,
+        m,
+        c,
+        mc,
         rail_h,
         rail_ei: rail.bending_stiffness,
         rail_nodes,
@@ -530,23 +535,96 @@ pub struct RailPoint {
 impl RingModel {
     /// The rail point at ring position `x` (any real; taken modulo the ring length).
     pub fn rail_point(&self, x: f64) -> RailPoint {
-        let s = x.rem_euclid(self.ring_length) / self.rail_h;
-        let mut e = s.floor() as usize;
-        let mut xi = s - e as f64;
-        if e >= self.rail_nodes {
-            e = self.rail_nodes - 1;
-            xi = 1.0;
-        }
+        let x = x.rem_euclid(self.ring_length);
+        self.rail_point_unwrapped(x).1
+    }
+
+    /// The rail point at the unwrapped position `x ≥ 0` (the ring may be passed several
+    /// times), with the unwrapped index of its element's left node.
+    pub fn rail_point_unwrapped(&self, x: f64) -> (u64, RailPoint) {
+        let s = x / self.rail_h;
+        let key = s.floor() as u64;
+        let xi = s - key as f64;
+        let e = (key % self.rail_nodes as u64) as usize;
         let a = self.rail_dofs[e];
         let b = self.rail_dofs[(e + 1) % self.rail_nodes];
         let h = self.rail_h;
         let q = xi * (1.0 - xi);
-        RailPoint {
-            node: e,
-            dofs: [a[0], a[1], b[0], b[1]],
-            n: shape(xi, h),
-            flex: h * h * h * q * q * q / (3.0 * self.rail_ei),
+        (
+            key,
+            RailPoint {
+                node: e,
+                dofs: [a[0], a[1], b[0], b[1]],
+                n: shape(xi, h),
+                flex: h * h * h * q * q * q / (3.0 * self.rail_ei),
+            },
+        )
+    }
+
+    /// `y = M·x₁ + C·x₂` in one pass over the non-zeros.
+    pub fn mass_damping_product(&self, x1: &[f64], x2: &[f64], y: &mut [f64]) {
+        let csr = &self.mc;
+        for (i, yi) in y.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for k in csr.row_ptr[i]..csr.row_ptr[i + 1] {
+                let j = csr.col[k] as usize;
+                s += csr.m[k] * x1[j] + csr.c[k] * x2[j];
+            }
+            *yi = s;
         }
+    }
+}
+
+/// Mass and damping matrices in one compressed-row structure (full, both triangles).
+#[derive(Debug, Clone)]
+pub struct MassDampingCsr {
+    row_ptr: Vec<usize>,
+    col: Vec<u32>,
+    m: Vec<f64>,
+    c: Vec<f64>,
+}
+
+fn mass_damping_csr(m: &RingMatrix, c: &RingMatrix) -> MassDampingCsr {
+    let n = m.band.dim();
+    let b = m.band.bandwidth();
+    let mut row_ptr = Vec::with_capacity(n + 1);
+    let (mut col, mut mv, mut cv) = (Vec::new(), Vec::new(), Vec::new());
+    row_ptr.push(0);
+    let mut row: Vec<(usize, f64, f64)> = Vec::new();
+    for i in 0..n {
+        row.clear();
+        for j in i.saturating_sub(b)..(i + b + 1).min(n) {
+            let (a, d) = (m.band.get(i, j), c.band.get(i, j));
+            if a != 0.0 || d != 0.0 {
+                row.push((j, a, d));
+            }
+        }
+        if let Some(r) = m.closure_dofs.iter().position(|&d| d == i) {
+            for (s, &j) in m.closure_dofs.iter().enumerate() {
+                row.push((j, m.closure[r][s], c.closure[r][s]));
+            }
+        }
+        row.sort_by_key(|e| e.0);
+        let mut k = 0;
+        while k < row.len() {
+            let (j, mut a, mut d) = row[k];
+            k += 1;
+            while k < row.len() && row[k].0 == j {
+                a += row[k].1;
+                d += row[k].2;
+                k += 1;
+            }
+            col.push(j as u32);
+            mv.push(a);
+            cv.push(d);
+        }
+        row_ptr.push(col.len());
+    }
+    MassDampingCsr {
+        row_ptr,
+        col,
+        m: mv,
+        c: cv,
     }
 }
 

@@ -427,7 +427,8 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     };
 
     // Columns of the inverse effective stiffness for the unknowns of rail nodes under wheels.
-    let mut columns: HashMap<usize, [Vec<f64>; 2]> = HashMap::new();
+    let mut columns: HashMap<u64, [Vec<f64>; 2]> = HashMap::new();
+    let mut keys = vec![0u64; nw];
     let mut rhs = vec![0.0; n];
     let mut x1 = vec![0.0; n];
     let mut x2 = vec![0.0; n];
@@ -443,50 +444,45 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
         for i in 0..n {
             x1[i] = a0 * u[i] + a2 * v[i] + acc[i];
             x2[i] = a1 * u[i] + v[i];
-            rhs[i] = 0.0;
         }
-        model.m.mul_add(&x1, &mut rhs);
-        model.c.mul_add(&x2, &mut rhs);
+        model.mass_damping_product(&x1, &x2, &mut rhs);
         let rhs_copy = (!use_columns_for_update || step % residual_every == 0).then(|| rhs.clone());
         u_new.copy_from_slice(&rhs);
         solver.solve_in_place(&mut u_new);
 
-        // Wheel points at the new time.
+        // Wheel points at the new time. Columns of the inverse are cached by the unwrapped
+        // index of their rail node, so that every wheel of the train reuses the columns the
+        // wheels ahead of it computed; a column is dropped once the last wheel has passed.
+        let mut min_key = u64::MAX;
         for j in 0..nw {
-            pts[j] = model.rail_point(pos(step, j));
-            kc[j] = 1.0 / (1.0 / kh + pts[j].flex);
+            let (key, rp) = model.rail_point_unwrapped(pos(step, j));
+            keys[j] = key;
+            min_key = min_key.min(key);
+            pts[j] = rp;
+            kc[j] = 1.0 / (1.0 / kh + rp.flex);
         }
-        let need: Vec<usize> = pts
-            .iter()
-            .flat_map(|rp| [rp.node, (rp.node + 1) % model.rail_nodes])
-            .collect();
-        columns.retain(|node, _| need.contains(node));
-        for &node in &need {
-            columns.entry(node).or_insert_with(|| {
-                let make = |d: usize| {
-                    let mut col = vec![0.0; n];
-                    col[d] = 1.0;
-                    solver.solve_in_place(&mut col);
-                    col
-                };
-                let [dw, dt_] = model.rail_dofs[node];
-                [make(dw), make(dt_)]
-            });
+        columns.retain(|&key, _| key >= min_key);
+        for j in 0..nw {
+            for key in [keys[j], keys[j] + 1] {
+                columns.entry(key).or_insert_with(|| {
+                    let make = |d: usize| {
+                        let mut col = vec![0.0; n];
+                        col[d] = 1.0;
+                        solver.solve_in_place(&mut col);
+                        col
+                    };
+                    let [dw, dth] = model.rail_dofs[(key % model.rail_nodes as u64) as usize];
+                    [make(dw), make(dth)]
+                });
+            }
         }
-        let col = |rp: &mesh::RailPoint, b: usize| -> &Vec<f64> {
-            let node = if b < 2 {
-                rp.node
-            } else {
-                (rp.node + 1) % model.rail_nodes
-            };
-            &columns[&node][b % 2]
-        };
+        let col = |l: usize, b: usize| -> &Vec<f64> { &columns[&(keys[l] + (b / 2) as u64)][b % 2] };
         // Wheel-coupling system (D + H)·P = r.
         for j in 0..nw {
             for l in 0..nw {
                 let mut s = 0.0;
                 for b in 0..4 {
-                    let cl = col(&pts[l], b);
+                    let cl = col(l, b);
                     let nl = pts[l].n[b];
                     for a in 0..4 {
                         s += pts[j].n[a] * nl * cl[pts[j].dofs[a]];
@@ -508,7 +504,7 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
             for l in 0..nw {
                 for b in 0..4 {
                     let f = pvec[l] * pts[l].n[b];
-                    for (ui, ci) in u_new.iter_mut().zip(col(&pts[l], b)) {
+                    for (ui, ci) in u_new.iter_mut().zip(col(l, b)) {
                         *ui += f * ci;
                     }
                 }

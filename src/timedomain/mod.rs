@@ -41,6 +41,7 @@
 //! such a girder. The ring is made long enough that nothing travels round it during the run.
 
 pub mod band;
+pub mod compare;
 mod mesh;
 mod results;
 

@@ -1,5 +1,5 @@
 //! Development probe: runs the time-domain solver on the paper's designs and prints maxima.
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/td_designs/mod.rs"]
 mod common;
 use std::time::Instant;
 use trackcheck::timedomain::{solve, TimeDomainSettings};

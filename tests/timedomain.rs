@@ -1,7 +1,8 @@
 //! Closed-form checks of the time-domain finite-element solver on its own (method.md §6), and
 //! the convergence of its defaults.
 
-mod common;
+mod td_designs;
+use td_designs as common;
 
 use trackcheck::model::*;
 use trackcheck::timedomain::{TimeDomainSettings, solve, static_deflection};

@@ -12,6 +12,7 @@ use miette::Diagnostic;
 pub mod init;
 pub mod presets;
 pub mod validate;
+pub mod verify;
 
 /// Exit code: everything passed.
 pub const EXIT_PASS: u8 = 0;
@@ -72,6 +73,8 @@ pub enum Command {
     Presets(presets::PresetsArgs),
     /// Write an annotated design file, started from a preset, to edit.
     Init(init::InitArgs),
+    /// Cross-check the periodic solver against an independent time-domain finite-element solver.
+    Verify(verify::VerifyArgs),
 }
 
 /// Output settings shared by the commands.
@@ -111,6 +114,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::run(&args, &ui),
         Command::Presets(args) => presets::run(&args, &ui),
         Command::Init(args) => init::run(&args, &ui),
+        Command::Verify(args) => verify::run(&args, &ui),
     }
 }
 

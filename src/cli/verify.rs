@@ -93,13 +93,16 @@ pub fn run(args: &VerifyArgs, ui: &Ui) -> ExitCode {
             return ExitCode::from(EXIT_INPUT);
         }
     };
-    let (td, info) = match timedomain::solve(&design, &settings) {
+    let (mut td, info) = match timedomain::solve(&design, &settings) {
         Ok(s) => s,
         Err(e) => {
             ui.report(&e);
             return ExitCode::from(EXIT_INPUT);
         }
     };
+    let window = periodic.passage.fastener_force.history.values.len() as f64
+        * periodic.passage.fastener_force.history.step;
+    timedomain::pad_passage_spectra(&mut td, window);
     let rows = compare::compare(&design, &periodic, &td);
     let tol = args.tolerance / 100.0;
     let failed: Vec<_> = rows.iter().filter(|r| r.exceeds(tol)).collect();

@@ -522,8 +522,6 @@ pub fn build(
 /// deflection `h³ξ³(1−ξ)³/(3·EI)` per unit load, which the cubic element misses).
 #[derive(Debug, Clone, Copy)]
 pub struct RailPoint {
-    /// Left rail node of the element.
-    pub node: usize,
     /// `(w₁, θ₁, w₂, θ₂)` unknowns.
     pub dofs: [usize; 4],
     /// Shape functions.
@@ -553,7 +551,6 @@ impl RingModel {
         (
             key,
             RailPoint {
-                node: e,
                 dofs: [a[0], a[1], b[0], b[1]],
                 n: shape(xi, h),
                 flex: h * h * h * q * q * q / (3.0 * self.rail_ei),

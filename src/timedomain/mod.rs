@@ -44,6 +44,7 @@ pub mod band;
 pub mod compare;
 mod mesh;
 mod results;
+pub use results::pad_passage_spectra;
 
 use crate::model::{Damping, Design, ResolvedReferences, ViscousReferences};
 use crate::solve::Solution;
@@ -56,7 +57,8 @@ use std::collections::HashMap;
 /// about 0.5 % (see the convergence tests).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TimeDomainSettings {
-    /// Rail elements per fastener bay (even; default 2).
+    /// Rail elements per fastener bay (even; default 4: two resolve the paper's tracks, but the
+    /// second harmonic of the sleeper-passing force of the Sheng case needs four).
     pub rail_elements_per_bay: usize,
     /// Longest slab or girder element, m (default 0.6).
     pub max_element_length: f64,
@@ -74,7 +76,7 @@ pub struct TimeDomainSettings {
 impl Default for TimeDomainSettings {
     fn default() -> Self {
         TimeDomainSettings {
-            rail_elements_per_bay: 2,
+            rail_elements_per_bay: 4,
             max_element_length: 0.6,
             steps_per_cycle: 48.0,
             min_lead_in: 20.0,

@@ -23,13 +23,7 @@ fn dft(x: &[f64]) -> Vec<Complex64> {
 
 /// A passage history with its Fourier-transform magnitude `|X(f)| ≈ Δt·|Σ x_n e^{−iωt_n}|`.
 fn signal(values: Vec<f64>, start: f64, dt: f64) -> Signal {
-    let n = values.len();
-    let x = dft(&values);
-    let spectrum = Spectrum {
-        first_hz: 0.0,
-        step_hz: 1.0 / (n as f64 * dt),
-        values: x.iter().take(n / 2 + 1).map(|c| c.norm() * dt).collect(),
-    };
+    let spectrum = padded_spectrum(&values, dt, values.len());
     Signal {
         history: Series {
             start,
@@ -37,6 +31,41 @@ fn signal(values: Vec<f64>, start: f64, dt: f64) -> Signal {
             values,
         },
         spectrum,
+    }
+}
+
+/// `|X(f)|` of `values` zero-padded to `n ≥ values.len()` samples, on the grid `k/(n·Δt)`.
+fn padded_spectrum(values: &[f64], dt: f64, n: usize) -> Spectrum {
+    let n = n.max(values.len());
+    let mut padded = values.to_vec();
+    padded.resize(n, 0.0);
+    let x = dft(&padded);
+    Spectrum {
+        first_hz: 0.0,
+        step_hz: 1.0 / (n as f64 * dt),
+        values: x.iter().take(n / 2 + 1).map(|c| c.norm() * dt).collect(),
+    }
+}
+
+/// Recomputes the spectra of the passage signals as if the record window were `window`
+/// seconds long (the histories zero-padded), so that window-normalised quantities such as
+/// one-third-octave band levels can be compared with a solver whose window is longer. The
+/// response outside the recorded window (the girder's ringing after the train has gone) is
+/// taken as zero. Histories are unchanged.
+pub fn pad_passage_spectra(solution: &mut Solution, window: f64) {
+    let p = &mut solution.passage;
+    let sigs = [
+        Some(&mut p.fastener_force),
+        p.slab_displacement.as_mut(),
+        p.girder_displacement.as_mut(),
+        p.girder_acceleration.as_mut(),
+        p.bearing_left.as_mut(),
+        p.bearing_right.as_mut(),
+    ];
+    for sig in sigs.into_iter().flatten() {
+        let dt = sig.history.step;
+        let n = (window / dt).round() as usize;
+        sig.spectrum = padded_spectrum(&sig.history.values, dt, n);
     }
 }
 

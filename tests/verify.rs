@@ -1,0 +1,76 @@
+//! Agreement of the two independent solvers (issue 6): the periodic frequency-domain solver and
+//! the time-domain finite-element solver, both with the viscous damping model, on the shipped
+//! presets (single wheel and the full 16-wheel train) and the Sheng verification case. Every
+//! judged metric of the registry must agree within 2 %, and the one-third-octave band levels
+//! (with the time-domain spectra padded to the periodic window) within 0.5 dB.
+
+use std::path::Path;
+use trackcheck::timedomain::{self, TimeDomainSettings, compare};
+
+fn check(preset: &str, lead_wheel_only: bool) {
+    let mut design = trackcheck::input::load_design(Path::new(preset)).expect("preset loads").design;
+    if lead_wheel_only {
+        design.train.wheels.truncate(1);
+    }
+    let (design, _) = timedomain::viscous_design(&design);
+    let periodic = trackcheck::solve::solve(&design).expect("periodic solve");
+    let (mut td, _) = timedomain::solve(&design, &TimeDomainSettings::default()).expect("time-domain solve");
+    let h = &periodic.passage.fastener_force.history;
+    timedomain::pad_passage_spectra(&mut td, h.values.len() as f64 * h.step);
+    let rows = compare::compare(&design, &periodic, &td);
+    let mut bad = Vec::new();
+    let mut judged = 0;
+    for r in &rows {
+        match (r.judgement, r.difference) {
+            (compare::Judgement::Gated, Some(d)) => {
+                judged += 1;
+                if d.abs() > 0.02 {
+                    bad.push(format!("{}: {:?} vs {:?} ({:+.2} %)", r.id, r.periodic, r.time_domain, d * 100.0));
+                }
+            }
+            (compare::Judgement::WindowDependent, Some(d)) => {
+                if d.abs() > 0.5 {
+                    bad.push(format!("{}: {:+.2} dB", r.id, d));
+                }
+            }
+            _ => {}
+        }
+    }
+    assert!(judged >= 6, "{preset}: only {judged} metrics compared");
+    assert!(bad.is_empty(), "{preset} (lead wheel only: {lead_wheel_only}):\n{}", bad.join("\n"));
+}
+
+#[test]
+fn dbb_single_wheel() {
+    check("presets/dbb.yaml", true);
+}
+
+#[test]
+fn rpfs_single_wheel() {
+    check("presets/rpfs.yaml", true);
+}
+
+#[test]
+fn ssfs_single_wheel() {
+    check("presets/ssfs.yaml", true);
+}
+
+#[test]
+fn dbb_train() {
+    check("presets/dbb.yaml", false);
+}
+
+#[test]
+fn rpfs_train() {
+    check("presets/rpfs.yaml", false);
+}
+
+#[test]
+fn ssfs_train() {
+    check("presets/ssfs.yaml", false);
+}
+
+#[test]
+fn sheng_ballasted_track() {
+    check("presets/sheng2007-ballasted.yaml", false);
+}

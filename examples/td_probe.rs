@@ -9,7 +9,7 @@ fn main() {
     let which = args.get(1).map(String::as_str).unwrap_or("dbb");
     let full = args.get(2).map(|s| s == "train").unwrap_or(false);
     let mut s = TimeDomainSettings::default();
-    if let Some(v) = args.get(3) { s.rail_elements_per_bay = v.parse().unwrap(); }
+    if let Some(v) = args.get(3) { s.rail_elements_per_bay = Some(v.parse().unwrap()); }
     if let Some(v) = args.get(4) { s.steps_per_cycle = v.parse().unwrap(); }
     if let Some(v) = args.get(5) { s.max_element_length = v.parse().unwrap(); }
     let offs = if full { common::metro_train_offsets() } else { vec![0.0] };

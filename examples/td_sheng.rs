@@ -5,7 +5,7 @@ fn main() {
     let (d, _) = timedomain::viscous_design(&d);
     let p = trackcheck::solve::solve(&d).unwrap();
     for (spc, re) in [(48.0, 4usize), (48.0, 8)] {
-        let s = TimeDomainSettings { steps_per_cycle: spc, rail_elements_per_bay: re, ..Default::default() };
+        let s = TimeDomainSettings { steps_per_cycle: spc, rail_elements_per_bay: Some(re), ..Default::default() };
         let (t, _) = timedomain::solve(&d, &s).unwrap();
         let (a, b) = (&p.wheels[0], &t.wheels[0]);
         println!("spc {spc}: P max {:.2} / {:.2}  min {:.2} / {:.2} N", a.force.max(), b.force.max(), a.force.min(), b.force.min());

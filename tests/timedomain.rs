@@ -131,7 +131,7 @@ fn defaults_are_converged() {
     let des = common::dbb(&[0.0]);
     let base = TimeDomainSettings::default();
     let fine_mesh = TimeDomainSettings {
-        rail_elements_per_bay: 2 * base.rail_elements_per_bay,
+        rail_elements_per_bay: Some(2 * base.rail_elements(&des)),
         max_element_length: 0.5 * base.max_element_length,
         ..base
     };

@@ -39,9 +39,10 @@ pub struct VerifyArgs {
     #[arg(long)]
     pub lead_wheel_only: bool,
 
-    /// Time-domain solver: rail elements per fastener bay (even).
-    #[arg(long, value_name = "N", default_value_t = TimeDomainSettings::default().rail_elements_per_bay)]
-    pub rail_elements: usize,
+    /// Time-domain solver: rail elements per fastener bay (even; default: the rail element at
+    /// most 0.4/β, β the decay wavenumber of the rail on its fasteners, at least two per bay).
+    #[arg(long, value_name = "N")]
+    pub rail_elements: Option<usize>,
 
     /// Time-domain solver: longest slab or girder element, m.
     #[arg(long, value_name = "M", default_value_t = TimeDomainSettings::default().max_element_length)]
@@ -58,7 +59,7 @@ pub fn run(args: &VerifyArgs, ui: &Ui) -> ExitCode {
         eprintln!("error: --tolerance must be a positive percentage, got {}", args.tolerance);
         return ExitCode::from(EXIT_INPUT);
     }
-    if !(args.max_element > 0.0) || !(args.steps_per_cycle >= 8.0) || args.rail_elements == 0 {
+    if !(args.max_element > 0.0) || !(args.steps_per_cycle >= 8.0) || args.rail_elements == Some(0) {
         eprintln!(
             "error: --rail-elements must be at least 1, --max-element positive and \
              --steps-per-cycle at least 8"

@@ -145,12 +145,8 @@ impl BandCholesky {
         // L·y = rhs
         for i in 0..n {
             let j0 = i.saturating_sub(b);
-            let row = &self.l[i * w..(i + 1) * w];
-            let off = b + j0 - i;
-            let mut s = x[i];
-            for (k, j) in (j0..i).enumerate() {
-                s -= row[off + k] * x[j];
-            }
+            let row = &self.l[i * w + b + j0 - i..i * w + b];
+            let s = x[i] - dot(row, &x[j0..i]);
             x[i] = s * self.inv_diag[i];
         }
         // Lᵀ·z = y, column-oriented so that L is read by rows.
@@ -158,13 +154,31 @@ impl BandCholesky {
             let zi = x[i] * self.inv_diag[i];
             x[i] = zi;
             let j0 = i.saturating_sub(b);
-            let row = &self.l[i * w..(i + 1) * w];
-            let off = b + j0 - i;
-            for (k, j) in (j0..i).enumerate() {
-                x[j] -= row[off + k] * zi;
+            let row = &self.l[i * w + b + j0 - i..i * w + b];
+            for (xj, lj) in x[j0..i].iter_mut().zip(row) {
+                *xj -= lj * zi;
             }
         }
     }
+}
+
+/// `Σ a_k·b_k` with four independent partial sums (the band rows are short, so the sum's
+/// dependency chain, not the arithmetic, limits the speed).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
 }
 
 /// A symmetric matrix: a banded part plus one dense 4×4 block on four scattered unknowns (the

@@ -186,7 +186,7 @@ pub fn build(
     let d = design.fastener.spacing;
     let n_f = design.fasteners_per_cell();
     let tol = 1e-7 * l.max(d);
-    let per_bay = settings.rail_elements_per_bay;
+    let per_bay = settings.rail_elements(design);
     let rail_h = d / per_bay as f64;
     let rail_nodes = spans * n_f * per_bay;
     let ring_length = spans as f64 * l;

@@ -57,9 +57,11 @@ use std::collections::HashMap;
 /// about 0.5 % (see the convergence tests).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TimeDomainSettings {
-    /// Rail elements per fastener bay (even; default 4: two resolve the paper's tracks, but the
-    /// second harmonic of the sleeper-passing force of the Sheng case needs four).
-    pub rail_elements_per_bay: usize,
+    /// Rail elements per fastener bay (even). `None` (default): the rail element is at most
+    /// `0.4/β`, `β = (k_rp/(4·EI_r·d_rp))^{1/4}` the decay wavenumber of the rail on its
+    /// fasteners, with at least two elements per bay: two for the paper's tracks (βd ≈ 0.76),
+    /// four for the Sheng case (βd ≈ 1.3), whose sleeper-passing harmonics need them.
+    pub rail_elements_per_bay: Option<usize>,
     /// Longest slab or girder element, m (default 0.6).
     pub max_element_length: f64,
     /// Time steps per period of the highest excitation frequency (the dominant irregularity
@@ -71,16 +73,43 @@ pub struct TimeDomainSettings {
     /// Margin of track behind the train at the start and ahead of it at the end, m (default 20;
     /// at least one span).
     pub min_margin: f64,
+    /// The recorded passage goes on after the last wheel has left the observed span until the
+    /// slowest structural mode (the girder's first bending mode, or a slab's bounce) has decayed
+    /// by this many dB (default 20: the tail left out holds 1 % of the ringing's energy, so
+    /// band levels lose 0.04 dB), and at least one span.
+    pub tail_decay_db: f64,
+}
+
+impl TimeDomainSettings {
+    /// Rail elements per fastener bay for `design` (see [`Self::rail_elements_per_bay`]).
+    pub fn rail_elements(&self, design: &Design) -> usize {
+        let n = self.rail_elements_per_bay.unwrap_or_else(|| {
+            let d = design.fastener.spacing;
+            let beta = (design.fastener.stiffness / (4.0 * design.rail.bending_stiffness * d))
+                .powf(0.25);
+            (d * beta / 0.4).ceil() as usize
+        });
+        n.max(2).next_multiple_of(2)
+    }
+
+    /// The settings with every default resolved for `design`.
+    fn resolved(&self, design: &Design) -> TimeDomainSettings {
+        TimeDomainSettings {
+            rail_elements_per_bay: Some(self.rail_elements(design)),
+            ..*self
+        }
+    }
 }
 
 impl Default for TimeDomainSettings {
     fn default() -> Self {
         TimeDomainSettings {
-            rail_elements_per_bay: 4,
+            rail_elements_per_bay: None,
             max_element_length: 0.6,
             steps_per_cycle: 48.0,
             min_lead_in: 20.0,
             min_margin: 20.0,
+            tail_decay_db: 20.0,
         }
     }
 }
@@ -194,7 +223,7 @@ fn layout(design: &Design, s: &TimeDomainSettings) -> Layout {
     let margin = s.min_margin.max(l);
     let lead_min = s.min_lead_in.max(2.0 * l);
     let pre = l.max(10.0);
-    let post = l.max(10.0);
+    let post = l.max(10.0).max(c * s.tail_decay_db / 20.0 * std::f64::consts::LN_10 / slowest_decay_rate(design));
     let i0 = ((margin + train_len) / dx).ceil() as usize;
     let x0 = i0 as f64 * dx;
     let p = ((x0 + lead_min) / l).ceil() as usize;
@@ -216,6 +245,25 @@ fn layout(design: &Design, s: &TimeDomainSettings) -> Layout {
         end,
         spans,
         lead_in: p as f64 * l - pre - x0,
+    }
+}
+
+/// Decay rate `σ = π·f·η(f)` (amplitude `e^{−σt}`) of the slowest structural mode: the
+/// girder's first bending mode, and a slab's bounce on its supports, with the viscous loss
+/// factor `η(f) = η·f/f_ref` of the component that damps it; 1/s.
+fn slowest_decay_rate(design: &Design) -> f64 {
+    let refs = design.viscous_references().expect("viscous design");
+    let mut sigma = f64::INFINITY;
+    if let (Some(f), Some(g)) = (design.girder_first_mode(), design.effective_girder()) {
+        sigma = sigma.min(std::f64::consts::PI * f * g.beam.loss_factor * f / refs.girder);
+    }
+    if let (Some(f), Some(sp)) = (design.slab_bounce_frequency(), design.support) {
+        sigma = sigma.min(std::f64::consts::PI * f * sp.loss_factor * f / refs.support);
+    }
+    if sigma.is_finite() && sigma > 0.0 {
+        sigma
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -246,8 +294,7 @@ pub fn solve(
     let refs = design
         .viscous_references()
         .expect("viscous damping after conversion");
-    let mut settings = *settings;
-    settings.rail_elements_per_bay = settings.rail_elements_per_bay.max(2).next_multiple_of(2);
+    let settings = settings.resolved(&design);
     let lay = layout(&design, &settings);
     let model = mesh::build(&design, &refs, &settings, lay.spans);
     let rec = integrate(&design, &model, &lay)?;
@@ -281,8 +328,7 @@ pub fn static_deflection(
 ) -> Result<StaticResult, TimeDomainError> {
     let (design, _) = viscous_design(design);
     let refs = design.viscous_references().expect("viscous");
-    let mut settings = *settings;
-    settings.rail_elements_per_bay = settings.rail_elements_per_bay.max(2).next_multiple_of(2);
+    let settings = settings.resolved(&design);
     let model = mesh::build(&design, &refs, &settings, spans);
     let solver = model
         .k

@@ -129,7 +129,9 @@ fn rigid_track_wheel_on_contact_spring() {
 #[test]
 fn defaults_are_converged() {
     let des = common::dbb(&[0.0]);
-    let base = TimeDomainSettings::default();
+    // The girder's ringing tail after the passage changes no maximum and is left out here to
+    // keep the three runs short.
+    let base = TimeDomainSettings { tail_decay_db: 0.0, ..TimeDomainSettings::default() };
     let fine_mesh = TimeDomainSettings {
         rail_elements_per_bay: Some(2 * base.rail_elements(&des)),
         max_element_length: 0.5 * base.max_element_length,

@@ -29,8 +29,10 @@
 //! ring is a rank-4 Sherman–Morrison–Woodbury correction ([`band`]). Each step costs one banded
 //! solve for the structure with the wheel forces unknown, plus the structure's response to unit
 //! loads at the current wheel points (columns of the inverse, computed only when a wheel enters
-//! a new element and cached), which gives the small `J×J` wheel-coupling system that is solved
-//! exactly at every step.
+//! a new element and cached for the wheels behind it), which gives the small `J×J`
+//! wheel-coupling system that is solved exactly at every step; the same columns then add the
+//! wheel forces' response to the structure, so a step costs one banded solve whatever the
+//! number of wheels.
 //!
 //! # Steady state
 //! The train starts at rest in static equilibrium. The girders under it at the start then ring
@@ -267,6 +269,35 @@ fn slowest_decay_rate(design: &Design) -> f64 {
     }
 }
 
+/// A column of the inverse effective stiffness, kept only where it is significant: its entries
+/// decay exponentially away from the loaded unknown, and those below 10⁻¹⁸ of the largest
+/// (far below the rounding of the solve itself) are dropped, so that adding a wheel's response
+/// costs the column's reach, not the model's size.
+struct Column {
+    lo: usize,
+    vals: Vec<f64>,
+}
+
+impl Column {
+    fn new(full: Vec<f64>) -> Column {
+        let big = full.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let keep = |v: &f64| v.abs() > 1e-18 * big;
+        let lo = full.iter().position(keep).unwrap_or(0);
+        let hi = full.iter().rposition(keep).map_or(lo, |i| i + 1);
+        Column {
+            lo,
+            vals: full[lo..hi].to_vec(),
+        }
+    }
+
+    fn get(&self, i: usize) -> f64 {
+        i.checked_sub(self.lo)
+            .and_then(|k| self.vals.get(k))
+            .copied()
+            .unwrap_or(0.0)
+    }
+}
+
 /// Time histories recorded during a run.
 struct Records {
     /// Per wheel: contact force and rail displacement under the wheel over one period.
@@ -476,7 +507,7 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     };
 
     // Columns of the inverse effective stiffness for the unknowns of rail nodes under wheels.
-    let mut columns: HashMap<u64, [Vec<f64>; 2]> = HashMap::new();
+    let mut columns: HashMap<u64, [Column; 2]> = HashMap::new();
     let mut keys = vec![0u64; nw];
     let mut rhs = vec![0.0; n];
     let mut x1 = vec![0.0; n];
@@ -485,7 +516,6 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     let mut hmat = vec![0.0; nw * nw];
     let mut pvec = vec![0.0; nw];
     let mut kc = vec![0.0; nw];
-    let use_columns_for_update = nw <= 2;
     let residual_every = (lay.end / 8).max(1);
 
     for step in 1..=lay.end {
@@ -495,7 +525,7 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
             x2[i] = a1 * u[i] + v[i];
         }
         model.mass_damping_product(&x1, &x2, &mut rhs);
-        let rhs_copy = (!use_columns_for_update || step % residual_every == 0).then(|| rhs.clone());
+        let rhs_copy = (step % residual_every == 0).then(|| rhs.clone());
         u_new.copy_from_slice(&rhs);
         solver.solve_in_place(&mut u_new);
 
@@ -518,14 +548,14 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
                         let mut col = vec![0.0; n];
                         col[d] = 1.0;
                         solver.solve_in_place(&mut col);
-                        col
+                        Column::new(col)
                     };
                     let [dw, dth] = model.rail_dofs[(key % model.rail_nodes as u64) as usize];
                     [make(dw), make(dth)]
                 });
             }
         }
-        let col = |l: usize, b: usize| -> &Vec<f64> { &columns[&(keys[l] + (b / 2) as u64)][b % 2] };
+        let col = |l: usize, b: usize| -> &Column { &columns[&(keys[l] + (b / 2) as u64)][b % 2] };
         // Wheel-coupling system (D + H)·P = r.
         for j in 0..nw {
             for l in 0..nw {
@@ -534,7 +564,7 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
                     let cl = col(l, b);
                     let nl = pts[l].n[b];
                     for a in 0..4 {
-                        s += pts[j].n[a] * nl * cl[pts[j].dofs[a]];
+                        s += pts[j].n[a] * nl * cl.get(pts[j].dofs[a]);
                     }
                 }
                 hmat[j * nw + l] = s;
@@ -548,25 +578,15 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
                 time: step as f64 * dt,
             });
         }
-        // Structure at the new time.
-        if use_columns_for_update {
-            for l in 0..nw {
-                for b in 0..4 {
-                    let f = pvec[l] * pts[l].n[b];
-                    for (ui, ci) in u_new.iter_mut().zip(col(l, b)) {
-                        *ui += f * ci;
-                    }
+        // Structure at the new time: the response to the wheel forces from the columns.
+        for l in 0..nw {
+            for b in 0..4 {
+                let c = col(l, b);
+                let f = pvec[l] * pts[l].n[b];
+                for (ui, ci) in u_new[c.lo..c.lo + c.vals.len()].iter_mut().zip(&c.vals) {
+                    *ui += f * ci;
                 }
             }
-        } else {
-            let mut r = rhs_copy.clone().expect("kept for the second solve");
-            for l in 0..nw {
-                for b in 0..4 {
-                    r[pts[l].dofs[b]] += pvec[l] * pts[l].n[b];
-                }
-            }
-            solver.solve_in_place(&mut r);
-            u_new.copy_from_slice(&r);
         }
         if step % residual_every == 0 {
             let mut r = rhs_copy.expect("kept for the residual check");

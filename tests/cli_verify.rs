@@ -11,10 +11,19 @@ fn verify_passes_and_prints_settings() {
         .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(out.status.code(), Some(0), "{text}");
-    for s in ["Time-domain solver: ring of", "time step", "Periodic solver: ring of", "wheel.force.max", "agree within 2.00 %"] {
+    for s in [
+        "Time-domain solver: ring of",
+        "time step",
+        "Periodic solver: ring of",
+        "wheel.force.max",
+        "agree within 2.00 %",
+    ] {
         assert!(text.contains(s), "missing {s:?} in\n{text}");
     }
-    assert!(text.contains("hysteretic damping replaced by the viscous model"), "{text}");
+    assert!(
+        text.contains("hysteretic damping replaced by the viscous model"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -22,11 +31,20 @@ fn verify_fails_beyond_a_tiny_tolerance() {
     // The two solvers are independent discretisations: they cannot agree to 10⁻⁶ %.
     let out = Command::cargo_bin("trackcheck")
         .unwrap()
-        .args(["verify", "presets/sheng2007-ballasted.yaml", "--tolerance", "0.000001"])
+        .args([
+            "verify",
+            "presets/sheng2007-ballasted.yaml",
+            "--tolerance",
+            "0.000001",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8(out.stdout).unwrap().contains("differ by more than"));
+    assert!(
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .contains("differ by more than")
+    );
 }
 
 #[test]

@@ -37,7 +37,12 @@ fn static_rail_matches_beam_on_elastic_foundation() {
     for x in [30.05, 30.0, 30.0 + 0.0137] {
         let r = static_deflection(&des, &TimeDomainSettings::default(), 10, &[(x, w)]).unwrap();
         let err = (r.under_load[0] - exact).abs() / exact;
-        assert!(err < 5e-3, "x = {x}: {} vs {exact} ({:.3} %)", r.under_load[0], err * 100.0);
+        assert!(
+            err < 5e-3,
+            "x = {x}: {} vs {exact} ({:.3} %)",
+            r.under_load[0],
+            err * 100.0
+        );
     }
 }
 
@@ -51,9 +56,11 @@ fn slowly_moving_wheel_is_quasi_static() {
     let beta = (kf / (4.0 * ei)).powf(0.25);
     let w = des.train.wheels[0].load;
     let exact = w * beta / (2.0 * kf);
-    let mut s = TimeDomainSettings::default();
-    s.min_lead_in = 12.0;
-    s.min_margin = 6.0;
+    let s = TimeDomainSettings {
+        min_lead_in: 12.0,
+        min_margin: 6.0,
+        ..TimeDomainSettings::default()
+    };
     let (sol, _) = solve(&des, &s).unwrap();
     let wr = &sol.wheels[0];
     for v in [wr.rail_displacement.max(), wr.rail_displacement.min()] {
@@ -81,13 +88,26 @@ fn girder_static_deflection_matches_simple_beam() {
     let r = static_deflection(&des, &TimeDomainSettings::default(), 5, &[(x, w)]).unwrap();
     let mid = r.girder_mid[span].unwrap();
     assert!((mid - exact).abs() / exact < 1e-2, "{mid} vs {exact}");
-    assert!(mid < exact, "the rail's load spreading can only lower the deflection");
+    assert!(
+        mid < exact,
+        "the rail's load spreading can only lower the deflection"
+    );
     let b = r.bearings[span].unwrap();
     let sum = b[0] + b[1];
     assert!(sum > w && sum < 1.03 * w, "bearings {b:?}");
-    let total: f64 = r.bearings.iter().map(|b| b.unwrap()[0] + b.unwrap()[1]).sum();
-    assert!((total - w).abs() / w < 1e-9, "global equilibrium: {total} vs {w}");
-    assert!((b[0] - b[1]).abs() / w < 1e-6, "symmetric load, symmetric reactions {b:?}");
+    let total: f64 = r
+        .bearings
+        .iter()
+        .map(|b| b.unwrap()[0] + b.unwrap()[1])
+        .sum();
+    assert!(
+        (total - w).abs() / w < 1e-9,
+        "global equilibrium: {total} vs {w}"
+    );
+    assert!(
+        (b[0] - b[1]).abs() / w < 1e-6,
+        "symmetric load, symmetric reactions {b:?}"
+    );
 }
 
 /// A rigid track (very stiff rail on very stiff fasteners on rigid ground) reduces the wheel to a
@@ -100,7 +120,11 @@ fn rigid_track_wheel_on_contact_spring() {
     let q = 10;
     let a = 50e-6;
     des.irregularity = Irregularity {
-        harmonics: vec![Harmonic { order: q, amplitude: a, phase: 0.4 }],
+        harmonics: vec![Harmonic {
+            order: q,
+            amplitude: a,
+            phase: 0.4,
+        }],
     };
     let (sol, _) = solve(&des, &TimeDomainSettings::default()).unwrap();
     let wr = &sol.wheels[0];
@@ -115,7 +139,13 @@ fn rigid_track_wheel_on_contact_spring() {
     // one-period transform.
     let w = wr.static_load;
     assert!((wr.force_harmonics[0].re - w).abs() / w < 1e-4);
-    for (k, v) in wr.force_spectrum.values.iter().enumerate().take(2 * q as usize) {
+    for (k, v) in wr
+        .force_spectrum
+        .values
+        .iter()
+        .enumerate()
+        .take(2 * q as usize)
+    {
         if k != 0 && k != q as usize {
             assert!(*v < 1e-3 * exact, "harmonic {k}: {v}");
         }
@@ -131,19 +161,29 @@ fn defaults_are_converged() {
     let des = common::dbb(&[0.0]);
     // The girder's ringing tail after the passage changes no maximum and is left out here to
     // keep the three runs short.
-    let base = TimeDomainSettings { tail_decay_db: 0.0, ..TimeDomainSettings::default() };
+    let base = TimeDomainSettings {
+        tail_decay_db: 0.0,
+        ..TimeDomainSettings::default()
+    };
     let fine_mesh = TimeDomainSettings {
         rail_elements_per_bay: Some(2 * base.rail_elements(&des)),
         max_element_length: 0.5 * base.max_element_length,
         ..base
     };
-    let fine_time = TimeDomainSettings { steps_per_cycle: 2.0 * base.steps_per_cycle, ..base };
+    let fine_time = TimeDomainSettings {
+        steps_per_cycle: 2.0 * base.steps_per_cycle,
+        ..base
+    };
     let m0 = maxima(&solve(&des, &base).unwrap().0);
     for s in [fine_mesh, fine_time] {
         let m = maxima(&solve(&des, &s).unwrap().0);
         for ((name, a, scale), (_, b, _)) in m0.iter().zip(&m) {
             let rel = (a - b).abs() / scale;
-            assert!(rel < 5e-3, "{name}: {a} vs {b} ({:.2} %) with {s:?}", rel * 100.0);
+            assert!(
+                rel < 5e-3,
+                "{name}: {a} vs {b} ({:.2} %) with {s:?}",
+                rel * 100.0
+            );
         }
     }
 }
@@ -152,8 +192,16 @@ fn defaults_are_converged() {
 fn maxima(s: &trackcheck::solve::Solution) -> Vec<(&'static str, f64, f64)> {
     let w = &s.wheels[0];
     let p = &s.passage;
-    let comp = p.fastener_envelopes.iter().map(|e| e.max_compression).fold(0.0, f64::max);
-    let upl = p.fastener_envelopes.iter().map(|e| e.max_uplift).fold(0.0, f64::max);
+    let comp = p
+        .fastener_envelopes
+        .iter()
+        .map(|e| e.max_compression)
+        .fold(0.0, f64::max);
+    let upl = p
+        .fastener_envelopes
+        .iter()
+        .map(|e| e.max_uplift)
+        .fold(0.0, f64::max);
     let gw = p.girder_displacement.as_ref().unwrap().history.max_abs();
     let ga = p.girder_acceleration.as_ref().unwrap().history.max_abs();
     let bl = &p.bearing_left.as_ref().unwrap().history;
@@ -161,7 +209,11 @@ fn maxima(s: &trackcheck::solve::Solution) -> Vec<(&'static str, f64, f64)> {
     vec![
         ("wheel force max", w.force.max(), w.force.max()),
         ("wheel force min", w.force.min(), w.force.max()),
-        ("rail displacement", w.rail_displacement.max(), w.rail_displacement.max()),
+        (
+            "rail displacement",
+            w.rail_displacement.max(),
+            w.rail_displacement.max(),
+        ),
         ("fastener compression", comp, comp),
         ("fastener uplift", upl, comp),
         ("girder displacement", gw, gw),

@@ -8,13 +8,16 @@ use std::path::Path;
 use trackcheck::timedomain::{self, TimeDomainSettings, compare};
 
 fn check(preset: &str, lead_wheel_only: bool) {
-    let mut design = trackcheck::input::load_design(Path::new(preset)).expect("preset loads").design;
+    let mut design = trackcheck::input::load_design(Path::new(preset))
+        .expect("preset loads")
+        .design;
     if lead_wheel_only {
         design.train.wheels.truncate(1);
     }
     let (design, _) = timedomain::viscous_design(&design);
     let periodic = trackcheck::solve::solve(&design).expect("periodic solve");
-    let (mut td, _) = timedomain::solve(&design, &TimeDomainSettings::default()).expect("time-domain solve");
+    let (mut td, _) =
+        timedomain::solve(&design, &TimeDomainSettings::default()).expect("time-domain solve");
     let h = &periodic.passage.fastener_force.history;
     timedomain::pad_passage_spectra(&mut td, h.values.len() as f64 * h.step);
     let rows = compare::compare(&design, &periodic, &td);
@@ -25,19 +28,27 @@ fn check(preset: &str, lead_wheel_only: bool) {
             (compare::Judgement::Gated, Some(d)) => {
                 judged += 1;
                 if d.abs() > 0.02 {
-                    bad.push(format!("{}: {:?} vs {:?} ({:+.2} %)", r.id, r.periodic, r.time_domain, d * 100.0));
+                    bad.push(format!(
+                        "{}: {:?} vs {:?} ({:+.2} %)",
+                        r.id,
+                        r.periodic,
+                        r.time_domain,
+                        d * 100.0
+                    ));
                 }
             }
-            (compare::Judgement::WindowDependent, Some(d)) => {
-                if d.abs() > 0.5 {
-                    bad.push(format!("{}: {:+.2} dB", r.id, d));
-                }
+            (compare::Judgement::WindowDependent, Some(d)) if d.abs() > 0.5 => {
+                bad.push(format!("{}: {:+.2} dB", r.id, d));
             }
             _ => {}
         }
     }
     assert!(judged >= 6, "{preset}: only {judged} metrics compared");
-    assert!(bad.is_empty(), "{preset} (lead wheel only: {lead_wheel_only}):\n{}", bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "{preset} (lead wheel only: {lead_wheel_only}):\n{}",
+        bad.join("\n")
+    );
 }
 
 #[test]

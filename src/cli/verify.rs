@@ -55,11 +55,19 @@ pub struct VerifyArgs {
 
 /// Runs `trackcheck verify`.
 pub fn run(args: &VerifyArgs, ui: &Ui) -> ExitCode {
-    if !(args.tolerance > 0.0 && args.tolerance.is_finite()) {
-        eprintln!("error: --tolerance must be a positive percentage, got {}", args.tolerance);
+    if args.tolerance.is_nan() || args.tolerance <= 0.0 || args.tolerance.is_infinite() {
+        eprintln!(
+            "error: --tolerance must be a positive percentage, got {}",
+            args.tolerance
+        );
         return ExitCode::from(EXIT_INPUT);
     }
-    if !(args.max_element > 0.0) || !(args.steps_per_cycle >= 8.0) || args.rail_elements == Some(0) {
+    let settings_ok = args.max_element > 0.0
+        && args.max_element.is_finite()
+        && args.steps_per_cycle >= 8.0
+        && args.steps_per_cycle.is_finite()
+        && args.rail_elements != Some(0);
+    if !settings_ok {
         eprintln!(
             "error: --rail-elements must be at least 1, --max-element positive and \
              --steps-per-cycle at least 8"
@@ -117,10 +125,16 @@ pub fn run(args: &VerifyArgs, ui: &Ui) -> ExitCode {
         "Verification of {} ({} wheel{}, {} km/h)\n",
         design.name,
         design.train.wheels.len(),
-        if design.train.wheels.len() == 1 { "" } else { "s" },
+        if design.train.wheels.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
         fmt::number(design.train.speed * 3.6)
     ));
-    let r = design.viscous_references().expect("viscous after conversion");
+    let r = design
+        .viscous_references()
+        .expect("viscous after conversion");
     s.push_str(&format!(
         "Damping: viscous{}; reference frequencies rail {} Hz, fastener {} Hz, slab {} Hz, \
          support {} Hz, girder {} Hz, bearing {} Hz\n",
@@ -178,5 +192,9 @@ pub fn run(args: &VerifyArgs, ui: &Ui) -> ExitCode {
     if !out(&s) {
         return ExitCode::from(EXIT_INPUT);
     }
-    ExitCode::from(if failed.is_empty() { EXIT_PASS } else { EXIT_FAIL })
+    ExitCode::from(if failed.is_empty() {
+        EXIT_PASS
+    } else {
+        EXIT_FAIL
+    })
 }

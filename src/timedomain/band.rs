@@ -49,7 +49,11 @@ impl BandMatrix {
     /// If `(i, j)` lies outside the band: the caller sized the band from the same connectivity.
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         let (i, j) = if i >= j { (i, j) } else { (j, i) };
-        assert!(i - j <= self.b, "entry ({i}, {j}) outside the band {}", self.b);
+        assert!(
+            i - j <= self.b,
+            "entry ({i}, {j}) outside the band {}",
+            self.b
+        );
         let k = self.idx(i, j);
         self.a[k] += v;
     }
@@ -114,7 +118,7 @@ impl BandMatrix {
                     s -= l[i * w + b + k - i] * l[j * w + b + k - j];
                 }
                 if j == i {
-                    if !(s > 0.0) || !s.is_finite() {
+                    if s.is_nan() || s <= 0.0 || s.is_infinite() {
                         return Err(i);
                     }
                     l[i * w + b] = s.sqrt();
@@ -408,7 +412,11 @@ mod tests {
         m.mul_add(&x, &mut y);
         let solver = m.factor().expect("SPD");
         solver.solve_in_place(&mut y);
-        let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let err = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(err < 1e-12, "error {err}");
     }
 

@@ -65,11 +65,18 @@ fn companion(id: &str) -> Option<(&'static str, f64)> {
 }
 
 fn value(m: &dyn Metric, d: &Design, s: &Solution) -> Option<f64> {
-    m.measure(d, s).ok().map(|x| x.value).filter(|v| v.is_finite())
+    m.measure(d, s)
+        .ok()
+        .map(|x| x.value)
+        .filter(|v| v.is_finite())
 }
 
 /// Compares every registered metric of the two solutions of `design`.
-pub fn compare(design: &Design, periodic: &Solution, time_domain: &Solution) -> Vec<MetricComparison> {
+pub fn compare(
+    design: &Design,
+    periodic: &Solution,
+    time_domain: &Solution,
+) -> Vec<MetricComparison> {
     METRICS
         .iter()
         .map(|&m| {
@@ -139,7 +146,11 @@ pub fn render(rows: &[MetricComparison], tolerance: f64) -> String {
                 (s, if d.abs() > tolerance { "✗" } else { "✓" })
             }
             (Judgement::WindowDependent, Some(d)) => (
-                format!("{}{} dB", if d >= 0.0 { "+" } else { "" }, fmt::bare(d, Unit::Decibel)),
+                format!(
+                    "{}{} dB",
+                    if d >= 0.0 { "+" } else { "" },
+                    fmt::bare(d, Unit::Decibel)
+                ),
                 "window",
             ),
             _ => ("—".to_string(), ""),
@@ -184,6 +195,9 @@ mod tests {
             ..r.clone()
         };
         assert!(!w.exceeds(0.0));
-        assert_eq!(companion("bearing.reaction.min").unwrap().0, "bearing.reaction.max");
+        assert_eq!(
+            companion("bearing.reaction.min").unwrap().0,
+            "bearing.reaction.max"
+        );
     }
 }

@@ -2,8 +2,8 @@
 //! every slab and every girder; discrete springs with viscous dashpots for fasteners, slab
 //! supports and bearings; stiffness, consistent mass and damping matrices in banded form.
 
-use super::band::{BandMatrix, RingMatrix};
 use super::TimeDomainSettings;
+use super::band::{BandMatrix, RingMatrix};
 use crate::model::{Design, ResolvedReferences};
 use std::f64::consts::PI;
 
@@ -484,7 +484,11 @@ pub fn build(
         .map(|(p, si)| {
             let x0 = p as f64 * l;
             SpanProbes {
-                fasteners: si.fasteners.iter().map(|&i| to_spring(&springs[i])).collect(),
+                fasteners: si
+                    .fasteners
+                    .iter()
+                    .map(|&i| to_spring(&springs[i]))
+                    .collect(),
                 slab_under_fastener: slab_layer.then(|| {
                     fpos.iter()
                         .zip(&si.slab_of_fastener)

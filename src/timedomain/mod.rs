@@ -87,8 +87,8 @@ impl TimeDomainSettings {
     pub fn rail_elements(&self, design: &Design) -> usize {
         let n = self.rail_elements_per_bay.unwrap_or_else(|| {
             let d = design.fastener.spacing;
-            let beta = (design.fastener.stiffness / (4.0 * design.rail.bending_stiffness * d))
-                .powf(0.25);
+            let beta =
+                (design.fastener.stiffness / (4.0 * design.rail.bending_stiffness * d)).powf(0.25);
             (d * beta / 0.4).ceil() as usize
         });
         n.max(2).next_multiple_of(2)
@@ -153,7 +153,9 @@ pub enum TimeDomainError {
     #[error("the time-domain {what} matrix is not positive definite (pivot {pivot})")]
     #[diagnostic(
         code(trackcheck::timedomain::not_positive_definite),
-        help("every part of the structure must be held by springs; check for zero or negative stiffnesses or masses")
+        help(
+            "every part of the structure must be held by springs; check for zero or negative stiffnesses or masses"
+        )
     )]
     NotPositiveDefinite {
         /// Which matrix.
@@ -165,7 +167,9 @@ pub enum TimeDomainError {
     #[error("the time-domain solution became non-finite at t = {time:.4} s")]
     #[diagnostic(
         code(trackcheck::timedomain::non_finite),
-        help("check the design for extreme parameter values (stiffness or mass ratios beyond 1e12)")
+        help(
+            "check the design for extreme parameter values (stiffness or mass ratios beyond 1e12)"
+        )
     )]
     NonFinite {
         /// Simulated time, s.
@@ -225,7 +229,9 @@ fn layout(design: &Design, s: &TimeDomainSettings) -> Layout {
     let margin = s.min_margin.max(l);
     let lead_min = s.min_lead_in.max(2.0 * l);
     let pre = l.max(10.0);
-    let post = l.max(10.0).max(c * s.tail_decay_db / 20.0 * std::f64::consts::LN_10 / slowest_decay_rate(design));
+    let post = l
+        .max(10.0)
+        .max(c * s.tail_decay_db / 20.0 * std::f64::consts::LN_10 / slowest_decay_rate(design));
     let i0 = ((margin + train_len) / dx).ceil() as usize;
     let x0 = i0 as f64 * dx;
     let p = ((x0 + lead_min) / l).ceil() as usize;
@@ -318,7 +324,7 @@ pub fn solve(
     design: &Design,
     settings: &TimeDomainSettings,
 ) -> Result<(Solution, TimeDomainInfo), TimeDomainError> {
-    if design.train.wheels.is_empty() || !(design.train.speed > 0.0) {
+    if design.train.wheels.is_empty() || design.train.speed.is_nan() || design.train.speed <= 0.0 {
         return Err(TimeDomainError::NoTrain);
     }
     let (design, converted) = viscous_design(design);
@@ -390,7 +396,10 @@ pub fn static_deflection(
     let bearings = model
         .probes
         .iter()
-        .map(|p| p.bearings.map(|b| [b[0].force(&u, &zeros), b[1].force(&u, &zeros)]))
+        .map(|p| {
+            p.bearings
+                .map(|b| [b[0].force(&u, &zeros), b[1].force(&u, &zeros)])
+        })
         .collect();
     Ok(StaticResult {
         under_load: under,
@@ -479,7 +488,10 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     let mut ydd = vec![0.0; nw];
 
     // Effective stiffness, factored once.
-    let keff = model.k.combine(1.0, &model.c, a1).combine(1.0, &model.m, a0);
+    let keff = model
+        .k
+        .combine(1.0, &model.c, a1)
+        .combine(1.0, &model.m, a0);
     let solver = keff
         .factor()
         .map_err(|pivot| TimeDomainError::NotPositiveDefinite {
@@ -541,8 +553,8 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
             kc[j] = 1.0 / (1.0 / kh + rp.flex);
         }
         columns.retain(|&key, _| key >= min_key);
-        for j in 0..nw {
-            for key in [keys[j], keys[j] + 1] {
+        for &kj in &keys {
+            for key in [kj, kj + 1] {
                 columns.entry(key).or_insert_with(|| {
                     let make = |d: usize| {
                         let mut col = vec![0.0; n];
@@ -637,8 +649,7 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
             for (h, s) in rec.fastener.iter_mut().zip(&probes.fasteners) {
                 h.push(s.force(&u, &v));
             }
-            if let (Some(hs), Some(ds)) = (rec.slab.as_mut(), probes.slab_under_fastener.as_ref())
-            {
+            if let (Some(hs), Some(ds)) = (rec.slab.as_mut(), probes.slab_under_fastener.as_ref()) {
                 for (h, &d) in hs.iter_mut().zip(ds) {
                     h.push(u[d]);
                 }

@@ -5,7 +5,7 @@ use super::mesh::RingModel;
 use super::{Layout, Records, TimeDomainInfo};
 use crate::model::Design;
 use crate::solve::{
-    FastenerEnvelope, PassageResult, Series, Signal, SolveInfo, Solution, Spectrum, WheelResult,
+    FastenerEnvelope, PassageResult, Series, Signal, Solution, SolveInfo, Spectrum, WheelResult,
 };
 use num_complex::Complex64;
 use rustfft::FftPlanner;

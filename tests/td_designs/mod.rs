@@ -19,7 +19,10 @@ pub fn metro_train_offsets() -> Vec<f64> {
 fn train(offsets: &[f64], load: f64) -> Train {
     Train {
         name: None,
-        wheels: offsets.iter().map(|&offset| Wheel { offset, load }).collect(),
+        wheels: offsets
+            .iter()
+            .map(|&offset| Wheel { offset, load })
+            .collect(),
         wheel_mass: 1350.0,
         contact_stiffness: 2.8e9,
         speed: 120.0 / 3.6,
@@ -28,17 +31,38 @@ fn train(offsets: &[f64], load: f64) -> Train {
 
 fn paper_girder() -> Girder {
     Girder {
-        beam: Beam { bending_stiffness: 1.533e11, mass_per_length: 2.0163e4, loss_factor: 0.05 },
-        bearing: Bearing { stiffness: 1.0e13, loss_factor: 0.01, offset: 0.65 },
+        beam: Beam {
+            bending_stiffness: 1.533e11,
+            mass_per_length: 2.0163e4,
+            loss_factor: 0.05,
+        },
+        bearing: Bearing {
+            stiffness: 1.0e13,
+            loss_factor: 0.01,
+            offset: 0.65,
+        },
     }
 }
 
 fn paper_irregularity() -> Irregularity {
-    Irregularity { harmonics: vec![Harmonic { order: 63, amplitude: 50e-6, phase: 0.0 }] }
+    Irregularity {
+        harmonics: vec![Harmonic {
+            order: 63,
+            amplitude: 50e-6,
+            phase: 0.0,
+        }],
+    }
 }
 
-fn base(name: &str, kind: TrackKind, rail: Beam, fastener: Fastener, slab: Option<Slab>,
-        support: Option<SlabSupport>, offsets: &[f64]) -> Design {
+fn base(
+    name: &str,
+    kind: TrackKind,
+    rail: Beam,
+    fastener: Fastener,
+    slab: Option<Slab>,
+    support: Option<SlabSupport>,
+    offsets: &[f64],
+) -> Design {
     Design {
         name: name.into(),
         description: None,
@@ -62,11 +86,28 @@ pub fn dbb(offsets: &[f64]) -> Design {
     base(
         "dbb",
         TrackKind::DirectFixation,
-        Beam { bending_stiffness: 1.3247e7, mass_per_length: 120.0, loss_factor: 0.001 },
-        Fastener { stiffness: 9.0e7, loss_factor: 0.2, spacing: 0.58, per_slab: 60,
-                   type_name: "WJ-7B".into(), clip_force_per_seat: Some(18e3) },
-        Some(Slab { beam: Beam { bending_stiffness: 2.34e8, mass_per_length: 2323.2, loss_factor: 0.05 },
-                    length: 5.8, count: 6 }),
+        Beam {
+            bending_stiffness: 1.3247e7,
+            mass_per_length: 120.0,
+            loss_factor: 0.001,
+        },
+        Fastener {
+            stiffness: 9.0e7,
+            loss_factor: 0.2,
+            spacing: 0.58,
+            per_slab: 60,
+            type_name: "WJ-7B".into(),
+            clip_force_per_seat: Some(18e3),
+        },
+        Some(Slab {
+            beam: Beam {
+                bending_stiffness: 2.34e8,
+                mass_per_length: 2323.2,
+                loss_factor: 0.05,
+            },
+            length: 5.8,
+            count: 6,
+        }),
         None,
         offsets,
     )
@@ -77,12 +118,34 @@ pub fn rpfs(offsets: &[f64]) -> Design {
     base(
         "rpfs",
         TrackKind::FloatingSlab,
-        Beam { bending_stiffness: 1.3247e7, mass_per_length: 120.0, loss_factor: 0.001 },
-        Fastener { stiffness: 9.0e7, loss_factor: 0.2, spacing: 0.58, per_slab: 10,
-                   type_name: "WJ-7B".into(), clip_force_per_seat: Some(18e3) },
-        Some(Slab { beam: Beam { bending_stiffness: 2.34e8, mass_per_length: 2323.2, loss_factor: 0.05 },
-                    length: 5.8, count: 6 }),
-        Some(SlabSupport { stiffness: 1.74e8, loss_factor: 0.25, spacing: 1.45, per_slab: 4 }),
+        Beam {
+            bending_stiffness: 1.3247e7,
+            mass_per_length: 120.0,
+            loss_factor: 0.001,
+        },
+        Fastener {
+            stiffness: 9.0e7,
+            loss_factor: 0.2,
+            spacing: 0.58,
+            per_slab: 10,
+            type_name: "WJ-7B".into(),
+            clip_force_per_seat: Some(18e3),
+        },
+        Some(Slab {
+            beam: Beam {
+                bending_stiffness: 2.34e8,
+                mass_per_length: 2323.2,
+                loss_factor: 0.05,
+            },
+            length: 5.8,
+            count: 6,
+        }),
+        Some(SlabSupport {
+            stiffness: 1.74e8,
+            loss_factor: 0.25,
+            spacing: 1.45,
+            per_slab: 4,
+        }),
         offsets,
     )
 }
@@ -93,12 +156,34 @@ pub fn ssfs(offsets: &[f64]) -> Design {
     base(
         "ssfs",
         TrackKind::FloatingSlab,
-        Beam { bending_stiffness: 1.3453e7, mass_per_length: 121.28, loss_factor: 0.001 },
-        Fastener { stiffness: 8.7e7, loss_factor: 0.2, spacing: ls / 8.0, per_slab: 8,
-                   type_name: "DTV-I2".into(), clip_force_per_seat: Some(16.5e3) },
-        Some(Slab { beam: Beam { bending_stiffness: 2.39e8, mass_per_length: 3085.3, loss_factor: 0.05 },
-                    length: ls, count: 7 }),
-        Some(SlabSupport { stiffness: 3.0e7, loss_factor: 0.25, spacing: ls / 4.0, per_slab: 4 }),
+        Beam {
+            bending_stiffness: 1.3453e7,
+            mass_per_length: 121.28,
+            loss_factor: 0.001,
+        },
+        Fastener {
+            stiffness: 8.7e7,
+            loss_factor: 0.2,
+            spacing: ls / 8.0,
+            per_slab: 8,
+            type_name: "DTV-I2".into(),
+            clip_force_per_seat: Some(16.5e3),
+        },
+        Some(Slab {
+            beam: Beam {
+                bending_stiffness: 2.39e8,
+                mass_per_length: 3085.3,
+                loss_factor: 0.05,
+            },
+            length: ls,
+            count: 7,
+        }),
+        Some(SlabSupport {
+            stiffness: 3.0e7,
+            loss_factor: 0.25,
+            spacing: ls / 4.0,
+            per_slab: 4,
+        }),
         offsets,
     )
 }
@@ -110,15 +195,45 @@ pub fn sheng() -> Design {
         description: None,
         kind: TrackKind::Sleeper,
         span: 0.6,
-        rail: Beam { bending_stiffness: 6.42e6, mass_per_length: 120.73, loss_factor: 0.01 },
-        fastener: Fastener { stiffness: 3.5e8, loss_factor: 0.25, spacing: 0.6, per_slab: 1,
-                             type_name: "pad".into(), clip_force_per_seat: None },
-        slab: Some(Slab { beam: Beam { bending_stiffness: 1e9, mass_per_length: 648.0, loss_factor: 0.0 },
-                          length: 0.25, count: 1 }),
-        support: Some(SlabSupport { stiffness: 5.0e7, loss_factor: 1.0, spacing: 0.6, per_slab: 1 }),
+        rail: Beam {
+            bending_stiffness: 6.42e6,
+            mass_per_length: 120.73,
+            loss_factor: 0.01,
+        },
+        fastener: Fastener {
+            stiffness: 3.5e8,
+            loss_factor: 0.25,
+            spacing: 0.6,
+            per_slab: 1,
+            type_name: "pad".into(),
+            clip_force_per_seat: None,
+        },
+        slab: Some(Slab {
+            beam: Beam {
+                bending_stiffness: 1e9,
+                mass_per_length: 648.0,
+                loss_factor: 0.0,
+            },
+            length: 0.25,
+            count: 1,
+        }),
+        support: Some(SlabSupport {
+            stiffness: 5.0e7,
+            loss_factor: 1.0,
+            spacing: 0.6,
+            per_slab: 1,
+        }),
         girder: None,
-        train: Train { name: None, wheels: vec![Wheel { offset: 0.0, load: 100e3 }],
-                       wheel_mass: 1350.0, contact_stiffness: 1.4e9, speed: 40.0 },
+        train: Train {
+            name: None,
+            wheels: vec![Wheel {
+                offset: 0.0,
+                load: 100e3,
+            }],
+            wheel_mass: 1350.0,
+            contact_stiffness: 1.4e9,
+            speed: 40.0,
+        },
         irregularity: Irregularity::default(),
         damping: Damping::Viscous(ViscousReferences::default()),
         observe: Observe::default(),

@@ -16,6 +16,32 @@
 //! Every problem is a [`Problem`]: a miette diagnostic with a stable code
 //! (`trackcheck::yaml::unknown_key`, …), a label at the value, and a help line. [`Problems`]
 //! bundles the problems of one file into one diagnostic.
+//!
+//! ```
+//! use serde::Deserialize;
+//! use trackcheck::units::{Quantity, dim};
+//! use trackcheck::yaml::{self, Problem, Spanned};
+//!
+//! #[derive(Debug, Deserialize)]
+//! #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+//! struct Limit {
+//!     max: Option<Spanned<Quantity<dim::Length>>>,
+//! }
+//!
+//! let (limit, sources) = yaml::parse::<Limit>("rule.yaml", "max: 4 mm\n").unwrap();
+//! let max = limit.max.unwrap();
+//! assert!((max.value.si - 0.004).abs() < 1e-15);
+//! assert_eq!(sources.slice(max.span), "4 mm");
+//! // A later semantic check points at the value in the file:
+//! let p = Problem::error("trackcheck::rules::example", "limit below the code's minimum")
+//!     .at(&sources, max.span, "too small")
+//!     .help("the code requires at least 5 mm");
+//! assert!(yaml::render(&p, false, 80).contains("rule.yaml:1:6"));
+//!
+//! // Structural problems are all reported, with suggestions:
+//! let err = yaml::parse::<Limit>("rule.yaml", "mx: 4 kg\n").unwrap_err();
+//! assert_eq!(err.problems[0].code, "trackcheck::yaml::unknown_key");
+//! ```
 
 use std::cell::Cell;
 use std::fmt;
@@ -513,8 +539,8 @@ fn location_span(loc: &serde_saphyr::Location, src: SrcId, text: &str) -> Span {
     // Fall back to line and column (1-based, in characters).
     let (line, col) = (loc.line() as usize, loc.column() as usize);
     let mut offset = text.len();
-    if line >= 1 {
-        if let Some(start) = text
+    if line >= 1
+        && let Some(start) = text
             .split_inclusive('\n')
             .scan(0usize, |acc, l| {
                 let s = *acc;
@@ -522,15 +548,14 @@ fn location_span(loc: &serde_saphyr::Location, src: SrcId, text: &str) -> Span {
                 Some(s)
             })
             .nth(line - 1)
-        {
-            let rest = &text[start..];
-            offset = start
-                + rest
-                    .char_indices()
-                    .nth(col.saturating_sub(1))
-                    .map(|(i, _)| i)
-                    .unwrap_or(rest.len());
-        }
+    {
+        let rest = &text[start..];
+        offset = start
+            + rest
+                .char_indices()
+                .nth(col.saturating_sub(1))
+                .map(|(i, _)| i)
+                .unwrap_or(rest.len());
     }
     Span {
         src,
@@ -559,6 +584,9 @@ fn convert(raw: RawNode, src: SrcId, text: &str) -> Node {
 
 /// Parses the text of source `src` of `sources` into a tree. An empty document is an empty
 /// mapping. A syntax error is returned as a [`Problem`] at its location.
+// A problem is returned by value: it is the diagnostic the caller renders, and syntax errors
+// are rare enough that the size of the `Err` does not matter.
+#[allow(clippy::result_large_err)]
 pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
     let text = sources.text(src).clone();
     let opts = serde_saphyr::options! { with_snippet: false, strict_booleans: true };
@@ -587,6 +615,15 @@ pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
                     offset: 0,
                     len: 0,
                 });
+            if let serde_saphyr::Error::DuplicateMappingKey { key, .. } = e.without_snippet() {
+                let key = key.as_deref().unwrap_or("?");
+                return Err(Problem::error(
+                    "trackcheck::yaml::duplicate_key",
+                    format!("duplicate key `{key}`"),
+                )
+                .at(sources, span, "given again here")
+                .help("each key may appear once in a mapping; remove one of the two"));
+            }
             let msg = e.without_snippet().to_string();
             // serde-saphyr appends " at line L column C"; the label shows that already.
             let msg = match msg.find(" at line ") {
@@ -694,7 +731,7 @@ struct Loc {
 pub struct DeError {
     msg: String,
     kind: ErrKind,
-    loc: Option<Loc>,
+    loc: Option<Box<Loc>>,
 }
 
 impl fmt::Display for DeError {
@@ -742,15 +779,31 @@ impl de::Error for DeError {
     }
     fn invalid_type(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
         DeError::custom(format!(
-            "expected {exp}, found {}",
+            "expected {}, found {}",
+            describe_expected(exp),
             describe_unexpected(&unexp)
         ))
     }
     fn invalid_value(unexp: de::Unexpected<'_>, exp: &dyn de::Expected) -> Self {
         DeError::custom(format!(
-            "expected {exp}, found {}",
+            "expected {}, found {}",
+            describe_expected(exp),
             describe_unexpected(&unexp)
         ))
+    }
+}
+
+/// serde's "struct RawBeam" and "a sequence" in the user's words.
+fn describe_expected(exp: &dyn de::Expected) -> String {
+    let e = exp.to_string();
+    if e.starts_with("struct ") || e.starts_with("a map") {
+        "a mapping of `key: value` entries".to_string()
+    } else if e.starts_with("a sequence") {
+        "a list".to_string()
+    } else if e.starts_with("enum ") {
+        "a name".to_string()
+    } else {
+        e
     }
 }
 
@@ -770,12 +823,12 @@ fn describe_unexpected(u: &de::Unexpected<'_>) -> String {
 impl DeError {
     fn at(mut self, path: &[Seg], span: Span, key: Option<Span>, at_key: bool) -> Self {
         if self.loc.is_none() {
-            self.loc = Some(Loc {
+            self.loc = Some(Box::new(Loc {
                 path: path.to_vec(),
                 span,
                 key,
                 at_key,
-            });
+            }));
         }
         self
     }

@@ -9,10 +9,17 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use miette::Diagnostic;
 
+pub mod check;
+pub mod compare;
+pub mod explain;
 pub mod init;
 pub mod presets;
+pub mod rules;
+pub mod solve;
 pub mod validate;
 pub mod verify;
+
+pub(crate) use crate::report::table::wrap as table_wrap;
 
 /// Exit code: everything passed.
 pub const EXIT_PASS: u8 = 0;
@@ -35,12 +42,15 @@ Exit codes:
     name = "trackcheck",
     version,
     about = "Train–track–bridge dynamics of elevated railway tracks, checked against design rules",
-    long_about = "trackcheck solves the vertical dynamics of a train running over an elevated \
-railway track (rail, fasteners, floating or direct-fixed slabs, girder, bearings) with a \
-periodic frequency-domain method, and checks the results against design rules.\n\n\
-Designs are YAML files; start one with `trackcheck init --preset rpfs > my-design.yaml` and \
-check it with `trackcheck validate my-design.yaml`. `trackcheck presets` lists the shipped \
-presets.",
+    long_about = concat!(
+        "trackcheck solves the vertical dynamics of a train running over an elevated railway\n",
+        "track (rail, fasteners, floating or direct-fixed slabs, girder, bearings) with a\n",
+        "periodic frequency-domain method, and checks the results against design rules.\n",
+        "\n",
+        "Designs are YAML files; start one with `trackcheck init --preset rpfs > my-design.yaml`\n",
+        "and check it with `trackcheck validate my-design.yaml`. `trackcheck presets` lists the\n",
+        "shipped presets."
+    ),
     after_help = EXIT_CODES
 )]
 pub struct Cli {
@@ -68,12 +78,26 @@ pub enum ColorChoice {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Check design and preset files, printing every problem of every file.
+    #[command(long_about = validate::LONG_ABOUT, after_help = validate::AFTER_HELP)]
     Validate(validate::ValidateArgs),
     /// List the shipped presets, or print one.
+    #[command(long_about = presets::LONG_ABOUT, after_help = presets::AFTER_HELP)]
     Presets(presets::PresetsArgs),
     /// Write an annotated design file, started from a preset, to edit.
+    #[command(long_about = init::LONG_ABOUT, after_help = init::AFTER_HELP)]
     Init(init::InitArgs),
+    /// Solve one design: print the maxima, write histories and spectra as CSV.
+    Solve(solve::SolveArgs),
+    /// Solve one design and judge it against the design rules.
+    Check(check::CheckArgs),
+    /// Solve several designs and print a ranked comparison against the design rules.
+    Compare(compare::CompareArgs),
+    /// List the rules of rule files (default: the built-in rules), or the metrics.
+    Rules(rules::RulesArgs),
+    /// Print a rule's full documentation and source, or a metric's documentation.
+    Explain(explain::ExplainArgs),
     /// Cross-check the periodic solver against an independent time-domain finite-element solver.
+    #[command(long_about = verify::LONG_ABOUT, after_help = verify::AFTER_HELP)]
     Verify(verify::VerifyArgs),
 }
 
@@ -114,6 +138,11 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::run(&args, &ui),
         Command::Presets(args) => presets::run(&args, &ui),
         Command::Init(args) => init::run(&args, &ui),
+        Command::Solve(args) => solve::run(&args, &ui),
+        Command::Check(args) => check::run(&args, &ui),
+        Command::Compare(args) => compare::run(&args, &ui),
+        Command::Rules(args) => rules::run(&args, &ui),
+        Command::Explain(args) => explain::run(&args, &ui),
         Command::Verify(args) => verify::run(&args, &ui),
     }
 }

@@ -10,10 +10,8 @@ use super::{EXIT_FAIL, EXIT_INPUT, EXIT_PASS, Ui, out};
 use crate::report::fmt;
 use crate::timedomain::{self, TimeDomainSettings, compare};
 
-/// Arguments of `trackcheck verify`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Solve a design twice — with the periodic frequency-domain solver and with an \
+/// Long help of `trackcheck verify`.
+pub const LONG_ABOUT: &str = "Solve a design twice — with the periodic frequency-domain solver and with an \
 independent time-domain finite-element model of the same structure on a ring of spans (Hermite \
 beam elements, springs with dashpots, Newmark integration, wheels coupled exactly at every \
 step) — and print every metric side by side with its difference.\n\n\
@@ -23,9 +21,13 @@ hysteretic damping is verified with the viscous model and default references (sa
 output). Differences are relative to the larger of the two values; for a small quantity \
 (fastener uplift, the smallest bearing reaction) relative to the largest value of the same \
 signal (named in the table). One-third-octave band levels are shown in dB but not judged: \
-they are mean squares over each solver's record window, which differ.",
-    after_help = "Exit codes:\n  0  every judged metric agrees within the tolerance\n  1  at least one judged metric differs by more than the tolerance\n  2  the design is invalid, or a solver failed\n\nExample:\n  trackcheck verify presets/rpfs.yaml --tolerance 2"
-)]
+they are mean squares over each solver's record window, which differ.";
+
+/// Text after the options in `trackcheck verify --help`.
+pub const AFTER_HELP: &str = "Exit codes:\n  0  every judged metric agrees within the tolerance\n  1  at least one judged metric differs by more than the tolerance\n  2  the design is invalid, or a solver failed\n\nExample:\n  trackcheck verify presets/rpfs.yaml --tolerance 2";
+
+/// Arguments of `trackcheck verify`.
+#[derive(Debug, Args)]
 pub struct VerifyArgs {
     /// Design file.
     #[arg(value_name = "DESIGN")]

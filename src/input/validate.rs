@@ -15,6 +15,12 @@ use super::raw::*;
 /// slab). Presets write exact rationals such as 34.8/7 to 8 significant digits.
 pub const GEOMETRY_TOLERANCE: f64 = 1e-6;
 
+/// Most fasteners per cell a design may have (a bound on the solver's problem size).
+pub const MAX_FASTENERS_PER_CELL: usize = 10_000;
+
+/// Most wheels a train may have.
+pub const MAX_WHEELS: usize = 400;
+
 /// A number for a diagnostic: `sig` significant digits, trailing zeros trimmed but one
 /// decimal kept (`35.0`, `4.971`, `9.0e7`).
 pub(crate) fn num_sig(x: f64, sig: usize) -> String {
@@ -41,6 +47,15 @@ fn trim(s: &str) -> String {
         format!("{t}0")
     } else {
         t.to_string()
+    }
+}
+
+/// A number with its SI unit (`-33.33 m/s`).
+fn with_unit(x: f64, d: crate::units::Dim) -> String {
+    if d == crate::units::Dim::NONE {
+        num(x)
+    } else {
+        format!("{} {}", num(x), d.si_unit())
     }
 }
 
@@ -144,7 +159,7 @@ impl Ctx<'_> {
         let what = D::DIM.named().map(|(n, _)| n).unwrap_or("the value");
         self.error(
             "non_positive",
-            format!("`{path}` must be positive, got {}", num(x)),
+            format!("`{path}` must be positive, got {}", with_unit(x, D::DIM)),
             q.span,
             "must be > 0".into(),
             Some(format!(
@@ -386,7 +401,22 @@ pub(crate) fn design(ctx: &mut Ctx, raw: &RawDesign, name: String) -> Option<Des
         .ground
         .as_ref()
         .is_some_and(|g| g.value == Ground::Rigid)
-        || (raw.girder.is_none() && !ctx.was_removed("girder"));
+        || (raw.girder.is_none() && raw.ground.is_none() && raw.cell_length.is_some());
+    if raw.girder.is_none()
+        && raw.ground.is_none()
+        && raw.cell_length.is_none()
+        && !ctx.was_removed("girder")
+        && !ctx.was_removed("ground")
+        && !ctx.was_removed("cell-length")
+    {
+        ctx.error(
+            "missing",
+            "missing `girder`".into(),
+            ctx.top,
+            "this design has no `girder:` section".into(),
+            Some("add a `girder:` section with `span`, `bending-stiffness`, `mass`, `loss-factor` and `bearing`, or put the track on rigid ground with `ground: rigid` and `cell-length:`".into()),
+        );
+    }
     let mut girder = None;
     let mut cell = None;
     if rigid {
@@ -602,9 +632,10 @@ pub(crate) fn design(ctx: &mut Ctx, raw: &RawDesign, name: String) -> Option<Des
             let f = t.speed * h.order as f64 / cell.length;
             if f > s.max_frequency {
                 let at = raw
-                    .irregularity
+                    .solver
                     .as_ref()
-                    .map(|i| i.key_or_value())
+                    .and_then(|s| s.value.max_frequency.as_ref().map(|m| m.span))
+                    .or(raw.irregularity.as_ref().map(|i| i.key_or_value()))
                     .unwrap_or(ctx.top);
                 ctx.error(
                     "above_cutoff",
@@ -666,6 +697,23 @@ fn geometry(
     let d = f.spacing;
     let n = f.per_slab;
     let close = |a: f64, b: f64| (a - b).abs() <= tol * b.abs();
+    let per_cell = match (kind, slab) {
+        (TrackKind::DirectFixation, _) | (_, None) => n,
+        (_, Some(s)) => n.saturating_mul(s.count),
+    };
+    if per_cell > MAX_FASTENERS_PER_CELL {
+        let at = fr
+            .and_then(|r| r.per_slab.as_ref().map(|p| p.span))
+            .unwrap_or(ctx.top);
+        ctx.error(
+            "too_large",
+            format!("{per_cell} fasteners per cell is more than the solver handles"),
+            at,
+            format!("at most {MAX_FASTENERS_PER_CELL} fasteners per cell"),
+            Some("model one girder span (or one sleeper bay on rigid ground) with realistic spacings".into()),
+        );
+        return;
+    }
 
     if kind == TrackKind::DirectFixation {
         let total = n as f64 * d;
@@ -949,6 +997,16 @@ pub(crate) fn wheel_list(
     at: Span,
     path: &str,
 ) -> Option<Vec<Wheel>> {
+    if list.len() > MAX_WHEELS {
+        ctx.error(
+            "too_large",
+            format!("{} wheels is more than the solver handles", list.len()),
+            at,
+            format!("at most {MAX_WHEELS} wheels"),
+            None,
+        );
+        return None;
+    }
     if list.is_empty() {
         ctx.error(
             "missing",
@@ -1041,6 +1099,16 @@ pub(crate) fn consist(ctx: &mut Ctx, c: &Spanned<RawConsist>, path: &str) -> Opt
     let wb = ctx.pos(&v.wheelbase, &format!("{path}.wheelbase"), at);
     let load = ctx.pos(&v.axle_load, &format!("{path}.axle-load"), at);
     let (cars, car, bs, wb, load) = (cars?, car?, bs?, wb?, load?);
+    if 4 * cars > MAX_WHEELS {
+        ctx.error(
+            "too_large",
+            format!("{cars} cars is more than the solver handles"),
+            v.cars.as_ref().map(|c| c.span).unwrap_or(at),
+            format!("at most {} cars", MAX_WHEELS / 4),
+            None,
+        );
+        return None;
+    }
     let mut ok = true;
     if bs <= wb {
         ctx.error(
@@ -1101,7 +1169,7 @@ fn order_of(
             "wavelength",
             format!("wavelength longer than the {}", cell.what),
             q.span,
-            format!("{} m / {} m = {} wavelengths per cell", num(cell.length), num(lambda), num_sig(ratio, 3)),
+            format!("{} m / {} m = {} wavelengths per {}", num(cell.length), num(lambda), num_sig(ratio, 3), cell.what),
             Some(format!(
                 "the periodic method needs a whole number of wavelengths per {} ({} m): use at most {} m",
                 cell.what,
@@ -1355,7 +1423,13 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         |q: &S<f64>, path: &str, lo_open: f64, hi: Option<f64>, default: f64, hint: &str| -> f64 {
             match q {
                 None => default,
-                Some(x) if x.value > lo_open && hi.is_none_or(|h| x.value < h) => x.value,
+                Some(x)
+                    if x.value.is_finite()
+                        && x.value > lo_open
+                        && hi.is_none_or(|h| x.value < h) =>
+                {
+                    x.value
+                }
                 Some(x) => {
                     ctx.error(
                         "solver",
@@ -1375,7 +1449,10 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         0.0,
         None,
         d.wavenumber_factor,
-        "a multiple of 2π/d_rp greater than 0 (default 6)",
+        &format!(
+            "a multiple of 2π/d_rp greater than 0 (default {})",
+            d.wavenumber_factor
+        ),
     );
     let tolerance = plain(
         &v.tolerance,
@@ -1383,7 +1460,10 @@ fn solver(ctx: &mut Ctx, s: &Spanned<RawSolver>) -> Option<SolverSettings> {
         0.0,
         Some(1.0),
         d.tolerance,
-        "a relative residual between 0 and 1 (default 1e-9)",
+        &format!(
+            "a relative residual between 0 and 1 (default {:e})",
+            d.tolerance
+        ),
     );
     let mut count_or = |q: &S<Count>, path: &str, default: usize| match q {
         None => default,

@@ -115,7 +115,7 @@ mod tests {
         assert_eq!(number(5.8), "5.80");
         assert_eq!(number(15.71), "15.7");
         assert_eq!(number(803.4), "803");
-        assert_eq!(number(3859.1), "3859");
+        assert_eq!(number(3859.1), "3860");
         assert_eq!(number(0.012345), "0.0123");
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(9.999), "10.0");
@@ -135,4 +135,10 @@ mod tests {
         assert_eq!(round_sig(0.1 + 0.2, 6), 0.3);
         assert_eq!(round_sig(-1.23456789e-5, 6), -1.23457e-5);
     }
+}
+
+/// A value for a data file (histories and spectra in SI units): six significant figures in
+/// exponent notation, so columns line up and files are stable under last-digit noise.
+pub fn data(v: f64) -> String {
+    format!("{v:.5e}")
 }

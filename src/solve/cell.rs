@@ -112,6 +112,32 @@ impl Tables {
     pub(crate) fn wheels(&self) -> usize {
         self.offsets.len()
     }
+
+    /// `P_{l,m}·e^{−i2πm·s_l/L}`: the loads (wheel-major `J × (2K+1)`) with the ω-independent
+    /// part of their phase, transposed to harmonic-major `(2K+1) × J` for the ω loop.
+    pub(crate) fn premultiply(&self, p: &[c64]) -> Vec<c64> {
+        let (j_n, slots) = (self.wheels(), self.half_phase.len());
+        let mut out = vec![ZERO; p.len()];
+        for l in 0..j_n {
+            for s in 0..slots {
+                out[s * j_n + l] = p[l * slots + s] * self.wheel_phase[l * slots + s];
+            }
+        }
+        out
+    }
+
+    /// Turns the harmonic-major ω-loop output back to wheel-major and applies the
+    /// ω-independent output phase `e^{i2πk·s_j/L}`.
+    pub(crate) fn postmultiply(&self, y: &[c64]) -> Vec<c64> {
+        let (j_n, slots) = (self.wheels(), self.half_phase.len());
+        let mut out = vec![ZERO; y.len()];
+        for j in 0..j_n {
+            for s in 0..slots {
+                out[j * slots + s] = y[s * j_n + j] * self.wheel_phase[j * slots + s].conj();
+            }
+        }
+        out
+    }
 }
 
 /// Builds the stored data of grid point `nu`.
@@ -218,10 +244,13 @@ impl Scratch {
     }
 }
 
-/// Folds the moving loads `p` (`J × (2K+1)`, slot `m + K`) at one ω into `B` and solves the
-/// cell: leaves `S_m`, `Ĝ(β_m)` in `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
-fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) {
-    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n);
+/// Folds the moving loads at one ω into `B` and solves the cell: leaves `S_m`, `Ĝ(β_m)` in
+/// `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
+///
+/// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
+/// of each load's phase, applied once per product by [`Tables::premultiply`].
+fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
+    let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
     let beta_star = pt.omega / grid.c;
     for (l, a) in sc.a.iter_mut().enumerate() {
         *a = c64::from_polar(1.0, beta_star * tables.offsets[l]);
@@ -230,56 +259,58 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut 
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
         let beta = beta_star - 2.0 * PI * m as f64 / grid.span;
-        let mut s = ZERO;
-        for (l, a) in sc.a.iter().enumerate() {
-            s += p[l * slots + slot] * a * tables.wheel_phase[l * slots + slot];
-        }
+        let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
+            .iter()
+            .zip(&sc.a)
+            .map(|(p, a)| p * a)
+            .sum();
         let g = pt.rail.g_hat(beta);
         sc.s[slot] = s;
         sc.g[slot] = g;
         sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
     }
     let inv_c = 1.0 / grid.c;
-    for i in 0..n {
-        let mut acc = ZERO;
-        for j in 0..n {
-            acc += pt.a_tilde[(i, j)] * sc.b[j];
-        }
-        sc.d[i] = acc * inv_c;
-    }
+    let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
+    let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
+    faer::linalg::matmul::matmul(d, faer::Accum::Replace, pt.a_tilde.as_ref(), b, c64::new(inv_c, 0.0), faer::Par::Seq);
 }
 
-/// Adds the rail displacement under every wheel, harmonic `k` (slot `k + K`), produced at this
-/// ω by the loads `p` to `out` (`J × (2K+1)`), before the `ω ↔ −ω` symmetrisation.
-pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], out: &mut [c64], sc: &mut Scratch) {
+/// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
+/// `k + K`), before the `ω ↔ −ω` symmetrisation and without the ω-independent output phase
+/// `e^{i2πk·s_j/L}` (applied once by [`Tables::postmultiply`]).
+pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], out: &mut [c64], sc: &mut Scratch) {
     if pt.m_lo > pt.m_hi {
         return;
     }
-    load_and_solve(grid, tables, pt, p, sc);
-    let (kk, slots, n) = (grid.k_max as i64, grid.slots(), grid.n as i64);
+    load_and_solve(grid, tables, pt, pt_in, sc);
+    let (kk, n, wheels) = (grid.k_max as i64, grid.n as i64, tables.wheels());
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
+    for a in sc.a.iter_mut() {
+        *a = a.conj();
+    }
     for k in pt.m_lo..=pt.m_hi {
         let slot = (k + kk) as usize;
         let bracket = sc.g[slot]
             * (sc.s[slot] * inv_c - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
             * w;
-        for (j, a) in sc.a.iter().enumerate() {
-            out[j * slots + slot] += bracket * (a * tables.wheel_phase[j * slots + slot]).conj();
+        for (o, a) in out[slot * wheels..(slot + 1) * wheels].iter_mut().zip(&sc.a) {
+            *o += bracket * a;
         }
     }
 }
 
-/// The self-receptance contribution `(Δω/2π)·(Ĝ/c)·(1 − Ĝ·Ã_rr/L)` of this ω to every
-/// harmonic slot in its band (the diagonal of the wheel system, used as preconditioner).
-pub(crate) fn self_receptance(grid: &Grid, pt: &Point, out: &mut [c64]) {
+/// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every
+/// harmonic slot in its band: a load at harmonic `k` seen at its own harmonic, before the wheel
+/// phases `e^{iβ_k(s_l − s_j)}`.
+pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
     let w = grid.d_omega / (2.0 * PI);
     let beta_star = pt.omega / grid.c;
     for k in pt.m_lo..=pt.m_hi {
         let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
         let r = k.rem_euclid(n) as usize;
-        out[(k + kk) as usize] += w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
+        out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
     }
 }
 
@@ -294,7 +325,7 @@ pub(crate) struct PointResponse {
 }
 
 /// Fastener forces, lower-structure displacements and observed quantities at this ω.
-pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64], sc: &mut Scratch) -> PointResponse {
+pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) -> PointResponse {
     let n = grid.n;
     let mut observed = [ZERO; N_OBS];
     if pt.m_lo > pt.m_hi {
@@ -304,7 +335,7 @@ pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, p: &[c64],
             observed,
         };
     }
-    load_and_solve(grid, tables, pt, p, sc);
+    load_and_solve(grid, tables, pt, pt_in, sc);
     let inv_n = 1.0 / n as f64;
     let beta_star = pt.omega / grid.c;
     let mut f: Vec<c64> = sc.d.iter().map(|d| d * inv_n).collect();

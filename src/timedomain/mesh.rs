@@ -88,6 +88,11 @@ pub struct RingModel {
     pub max_lower_element: f64,
     /// Probes of every span.
     pub probes: Vec<SpanProbes>,
+    /// Girder of every span: node positions (ring coordinate) and their `w` unknowns
+    /// (`θ` is the next one); empty on rigid ground.
+    girders: Vec<(Vec<f64>, Vec<usize>)>,
+    /// Span length, m.
+    span: f64,
 }
 
 /// Hermite element stiffness `EI/h³·[…]`, unknowns `(w₁, θ₁, w₂, θ₂)`.
@@ -503,6 +508,11 @@ pub fn build(
         })
         .collect();
 
+    let girders = span_idx
+        .iter()
+        .filter_map(|si| si.girder)
+        .map(|gb| (beams[gb].xs.clone(), beams[gb].nodes.iter().map(|&n| wd(n)).collect()))
+        .collect();
     let (k, m, c) = (ring(km, ke), ring(mm, me), ring(cm, ce));
     let mc = mass_damping_csr(&m, &c);
     RingModel {
@@ -518,6 +528,8 @@ pub fn build(
         ring_length,
         max_lower_element: max_lower,
         probes,
+        girders,
+        span: l,
     }
 }
 
@@ -560,6 +572,22 @@ impl RingModel {
                 flex: h * h * h * q * q * q / (3.0 * self.rail_ei),
             },
         )
+    }
+
+    /// Girder displacement at ring position `x` (any real) for the displacements `u`, from the
+    /// Hermite interpolation of the girder element there; `None` on rigid ground.
+    pub fn girder_displacement_at(&self, u: &[f64], x: f64) -> Option<f64> {
+        if self.girders.is_empty() {
+            return None;
+        }
+        let x = x.rem_euclid(self.ring_length);
+        let p = ((x / self.span).floor() as usize).min(self.girders.len() - 1);
+        let (xs, dofs) = &self.girders[p];
+        let e = xs.partition_point(|&v| v <= x).clamp(1, xs.len() - 1) - 1;
+        let h = xs[e + 1] - xs[e];
+        let n = shape(((x - xs[e]) / h).clamp(0.0, 1.0), h);
+        let (a, b) = (dofs[e], dofs[e + 1]);
+        Some(n[0] * u[a] + n[1] * u[a + 1] + n[2] * u[b] + n[3] * u[b + 1])
     }
 
     /// `y = M·x₁ + C·x₂` in one pass over the non-zeros.

@@ -309,6 +309,7 @@ struct Records {
     /// Per wheel: contact force and rail displacement under the wheel over one period.
     wheel_force: Vec<Vec<f64>>,
     wheel_rail: Vec<Vec<f64>>,
+    wheel_girder: Option<Vec<Vec<f64>>>,
     /// Per fastener of the observed span.
     fastener: Vec<Vec<f64>>,
     slab: Option<Vec<Vec<f64>>>,
@@ -505,6 +506,10 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
     let mut rec = Records {
         wheel_force: vec![Vec::with_capacity(lay.n_t); nw],
         wheel_rail: vec![Vec::with_capacity(lay.n_t); nw],
+        wheel_girder: design
+            .girder
+            .is_some()
+            .then(|| vec![Vec::with_capacity(lay.n_t); nw]),
         fastener: vec![Vec::with_capacity(npass); nf],
         slab: probes
             .slab_under_fastener
@@ -643,6 +648,9 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
             for j in 0..nw {
                 rec.wheel_force[j].push(pvec[j]);
                 rec.wheel_rail[j].push(rail_at(&u, &pts[j]) + pts[j].flex * pvec[j]);
+                if let Some(g) = rec.wheel_girder.as_mut() {
+                    g[j].push(model.girder_displacement_at(&u, pos(step, j)).unwrap_or(0.0));
+                }
             }
         }
         if step >= lay.pass.0 && step <= lay.pass.1 {

@@ -82,13 +82,15 @@ pub(super) fn assemble(
     let n_t = lay.n_t;
     let k_max = ((design.solver.max_frequency / f0).floor() as usize).min(n_t / 2);
 
+    let mut girder = rec.wheel_girder;
     let wheels = design
         .train
         .wheels
         .iter()
+        .enumerate()
         .zip(rec.wheel_force)
         .zip(rec.wheel_rail)
-        .map(|((w, force), rail)| {
+        .map(|(((j, w), force), rail)| {
             let x = dft(&force);
             let harm: Vec<Complex64> = x.iter().take(k_max + 1).map(|c| c / n_t as f64).collect();
             WheelResult {
@@ -110,6 +112,11 @@ pub(super) fn assemble(
                     step: dt,
                     values: rail,
                 },
+                girder_displacement: girder.as_mut().map(|g| Series {
+                    start: 0.0,
+                    step: dt,
+                    values: std::mem::take(&mut g[j]),
+                }),
             }
         })
         .collect();

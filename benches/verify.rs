@@ -3,16 +3,34 @@
 //! reported maximum by their own convergence tests, so the times are for the same accuracy),
 //! and the largest difference between their judged metrics.
 //!
-//! Run with `cargo run --release --example bench_solvers [PRESET...]`. The time-domain solver
-//! runs on one thread; the periodic solver uses rayon's pool (set `RAYON_NUM_THREADS=1` for a
-//! one-thread comparison).
+//! Run with `cargo bench --bench verify [-- PRESET...]`. The time-domain solver runs on one
+//! thread; the periodic solver uses rayon's pool (set `RAYON_NUM_THREADS=1` for a one-thread
+//! comparison). Both wall-clock and CPU time (all threads of the process, from
+//! `/proc/self/stat`) are printed: on a shared machine the CPU time is the steadier measure.
 
 use std::path::Path;
 use std::time::Instant;
 use trackcheck::timedomain::{self, TimeDomainSettings, compare};
 
+/// CPU time of the process (user + system, all threads), s.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    f.iter().sum::<f64>() / 100.0
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
     let presets: Vec<String> = if args.is_empty() {
         ["dbb", "rpfs", "ssfs", "sheng2007-ballasted"]
             .iter()
@@ -26,8 +44,13 @@ fn main() {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
     println!(
-        "{:<28} {:>7} {:>12} {:>14} {:>8} {:>14}",
-        "case", "wheels", "periodic s", "time domain s", "ratio", "max diff %"
+        "{:<22} {:>6} {:>22} {:>22} {:>12} {:>11}",
+        "case",
+        "wheels",
+        "periodic s (wall/cpu)",
+        "time domain s (wall/cpu)",
+        "ratio (cpu)",
+        "max diff %"
     );
     for preset in &presets {
         let base = trackcheck::input::load_design(Path::new(preset))
@@ -39,13 +62,13 @@ fn main() {
             let mut d = base.clone();
             d.train.wheels.truncate(wheels);
             let (d, _) = timedomain::viscous_design(&d);
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), cpu_seconds());
             let p = trackcheck::solve::solve(&d).expect("periodic solve");
-            let tp = t0.elapsed().as_secs_f64();
-            let t1 = Instant::now();
+            let (tp, cp) = (t0.elapsed().as_secs_f64(), cpu_seconds() - c0);
+            let (t1, c1) = (Instant::now(), cpu_seconds());
             let (mut t, _) =
                 timedomain::solve(&d, &TimeDomainSettings::default()).expect("time-domain solve");
-            let tt = t1.elapsed().as_secs_f64();
+            let (tt, ct) = (t1.elapsed().as_secs_f64(), cpu_seconds() - c1);
             let h = &p.passage.fastener_force.history;
             timedomain::pad_passage_spectra(&mut t, h.values.len() as f64 * h.step);
             let worst = compare::compare(&d, &p, &t)
@@ -54,12 +77,12 @@ fn main() {
                 .filter_map(|r| r.difference)
                 .fold(0.0_f64, |m, x| m.max(x.abs()));
             println!(
-                "{:<28} {:>7} {:>12.2} {:>14.2} {:>8.2} {:>14.2}",
+                "{:<22} {:>6} {:>22} {:>22} {:>12.2} {:>11.2}",
                 d.name,
                 wheels,
-                tp,
-                tt,
-                tt / tp,
+                format!("{tp:.2} / {cp:.2}"),
+                format!("{tt:.2} / {ct:.2}"),
+                ct / cp,
                 worst * 100.0
             );
         }

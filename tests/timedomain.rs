@@ -1,15 +1,22 @@
 //! Closed-form checks of the time-domain finite-element solver on its own (method.md §6), and
 //! the convergence of its defaults.
 
-mod td_designs;
-use td_designs as common;
+mod common;
 
 use trackcheck::model::*;
 use trackcheck::timedomain::{TimeDomainSettings, solve, static_deflection};
 
+/// The direct-fixation track with one wheel and the viscous damping model.
+fn dbb_single() -> Design {
+    let mut d = common::dbb();
+    d.train = common::single_wheel(120.0 / 3.6, 200e3);
+    d.damping = Damping::Viscous(ViscousReferences::default());
+    d
+}
+
 /// A rail on discrete fasteners on rigid ground, `per_slab` fasteners per cell.
 fn rail_on_ground(ei: f64, k: f64, d: f64, per_cell: usize, speed: f64) -> Design {
-    let mut des = common::dbb(&[0.0]);
+    let mut des = dbb_single();
     des.name = "rail-on-ground".into();
     des.span = d * per_cell as f64;
     des.rail.bending_stiffness = ei;
@@ -78,7 +85,7 @@ fn slowly_moving_wheel_is_quasi_static() {
 /// rail presses the girder's overhangs, method.md §6) and all bearings together exactly the load.
 #[test]
 fn girder_static_deflection_matches_simple_beam() {
-    let des = common::dbb(&[0.0]);
+    let des = dbb_single();
     let g = des.effective_girder().unwrap();
     let lb = des.span - 2.0 * g.bearing.offset;
     let w = 200e3;
@@ -158,7 +165,7 @@ fn rigid_track_wheel_on_contact_spring() {
 /// small ones such as uplift).
 #[test]
 fn defaults_are_converged() {
-    let des = common::dbb(&[0.0]);
+    let des = dbb_single();
     // The girder's ringing tail after the passage changes no maximum and is left out here to
     // keep the three runs short.
     let base = TimeDomainSettings {

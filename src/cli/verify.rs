@@ -20,8 +20,11 @@ frequencies: a time-domain model cannot represent hysteretic damping, so a desig
 hysteretic damping is verified with the viscous model and default references (said in the \
 output). Differences are relative to the larger of the two values; for a small quantity \
 (fastener uplift, the smallest bearing reaction) relative to the largest value of the same \
-signal (named in the table). One-third-octave band levels are shown in dB but not judged: \
-they are mean squares over each solver's record window, which differ.";
+signal (named in the table). One-third-octave band levels are energies over each solver's \
+record, and the records differ (the time-domain record starts one span before the observed span \
+and ends when the girder's ringing has decayed by 20 dB, the periodic one is its whole ring \
+period): they are shown with their difference in dB, computed with the time-domain spectra \
+padded to the periodic window, but not judged.";
 
 /// Text after the options in `trackcheck verify --help`.
 pub const AFTER_HELP: &str = "Exit codes:\n  0  every judged metric agrees within the tolerance\n  1  at least one judged metric differs by more than the tolerance\n  2  the design is invalid, or a solver failed\n\nExample:\n  trackcheck verify presets/rpfs.yaml --tolerance 2";

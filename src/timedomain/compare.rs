@@ -13,9 +13,9 @@ use serde::Serialize;
 pub enum Judgement {
     /// Relative difference against the tolerance.
     Gated,
-    /// Shown, not judged: the value depends on the record window, not only on the physics
-    /// (one-third-octave band levels are mean squares over the solver's window, which differs
-    /// between the two solvers).
+    /// Shown, not judged: the value depends on the record, not only on the physics
+    /// (one-third-octave band levels are energies over each solver's record, and the records
+    /// differ in length and in how much of the approach and of the girder's ringing they hold).
     WindowDependent,
     /// A metric one of the solutions cannot give (for example no slab layer).
     Unavailable,

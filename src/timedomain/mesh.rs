@@ -511,7 +511,12 @@ pub fn build(
     let girders = span_idx
         .iter()
         .filter_map(|si| si.girder)
-        .map(|gb| (beams[gb].xs.clone(), beams[gb].nodes.iter().map(|&n| wd(n)).collect()))
+        .map(|gb| {
+            (
+                beams[gb].xs.clone(),
+                beams[gb].nodes.iter().map(|&n| wd(n)).collect(),
+            )
+        })
         .collect();
     let (k, m, c) = (ring(km, ke), ring(mm, me), ring(cm, ce));
     let mc = mass_damping_csr(&m, &c);

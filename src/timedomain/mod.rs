@@ -649,7 +649,11 @@ fn integrate(design: &Design, model: &RingModel, lay: &Layout) -> Result<Records
                 rec.wheel_force[j].push(pvec[j]);
                 rec.wheel_rail[j].push(rail_at(&u, &pts[j]) + pts[j].flex * pvec[j]);
                 if let Some(g) = rec.wheel_girder.as_mut() {
-                    g[j].push(model.girder_displacement_at(&u, pos(step, j)).unwrap_or(0.0));
+                    g[j].push(
+                        model
+                            .girder_displacement_at(&u, pos(step, j))
+                            .unwrap_or(0.0),
+                    );
                 }
             }
         }

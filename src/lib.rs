@@ -7,11 +7,11 @@
 
 pub mod cli;
 pub mod input;
-pub mod model;
-pub mod solve;
 pub mod metrics;
+pub mod model;
 pub mod report;
 pub mod rules;
+pub mod solve;
 pub mod timedomain;
 pub mod units;
 pub mod yaml;

@@ -1,6 +1,6 @@
 //! `trackcheck compare DESIGN...`: solve several designs, evaluate the rules, print a ranked
 //! report. Also holds what `check` shares with it: loading rules and designs, solving in
-//! parallel, writing the report.
+//! sequence, writing the report.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -16,7 +16,7 @@ use crate::solve::Solution;
 /// Arguments of `trackcheck compare`.
 #[derive(Debug, Args)]
 #[command(
-    long_about = "Solve several designs (in parallel), evaluate the design rules on each, and \
+    long_about = "Solve several designs (one after the other, each solve using every core), evaluate the design rules on each, and \
 print a ranked comparison: one row per design with its verdict and the value of every rule, \
 one table per rule across the designs, every metric, one-third-octave band levels, and how \
 the ranking was made.\n\n\
@@ -98,7 +98,7 @@ pub fn load_rules(paths: &[PathBuf], ui: &Ui) -> Option<RuleSet> {
     }
 }
 
-/// Loads every design (printing all their problems), then solves them in parallel; results
+/// Loads every design (printing all their problems), then solves them one at a time (each solve uses every core); results
 /// come back in input order.
 pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<Solution>)> {
     let mut designs = Vec::new();
@@ -119,6 +119,9 @@ pub fn load_and_solve(paths: &[PathBuf], ui: &Ui) -> Option<(Vec<Design>, Vec<So
     }
     if !ok {
         return None;
+    }
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        eprintln!("solving {} design(s)…", designs.len());
     }
     // One design at a time: each solve already runs its frequency sweep on every core, and
     // solving designs side by side would multiply the peak memory.
@@ -174,7 +177,13 @@ pub fn finish(
         .map(|(design, solution)| eval::Case { design, solution })
         .collect();
     let evaluation = eval::evaluate(rules, &cases, baseline, args.deny_warnings);
-    let report = report::build(BuildInput { kind, rules, designs, solutions, evaluation: &evaluation });
+    let report = report::build(BuildInput {
+        kind,
+        rules,
+        designs,
+        solutions,
+        evaluation: &evaluation,
+    });
     if !write_report(&report, args.format, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
     }
@@ -209,5 +218,12 @@ pub fn run(args: &CompareArgs, ui: &Ui) -> ExitCode {
             }
         },
     };
-    finish(Kind::Compare, &rules, &designs, &solutions, Some(baseline), &args.report)
+    finish(
+        Kind::Compare,
+        &rules,
+        &designs,
+        &solutions,
+        Some(baseline),
+        &args.report,
+    )
 }

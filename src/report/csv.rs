@@ -7,10 +7,30 @@ use std::io;
 
 use super::Report;
 
-const HEADER: [&str; 22] = [
-    "rank", "design", "verdict", "baseline", "rule", "title", "document", "clause", "confidence",
-    "severity", "status", "effect", "measured", "limit", "unit", "utilisation", "margin",
-    "reduction_percent", "required_reduction_percent", "location", "reason", "message",
+const HEADER: [&str; 23] = [
+    "rank",
+    "design",
+    "verdict",
+    "baseline",
+    "rule",
+    "title",
+    "document",
+    "clause",
+    "confidence",
+    "severity",
+    "status",
+    "effect",
+    "measured",
+    "limit",
+    "limit_basis",
+    "unit",
+    "utilisation",
+    "margin",
+    "reduction_percent",
+    "required_reduction_percent",
+    "location",
+    "reason",
+    "message",
 ];
 
 /// Quotes one field if needed.
@@ -34,9 +54,22 @@ fn num(v: Option<f64>) -> String {
 pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
     writeln!(out, "{}", HEADER.join(","))?;
     for f in &report.findings {
-        let d = report.designs.iter().find(|d| d.name == f.design).expect("finding of a listed design");
-        let r = report.rules.iter().find(|r| r.id == f.rule).expect("finding of a listed rule");
-        let unit = f.measured.as_ref().or(f.limit.as_ref()).map(|v| v.unit).unwrap_or("");
+        let d = report
+            .designs
+            .iter()
+            .find(|d| d.name == f.design)
+            .expect("finding of a listed design");
+        let r = report
+            .rules
+            .iter()
+            .find(|r| r.id == f.rule)
+            .expect("finding of a listed rule");
+        let unit = f
+            .measured
+            .as_ref()
+            .or(f.limit.as_ref())
+            .map(|v| v.unit)
+            .unwrap_or("");
         let row = [
             f.rank.to_string(),
             d.name.clone(),
@@ -52,11 +85,18 @@ pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
             f.effect.to_string(),
             num(f.measured.as_ref().map(|v| v.value)),
             num(f.limit.as_ref().map(|v| v.value)),
+            f.limit_basis.clone().unwrap_or_default(),
             unit.to_string(),
             num(f.utilisation),
             num(f.margin.as_ref().map(|v| v.value)),
-            num(f.reduction.as_ref().map(|x| super::fmt::round_sig(x.achieved * 100.0, 6))),
-            f.reduction.as_ref().map(|x| x.required_text.trim_end_matches(" %").to_string()).unwrap_or_default(),
+            num(f
+                .reduction
+                .as_ref()
+                .map(|x| super::fmt::round_sig(x.achieved * 100.0, 6))),
+            f.reduction
+                .as_ref()
+                .map(|x| x.required_text.trim_end_matches(" %").to_string())
+                .unwrap_or_default(),
             f.at.clone().unwrap_or_default(),
             f.reason.clone().unwrap_or_default(),
             f.message.clone(),

@@ -13,5 +13,6 @@ pub mod model;
 pub mod report;
 pub mod rules;
 pub mod solve;
+pub mod timedomain;
 pub mod units;
 pub mod yaml;

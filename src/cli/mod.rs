@@ -17,6 +17,7 @@ pub mod presets;
 pub mod rules;
 pub mod solve;
 pub mod validate;
+pub mod verify;
 
 pub(crate) use crate::report::table::wrap as table_wrap;
 
@@ -99,6 +100,9 @@ pub enum Command {
     /// Print a rule's full documentation and source, or a metric's documentation.
     #[command(long_about = explain::LONG_ABOUT, after_help = explain::AFTER_HELP)]
     Explain(explain::ExplainArgs),
+    /// Cross-check the periodic solver against an independent time-domain finite-element solver.
+    #[command(long_about = verify::LONG_ABOUT, after_help = verify::AFTER_HELP)]
+    Verify(verify::VerifyArgs),
 }
 
 /// Output settings shared by the commands.
@@ -143,6 +147,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Compare(args) => compare::run(&args, &ui),
         Command::Rules(args) => rules::run(&args, &ui),
         Command::Explain(args) => explain::run(&args, &ui),
+        Command::Verify(args) => verify::run(&args, &ui),
     }
 }
 

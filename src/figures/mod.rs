@@ -80,12 +80,14 @@ fn curve(label: String, points: Vec<(f64, f64)>, color: &'static str) -> Curve {
     }
 }
 
-/// The rail displacement limit line: from the first rule on `rail.displacement.max` with an
-/// absolute limit, else the 4 mm of CJJ/T 191-2012.
+/// The rail displacement limit line: from the first rule on `track.deflection.max` (or
+/// `rail.displacement.max`) with an absolute limit, else the 4 mm of CJJ/T 191-2012.
 fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
     let rule = rules.and_then(|r| {
         r.rules.iter().find_map(|rule| match rule.limit {
-            Limit::Absolute { value } if rule.metric == "rail.displacement.max" => {
+            Limit::Absolute { value }
+                if rule.metric == "track.deflection.max" || rule.metric == "rail.displacement.max" =>
+            {
                 Some((rule, value))
             }
             _ => None,
@@ -112,11 +114,13 @@ fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
     }
 }
 
-/// The wheel with the largest rail displacement (the one the rail-displacement metric reports).
+/// The wheel with the largest track deflection (rail relative to girder: the quantity the
+/// 4 mm rule judges).
 fn worst_rail_wheel(s: &Solution) -> usize {
+    let d: Vec<f64> = s.wheels.iter().map(|w| w.track_deflection().max()).collect();
     let mut best = 0;
-    for (j, w) in s.wheels.iter().enumerate() {
-        if w.rail_displacement.max() > s.wheels[best].rail_displacement.max() {
+    for (j, v) in d.iter().enumerate() {
+        if *v > d[best] {
             best = j;
         }
     }
@@ -212,7 +216,7 @@ pub fn figures(
     // Fig. 8: rail displacement at the wheel with the limit.
     let mut c = chart(
         "fig-rail-displacement",
-        "Rail displacement at the wheel (cf. paper Fig. 8)",
+        "Rail displacement at the wheel (cf. paper Fig. 8): relative to the girder for the wheel the 4 mm rule judges (solid), absolute under the leading wheel (dashed)",
         "position of the wheel in the span, from the girder's left end (m)",
         "rail displacement under the wheel, downward + (mm)",
     );
@@ -221,10 +225,17 @@ pub fn figures(
         let j = worst_rail_wheel(it.solution);
         let w = &it.solution.wheels[j];
         c.curves.push(curve(
-            format!("{}, wheel {}", it.design.name, j + 1),
-            position_points(it.solution, j, &w.rail_displacement, 1e3),
+            format!("{}, wheel {}, relative to the girder", it.design.name, j + 1),
+            position_points(it.solution, j, &w.track_deflection(), 1e3),
             it.color,
         ));
+        let mut lead = curve(
+            format!("{}, leading wheel, absolute", it.design.name),
+            position_points(it.solution, 0, &it.solution.wheels[0].rail_displacement, 1e3),
+            it.color,
+        );
+        lead.dashed = true;
+        c.curves.push(lead);
     }
     c.limits.push(rail_limit(rules));
     out.push(Figure {

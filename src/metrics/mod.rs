@@ -12,6 +12,7 @@
 mod bearing;
 mod fastener;
 mod girder;
+pub mod insertion;
 pub mod signal;
 mod slab;
 mod unit;
@@ -147,6 +148,22 @@ mod tests {
     }
 
     /// `find` returns the metric asked for and `suggest` repairs a typo.
+    /// A design's insertion loss against itself is exactly 0 dB in every band, for both
+    /// quantities (synthetic RPFS solution with bearing and girder spectra).
+    #[test]
+    fn insertion_loss_against_itself_is_zero() {
+        use crate::metrics::synthetic::{Knobs, rpfs_design, solution};
+        let d = rpfs_design("a");
+        let s = solution(&d, &Knobs::default());
+        for q in insertion::IlQuantity::ALL {
+            let il = insertion::of_designs(q, (&d, &s), (&d, &s)).expect("girder quantities exist");
+            assert!(!il.is_empty());
+            for b in il.iter().filter(|b| b.baseline_db.is_finite()) {
+                assert_eq!(b.il_db, Some(0.0), "{q:?} {b:?}");
+            }
+        }
+    }
+
     #[test]
     fn lookup_and_suggestion() {
         assert_eq!(find("rail.displacement.max").unwrap().id(), "rail.displacement.max");

@@ -191,6 +191,32 @@ pub fn sections(report: &Report) -> Vec<Section> {
         });
     }
 
+    for b in &report.insertion_loss {
+        let mut header = vec!["band".to_string()];
+        header.extend(b.designs.iter().cloned());
+        let rows = b
+            .rows
+            .iter()
+            .map(|r| {
+                let mut row = vec![r.band_text.clone()];
+                row.extend(r.levels.iter().map(|l| l.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "—".into())));
+                row
+            })
+            .collect();
+        let mut numeric = vec![true];
+        numeric.extend(b.designs.iter().map(|_| true));
+        out.push(Section {
+            title: format!("Insertion loss: {}", b.quantity),
+            level: 3,
+            paragraphs: vec![format!(
+                "One-third-octave insertion loss in {}, bands 1–200 Hz up to the solver's frequency limit; —: no energy in the band.",
+                b.reference
+            )],
+            grid: Some(Grid { header, rows, numeric }),
+            bullets: Vec::new(),
+        });
+    }
+
     out.push(Section {
         title: "How the designs are ranked".into(),
         level: 2,

@@ -284,6 +284,9 @@ pub struct Report {
     pub metrics: Vec<MetricRow>,
     /// One-third-octave band levels.
     pub bands: Vec<BandTable>,
+    /// Insertion loss against the baseline (`compare` only): one table per quantity, levels
+    /// holding `baseline − design` in dB.
+    pub insertion_loss: Vec<BandTable>,
     /// How the ranking was made, then one line per design.
     pub ranking: Vec<String>,
     /// Notes every reader must see (per-seat forces, dead load, unverified limits, baseline).
@@ -569,6 +572,10 @@ pub fn build(input: BuildInput<'_>) -> Report {
         .collect();
 
     let bands = band_tables(designs, solutions, &order);
+    let insertion_loss = match (kind, ev.baseline) {
+        (Kind::Compare, Some(b)) => insertion_loss_tables(designs, solutions, &order, b),
+        _ => Vec::new(),
+    };
 
     let mut ranking = vec![RANKING_RULE.to_string()];
     for row in &design_rows {
@@ -660,6 +667,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
         findings,
         metrics: metric_rows,
         bands,
+        insertion_loss,
         ranking,
         notes,
         exit_code,
@@ -710,6 +718,39 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
         out.push(BandTable {
             quantity: quantity.to_string(),
             reference,
+            designs: order.iter().map(|&d| designs[d].name.clone()).collect(),
+            rows,
+        });
+    }
+    out
+}
+
+fn insertion_loss_tables(designs: &[Design], solutions: &[Solution], order: &[usize], baseline: usize) -> Vec<BandTable> {
+    use crate::metrics::insertion::{self, IlQuantity};
+    let mut out = Vec::new();
+    for q in IlQuantity::ALL {
+        let il: Vec<Option<Vec<insertion::IlBand>>> = order
+            .iter()
+            .map(|&d| insertion::of_designs(q, (&designs[baseline], &solutions[baseline]), (&designs[d], &solutions[d])))
+            .collect();
+        let n = il.iter().flatten().map(Vec::len).max().unwrap_or(0);
+        if n == 0 {
+            continue;
+        }
+        let proto = il.iter().flatten().find(|l| l.len() == n).unwrap();
+        let rows = (0..n)
+            .map(|i| BandRow {
+                band_hz: proto[i].band.nominal_hz,
+                band_text: fmt::frequency(proto[i].band.nominal_hz),
+                levels: il
+                    .iter()
+                    .map(|l| l.as_ref().and_then(|l| l.get(i)).and_then(|b| b.il_db).map(|v| Value::si(v, Unit::Decibel)))
+                    .collect(),
+            })
+            .collect();
+        out.push(BandTable {
+            quantity: q.title().to_string(),
+            reference: format!("dB, baseline {} minus design (positive: the design is quieter)", designs[baseline].name),
             designs: order.iter().map(|&d| designs[d].name.clone()).collect(),
             rows,
         });

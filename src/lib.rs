@@ -12,5 +12,6 @@ pub mod solve;
 pub mod metrics;
 pub mod report;
 pub mod rules;
+pub mod sweep;
 pub mod units;
 pub mod yaml;

@@ -16,6 +16,8 @@ pub mod init;
 pub mod presets;
 pub mod rules;
 pub mod solve;
+pub mod sweep;
+pub mod tune;
 pub mod validate;
 
 pub(crate) use crate::report::table::wrap as table_wrap;
@@ -91,6 +93,10 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Solve several designs and print a ranked comparison against the design rules.
     Compare(compare::CompareArgs),
+    /// Solve designs over a range of train speeds: every metric against speed.
+    Sweep(sweep::SweepArgs),
+    /// Find the range of one design parameter over which every rule passes.
+    Tune(tune::TuneArgs),
     /// List the rules of rule files (default: the built-in rules), or the metrics.
     Rules(rules::RulesArgs),
     /// Print a rule's full documentation and source, or a metric's documentation.
@@ -137,6 +143,8 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Solve(args) => solve::run(&args, &ui),
         Command::Check(args) => check::run(&args, &ui),
         Command::Compare(args) => compare::run(&args, &ui),
+        Command::Sweep(args) => sweep::run(&args, &ui),
+        Command::Tune(args) => tune::run(&args, &ui),
         Command::Rules(args) => rules::run(&args, &ui),
         Command::Explain(args) => explain::run(&args, &ui),
     }

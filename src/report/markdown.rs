@@ -3,7 +3,7 @@
 use std::io;
 
 use super::Report;
-use super::layout::sections;
+use super::layout::{Section, sections};
 
 /// Escapes text for a Markdown table cell or paragraph: `|` and `\` are escaped, newlines
 /// become spaces, and HTML-significant `<`, `>`, `&` become entities.
@@ -25,7 +25,12 @@ pub fn escape(s: &str) -> String {
 
 /// Writes the report as Markdown.
 pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
-    for (i, s) in sections(report).iter().enumerate() {
+    emit_sections(&sections(report), out)
+}
+
+/// Writes report sections (any command's) as Markdown.
+pub fn emit_sections(sections: &[Section], out: &mut dyn io::Write) -> io::Result<()> {
+    for (i, s) in sections.iter().enumerate() {
         if i > 0 {
             writeln!(out)?;
         }

@@ -6,7 +6,7 @@ use std::io;
 use comfy_table::{CellAlignment, ContentArrangement, Table, presets::UTF8_FULL_CONDENSED};
 
 use super::Report;
-use super::layout::{Grid, sections};
+use super::layout::{Grid, Section, sections};
 
 /// Wraps `text` at `width` columns (characters), continuation lines indented by `indent`.
 pub fn wrap(text: &str, width: usize, indent: &str) -> String {
@@ -47,7 +47,12 @@ fn grid_table(g: &Grid) -> Table {
 
 /// Writes the report as terminal text.
 pub fn emit(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
-    for (i, s) in sections(report).iter().enumerate() {
+    emit_sections(&sections(report), out)
+}
+
+/// Writes report sections (any command's) as terminal text.
+pub fn emit_sections(sections: &[Section], out: &mut dyn io::Write) -> io::Result<()> {
+    for (i, s) in sections.iter().enumerate() {
         if i > 0 {
             writeln!(out)?;
         }

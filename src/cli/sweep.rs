@@ -91,7 +91,10 @@ pub(crate) fn write(text: &str, output: Option<&std::path::Path>) -> bool {
 }
 
 /// Sections as table or Markdown text.
-pub(crate) fn render_sections(sections: &[crate::report::layout::Section], format: StudyFormat) -> String {
+pub(crate) fn render_sections(
+    sections: &[crate::report::layout::Section],
+    format: StudyFormat,
+) -> String {
     let mut buf = Vec::new();
     let r = match format {
         StudyFormat::Markdown => crate::report::markdown::emit_sections(sections, &mut buf),
@@ -111,7 +114,10 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> ExitCode {
         }
     };
     if args.figure.is_some() && crate::metrics::find(&args.figure_metric).is_none() {
-        eprintln!("error: --figure-metric `{}` is not a metric (`trackcheck rules --metrics` lists them)", args.figure_metric);
+        eprintln!(
+            "error: --figure-metric `{}` is not a metric (`trackcheck rules --metrics` lists them)",
+            args.figure_metric
+        );
         return ExitCode::from(EXIT_INPUT);
     }
     let Some(rules) = load_rules(&args.rules, ui) else {
@@ -132,18 +138,25 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> ExitCode {
     if designs.len() != args.designs.len() {
         return ExitCode::from(EXIT_INPUT);
     }
-    let result = sweep::sweep(&designs, &speeds, &rules, &mut |done, total| eprint!("\rsolved {done}/{total}"));
+    let result = sweep::sweep(&designs, &speeds, &rules, &mut |done, total| {
+        eprint!("\rsolved {done}/{total}")
+    });
     eprintln!();
     let sw = match result {
         Ok(s) => s,
         Err((name, v, e)) => {
-            eprintln!("error: solving design `{name}` at {} failed", crate::report::fmt::speed(v));
+            eprintln!(
+                "error: solving design `{name}` at {} failed",
+                crate::report::fmt::speed(v)
+            );
             ui.report(&e);
             return ExitCode::from(EXIT_INPUT);
         }
     };
     let text = match args.format {
-        StudyFormat::Table | StudyFormat::Markdown => render_sections(&sweep::sections(&sw), args.format),
+        StudyFormat::Table | StudyFormat::Markdown => {
+            render_sections(&sweep::sections(&sw), args.format)
+        }
         StudyFormat::Csv => sweep::csv(&sw),
         StudyFormat::Json => serde_json::to_string_pretty(&sw).expect("serialisable") + "\n",
     };
@@ -157,7 +170,10 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> ExitCode {
                     return ExitCode::from(EXIT_INPUT);
                 }
             }
-            None => eprintln!("note: `{}` has no value for these designs; no figure written", args.figure_metric),
+            None => eprintln!(
+                "note: `{}` has no value for these designs; no figure written",
+                args.figure_metric
+            ),
         }
     }
     if sw.points.iter().any(|p| p.verdict == Verdict::Fail) {

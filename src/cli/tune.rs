@@ -63,6 +63,10 @@ pub struct TuneArgs {
     #[arg(long, default_value_t = 0.01)]
     pub tolerance: f64,
 
+    /// Skip the golden-section refinement of the objective (report the best value solved).
+    #[arg(long)]
+    pub no_refine: bool,
+
     /// Output format.
     #[arg(long, value_enum, default_value_t = StudyFormat::Table)]
     pub format: StudyFormat,
@@ -91,17 +95,30 @@ fn objective_text(t: &Tune, v: f64) -> String {
 
 /// The tune as report sections.
 pub fn sections(t: &Tune) -> Vec<Section> {
-    let mut head = Section { title: format!("trackcheck tune: {}", t.key), level: 1, ..Section::default() };
+    let mut head = Section {
+        title: format!("trackcheck tune: {}", t.key),
+        level: 1,
+        ..Section::default()
+    };
     match &t.range {
-        None => head.paragraphs.push("No value in the range passes every deny rule.".into()),
+        None => head
+            .paragraphs
+            .push("No value in the range passes every deny rule.".into()),
         Some((lo, hi)) => {
             let side = |b: &tune::Bound, word: &str| match b.failing {
-                None => format!("{word} bound {} (the end of the range; it passes)", param_text(b.passing, t.unit)),
+                None => format!(
+                    "{word} bound {} (the end of the range; it passes)",
+                    param_text(b.passing, t.unit)
+                ),
                 Some(f) => format!(
                     "{word} bound {} (passes; {} fails{})",
                     param_text(b.passing, t.unit),
                     param_text(f, t.unit),
-                    if b.limited_by.is_empty() { String::new() } else { format!(": {}", b.limited_by.join(", ")) }
+                    if b.limited_by.is_empty() {
+                        String::new()
+                    } else {
+                        format!(": {}", b.limited_by.join(", "))
+                    }
                 ),
             };
             head.paragraphs.push(format!(
@@ -110,11 +127,17 @@ pub fn sections(t: &Tune) -> Vec<Section> {
                 param_text(lo.passing, t.unit),
                 param_text(hi.passing, t.unit)
             ));
-            head.paragraphs.push(format!("{}; {}.", side(lo, "Lower"), side(hi, "upper")));
+            head.paragraphs
+                .push(format!("{}; {}.", side(lo, "Lower"), side(hi, "upper")));
         }
     }
     if let Some((v, o)) = t.best {
-        head.paragraphs.push(format!("Least {} within the range: {} at {}.", t.objective, objective_text(t, o), param_text(v, t.unit)));
+        head.paragraphs.push(format!(
+            "Least {} within the range: {} at {}.",
+            t.objective,
+            objective_text(t, o),
+            param_text(v, t.unit)
+        ));
     }
     if t.non_monotonic {
         head.paragraphs.push(
@@ -124,7 +147,12 @@ pub fn sections(t: &Tune) -> Vec<Section> {
         );
     }
     head.paragraphs.push("Method: samples, bisection of each bound, golden-section search of the objective (`trackcheck tune --help`). Assumes monotonic utilisation.".into());
-    let mut header = vec![t.key.to_string(), "how".into(), "verdict".into(), "failing rules".into()];
+    let mut header = vec![
+        t.key.to_string(),
+        "how".into(),
+        "verdict".into(),
+        "failing rules".into(),
+    ];
     header.extend(t.rules.iter().map(|r| format!("u {r}")));
     header.push(t.objective.clone());
     let rows = t
@@ -134,11 +162,23 @@ pub fn sections(t: &Tune) -> Vec<Section> {
             let mut row = vec![
                 param_text(s.value, t.unit),
                 s.stage.to_string(),
-                if s.passes { "pass".into() } else { "FAIL ✗".into() },
+                if s.passes {
+                    "pass".into()
+                } else {
+                    "FAIL ✗".into()
+                },
                 s.failed.join(", "),
             ];
-            row.extend(s.utilisation.iter().map(|u| u.map(fmt::utilisation).unwrap_or_else(|| "—".into())));
-            row.push(s.objective.map(|o| objective_text(t, o)).unwrap_or_else(|| "—".into()));
+            row.extend(
+                s.utilisation
+                    .iter()
+                    .map(|u| u.map(fmt::utilisation).unwrap_or_else(|| "—".into())),
+            );
+            row.push(
+                s.objective
+                    .map(|o| objective_text(t, o))
+                    .unwrap_or_else(|| "—".into()),
+            );
             row
         })
         .collect();
@@ -150,8 +190,15 @@ pub fn sections(t: &Tune) -> Vec<Section> {
         Section {
             title: "Solved values".into(),
             level: 2,
-            paragraphs: vec!["Each rule's utilisation (u, demand/capacity; > 1 fails) at every value solved.".into()],
-            grid: Some(Grid { header, rows, numeric }),
+            paragraphs: vec![
+                "Each rule's utilisation (u, demand/capacity; > 1 fails) at every value solved."
+                    .into(),
+            ],
+            grid: Some(Grid {
+                header,
+                rows,
+                numeric,
+            }),
             bullets: Vec::new(),
         },
     ]
@@ -163,13 +210,31 @@ fn csv(t: &Tune) -> String {
     for r in &t.rules {
         s.push_str(&format!(",{}", field(&format!("utilisation {r}"))));
     }
-    s.push_str(&format!(",{}\n", field(&format!("objective {}", t.objective))));
+    s.push_str(&format!(
+        ",{}\n",
+        field(&format!("objective {}", t.objective))
+    ));
     for x in &t.samples {
-        s.push_str(&format!("{},{},{},{}", fmt::round_sig(x.value, 6), x.stage, x.passes, field(&x.failed.join(" "))));
+        s.push_str(&format!(
+            "{},{},{},{}",
+            fmt::round_sig(x.value, 6),
+            x.stage,
+            x.passes,
+            field(&x.failed.join(" "))
+        ));
         for u in &x.utilisation {
-            s.push_str(&format!(",{}", u.map(|u| fmt::round_sig(u, 6).to_string()).unwrap_or_default()));
+            s.push_str(&format!(
+                ",{}",
+                u.map(|u| fmt::round_sig(u, 6).to_string())
+                    .unwrap_or_default()
+            ));
         }
-        s.push_str(&format!(",{}\n", x.objective.map(|o| fmt::round_sig(o, 6).to_string()).unwrap_or_default()));
+        s.push_str(&format!(
+            ",{}\n",
+            x.objective
+                .map(|o| fmt::round_sig(o, 6).to_string())
+                .unwrap_or_default()
+        ));
     }
     s
 }
@@ -184,7 +249,10 @@ pub fn run(args: &TuneArgs, ui: &Ui) -> ExitCode {
         }
     };
     if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
-        eprintln!("error: --tolerance must be between 0 and 1 (a relative width), not {}", args.tolerance);
+        eprintln!(
+            "error: --tolerance must be between 0 and 1 (a relative width), not {}",
+            args.tolerance
+        );
         return ExitCode::from(EXIT_INPUT);
     }
     let Some(rules) = load_rules(&args.rules, ui) else {
@@ -202,12 +270,30 @@ pub fn run(args: &TuneArgs, ui: &Ui) -> ExitCode {
             return ExitCode::from(EXIT_INPUT);
         }
     };
-    let settings = Settings { samples: args.samples as usize, tolerance: args.tolerance };
+    let settings = Settings {
+        samples: args.samples as usize,
+        tolerance: args.tolerance,
+        refine: !args.no_refine,
+    };
     let mut n = 0;
-    let result = tune::tune(&design, param, lo, hi, &rules, args.objective.as_deref(), settings, &mut |s| {
-        n += 1;
-        eprintln!("solve {n}: {} = {} {}", param.key, param_text(s.value, param.unit), if s.passes { "pass" } else { "fail" });
-    });
+    let result = tune::tune(
+        &design,
+        param,
+        lo,
+        hi,
+        &rules,
+        args.objective.as_deref(),
+        settings,
+        &mut |s| {
+            n += 1;
+            eprintln!(
+                "solve {n}: {} = {} {}",
+                param.key,
+                param_text(s.value, param.unit),
+                if s.passes { "pass" } else { "fail" }
+            );
+        },
+    );
     let t = match result {
         Ok(t) => t,
         Err(e) => {
@@ -223,5 +309,9 @@ pub fn run(args: &TuneArgs, ui: &Ui) -> ExitCode {
     if !write(&text, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
     }
-    ExitCode::from(if t.range.is_some() { EXIT_PASS } else { EXIT_FAIL })
+    ExitCode::from(if t.range.is_some() {
+        EXIT_PASS
+    } else {
+        EXIT_FAIL
+    })
 }

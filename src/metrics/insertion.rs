@@ -67,7 +67,8 @@ impl IlQuantity {
     /// the solver's frequency limit); `None` when the design has no such quantity (rigid ground).
     pub fn band_levels(self, d: &Design, s: &Solution) -> Option<Vec<BandLevel>> {
         let sig = self.signal(s)?;
-        let mut bands = third_octave_levels(&sig.spectrum, self.reference(), d.solver.max_frequency);
+        let mut bands =
+            third_octave_levels(&sig.spectrum, self.reference(), d.solver.max_frequency);
         bands.retain(|b| b.nominal_hz <= IL_MAX_BAND_HZ * (1.0 + 1e-9));
         Some(bands)
     }
@@ -92,15 +93,24 @@ pub fn insertion_loss(baseline: &[BandLevel], design: &[BandLevel]) -> Vec<IlBan
         .zip(design)
         .map(|(b, d)| {
             debug_assert_eq!(b.nominal_hz, d.nominal_hz);
-            let il = (b.level_db.is_finite() && d.level_db.is_finite()).then(|| b.level_db - d.level_db);
-            IlBand { band: *d, baseline_db: b.level_db, il_db: il }
+            let il =
+                (b.level_db.is_finite() && d.level_db.is_finite()).then(|| b.level_db - d.level_db);
+            IlBand {
+                band: *d,
+                baseline_db: b.level_db,
+                il_db: il,
+            }
         })
         .collect()
 }
 
 /// Insertion loss of a quantity of `design` against `baseline`; `None` when either has no such
 /// quantity.
-pub fn of_designs(q: IlQuantity, baseline: (&Design, &Solution), design: (&Design, &Solution)) -> Option<Vec<IlBand>> {
+pub fn of_designs(
+    q: IlQuantity,
+    baseline: (&Design, &Solution),
+    design: (&Design, &Solution),
+) -> Option<Vec<IlBand>> {
     let b = q.band_levels(baseline.0, baseline.1)?;
     let d = q.band_levels(design.0, design.1)?;
     Some(insertion_loss(&b, &d))
@@ -110,7 +120,9 @@ pub fn of_designs(q: IlQuantity, baseline: (&Design, &Solution), design: (&Desig
 /// with its band: `None` when no band of the range has a value.
 pub fn min_in_range(il: &[IlBand], from_hz: f64, to_hz: f64) -> Option<(f64, f64)> {
     il.iter()
-        .filter(|b| b.band.nominal_hz >= from_hz * (1.0 - 1e-9) && b.band.nominal_hz <= to_hz * (1.0 + 1e-9))
+        .filter(|b| {
+            b.band.nominal_hz >= from_hz * (1.0 - 1e-9) && b.band.nominal_hz <= to_hz * (1.0 + 1e-9)
+        })
         .filter_map(|b| b.il_db.map(|v| (v, b.band.nominal_hz)))
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
@@ -122,14 +134,18 @@ mod tests {
 
     /// ISO 266 / IEC 61260 nominal one-third-octave centres from 1 Hz to 200 Hz.
     const ISO_266: [f64; 24] = [
-        1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0,
-        80.0, 100.0, 125.0, 160.0, 200.0,
+        1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5,
+        40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0,
     ];
 
     fn white(max_hz: f64) -> Vec<BandLevel> {
         let df = 0.05;
         let n = (max_hz / df) as usize;
-        let spec = Spectrum { first_hz: df / 2.0, step_hz: df, values: vec![1.0; n] };
+        let spec = Spectrum {
+            first_hz: df / 2.0,
+            step_hz: df,
+            values: vec![1.0; n],
+        };
         third_octave_levels(&spec, 1.0, max_hz)
     }
 
@@ -139,17 +155,27 @@ mod tests {
     #[test]
     fn bands_are_iec_61260_one_third_octaves() {
         let bands = white(250.0);
-        let bands: Vec<_> = bands.into_iter().filter(|b| b.nominal_hz <= IL_MAX_BAND_HZ).collect();
+        let bands: Vec<_> = bands
+            .into_iter()
+            .filter(|b| b.nominal_hz <= IL_MAX_BAND_HZ)
+            .collect();
         assert_eq!(bands.len(), ISO_266.len());
         for (n, (b, nominal)) in bands.iter().zip(ISO_266).enumerate() {
             assert_eq!(b.nominal_hz, nominal, "band {n}");
             let exact = 10f64.powf(n as f64 / 10.0);
             assert!((b.centre_hz - exact).abs() < 1e-12 * exact);
-            assert!((b.centre_hz / nominal - 1.0).abs() < 0.02, "{nominal} vs {}", b.centre_hz);
+            assert!(
+                (b.centre_hz / nominal - 1.0).abs() < 0.02,
+                "{nominal} vs {}",
+                b.centre_hz
+            );
             assert!((b.lower_hz - exact / 10f64.powf(0.05)).abs() < 1e-12 * exact);
             assert!((b.upper_hz - exact * 10f64.powf(0.05)).abs() < 1e-12 * exact);
             // Edges are geometric means of adjacent exact centres.
-            assert!((b.upper_hz - (exact * 10f64.powf((n as f64 + 1.0) / 10.0)).sqrt()).abs() < 1e-9 * exact);
+            assert!(
+                (b.upper_hz - (exact * 10f64.powf((n as f64 + 1.0) / 10.0)).sqrt()).abs()
+                    < 1e-9 * exact
+            );
         }
         for w in bands.windows(2) {
             assert!((w[0].upper_hz - w[1].lower_hz).abs() < 1e-12 * w[1].lower_hz);
@@ -163,7 +189,13 @@ mod tests {
     #[test]
     fn scaled_spectrum_insertion_loss() {
         let a = white(200.0);
-        let scaled: Vec<_> = a.iter().map(|b| BandLevel { level_db: b.level_db + 20.0 * 0.1f64.log10(), ..*b }).collect();
+        let scaled: Vec<_> = a
+            .iter()
+            .map(|b| BandLevel {
+                level_db: b.level_db + 20.0 * 0.1f64.log10(),
+                ..*b
+            })
+            .collect();
         for b in insertion_loss(&a, &scaled) {
             assert!((b.il_db.unwrap() - 20.0).abs() < 1e-9);
         }

@@ -27,7 +27,16 @@ pub fn metric_vs_speed(sweep: &Sweep, rules: &RuleSet, metric: &str) -> Option<S
     let pts: Vec<(&str, f64, f64, bool)> = sweep
         .points
         .iter()
-        .filter_map(|p| p.metrics_si[mi].map(|v| (p.design.as_str(), p.speed * 3.6, unit.to_display(v), !p.failed.is_empty())))
+        .filter_map(|p| {
+            p.metrics_si[mi].map(|v| {
+                (
+                    p.design.as_str(),
+                    p.speed * 3.6,
+                    unit.to_display(v),
+                    !p.failed.is_empty(),
+                )
+            })
+        })
         .collect();
     if pts.is_empty() {
         return None;
@@ -41,11 +50,19 @@ pub fn metric_vs_speed(sweep: &Sweep, rules: &RuleSet, metric: &str) -> Option<S
             _ => None,
         })
         .collect();
-    let (x0, x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    let (x0, x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.1), a.1.max(p.1))
+    });
     let ys = pts.iter().map(|p| p.2).chain(limits.iter().map(|l| l.1));
-    let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |a, y| (a.0.min(y), a.1.max(y)));
+    let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |a, y| {
+        (a.0.min(y), a.1.max(y))
+    });
     let pad = ((y1 - y0).abs() * 0.1).max(1e-9 * y1.abs().max(1.0));
-    let (x0, x1) = if x1 > x0 { (x0, x1) } else { (x0 - 1.0, x1 + 1.0) };
+    let (x0, x1) = if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 1.0, x1 + 1.0)
+    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
@@ -71,25 +88,43 @@ pub fn metric_vs_speed(sweep: &Sweep, rules: &RuleSet, metric: &str) -> Option<S
         }
         for (i, name) in names.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
-            let line: Vec<(f64, f64)> = pts.iter().filter(|p| p.0 == *name).map(|p| (p.1, p.2)).collect();
+            let line: Vec<(f64, f64)> = pts
+                .iter()
+                .filter(|p| p.0 == *name)
+                .map(|p| (p.1, p.2))
+                .collect();
             chart
                 .draw_series(LineSeries::new(line, c.stroke_width(2)))
                 .ok()?
                 .label(name.to_string())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
             // Failing speeds: a cross.
             chart
-                .draw_series(pts.iter().filter(|p| p.0 == *name && p.3).map(|p| Cross::new((p.1, p.2), 6, c.stroke_width(2))))
+                .draw_series(
+                    pts.iter()
+                        .filter(|p| p.0 == *name && p.3)
+                        .map(|p| Cross::new((p.1, p.2), 6, c.stroke_width(2))),
+                )
                 .ok()?;
         }
         for (id, y) in &limits {
             chart
-                .draw_series(LineSeries::new(vec![(x0, *y), (x1, *y)], RED.stroke_width(1)))
+                .draw_series(LineSeries::new(
+                    vec![(x0, *y), (x1, *y)],
+                    RED.stroke_width(1),
+                ))
                 .ok()?
                 .label(format!("limit {id}"))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().ok()?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .ok()?;
         root.present().ok()?;
     }
     Some(svg)

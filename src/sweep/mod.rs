@@ -16,33 +16,45 @@ use crate::metrics::{self, Unit};
 use crate::model::Design;
 use crate::report::layout::{Grid, Section};
 use crate::report::{Value, fmt};
-use crate::rules::eval::{self, Verdict};
 use crate::rules::RuleSet;
-use crate::solve::{self, SolveError, Solution};
+use crate::rules::eval::{self, Verdict};
+use crate::solve::{self, Solution, SolveError};
 
 /// Parses a speed list in km/h: `40:160:10` (start, stop inclusive, step) or `40,80,120`, or
 /// one speed. Returns speeds in m/s, in the order given.
 pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
     let num = |s: &str| -> Result<f64, String> {
         let t = s.trim().trim_end_matches("km/h").trim();
-        let v: f64 = t.parse().map_err(|_| format!("`{}` is not a speed in km/h", s.trim()))?;
+        let v: f64 = t
+            .parse()
+            .map_err(|_| format!("`{}` is not a speed in km/h", s.trim()))?;
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!("speed `{}` must be a positive number of km/h", s.trim()));
+            return Err(format!(
+                "speed `{}` must be a positive number of km/h",
+                s.trim()
+            ));
         }
         Ok(v)
     };
     let kmh: Vec<f64> = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         let [a, b, step] = parts[..] else {
-            return Err(format!("`{text}`: a range is START:STOP:STEP in km/h, for example 40:160:10"));
+            return Err(format!(
+                "`{text}`: a range is START:STOP:STEP in km/h, for example 40:160:10"
+            ));
         };
         let (a, b, step) = (num(a)?, num(b)?, num(step)?);
         if b < a {
-            return Err(format!("`{text}`: the range's stop ({b}) is below its start ({a})"));
+            return Err(format!(
+                "`{text}`: the range's stop ({b}) is below its start ({a})"
+            ));
         }
         let n = ((b - a) / step + 1e-9).floor() as usize;
         if n > 1000 {
-            return Err(format!("`{text}` gives {} speeds; at most 1001 are allowed", n + 1));
+            return Err(format!(
+                "`{text}` gives {} speeds; at most 1001 are allowed",
+                n + 1
+            ));
         }
         (0..=n).map(|i| a + i as f64 * step).collect()
     } else {
@@ -83,8 +95,15 @@ pub struct Sweep {
 }
 
 /// Solves and judges one design; the measured metrics and the rule evaluation.
-pub fn judge(design: &Design, solution: &Solution, rules: &RuleSet) -> (Vec<Option<f64>>, eval::Evaluation) {
-    let values = metrics::METRICS.iter().map(|m| m.measure(design, solution).ok().map(|x| x.value)).collect();
+pub fn judge(
+    design: &Design,
+    solution: &Solution,
+    rules: &RuleSet,
+) -> (Vec<Option<f64>>, eval::Evaluation) {
+    let values = metrics::METRICS
+        .iter()
+        .map(|m| m.measure(design, solution).ok().map(|x| x.value))
+        .collect();
     let ev = eval::evaluate(rules, &[eval::Case { design, solution }], None, false);
     (values, ev)
 }
@@ -155,7 +174,11 @@ pub fn sections(sweep: &Sweep) -> Vec<Section> {
         }
     }
     for name in names {
-        let mut header = vec!["speed".to_string(), "verdict".into(), "failing rules".into()];
+        let mut header = vec![
+            "speed".to_string(),
+            "verdict".into(),
+            "failing rules".into(),
+        ];
         header.extend(
             metrics::METRICS
                 .iter()
@@ -166,12 +189,25 @@ pub fn sections(sweep: &Sweep) -> Vec<Section> {
             .iter()
             .filter(|p| p.design == name)
             .map(|p| {
-                let mark = if p.verdict == Verdict::Fail { " ✗" } else { "" };
-                let mut row = vec![format!("{}{mark}", p.speed_text), p.verdict.label().to_string(), p.failed.join(", ")];
-                row.extend(metrics::METRICS.iter().zip(&p.metrics).map(|(m, v)| match v {
-                    Some(v) => fmt::bare(v.value, m.unit()),
-                    None => "n/a".into(),
-                }));
+                let mark = if p.verdict == Verdict::Fail {
+                    " ✗"
+                } else {
+                    ""
+                };
+                let mut row = vec![
+                    format!("{}{mark}", p.speed_text),
+                    p.verdict.label().to_string(),
+                    p.failed.join(", "),
+                ];
+                row.extend(
+                    metrics::METRICS
+                        .iter()
+                        .zip(&p.metrics)
+                        .map(|(m, v)| match v {
+                            Some(v) => fmt::bare(v.value, m.unit()),
+                            None => "n/a".into(),
+                        }),
+                );
                 row
             })
             .collect();
@@ -191,7 +227,11 @@ pub fn sections(sweep: &Sweep) -> Vec<Section> {
             } else {
                 format!("A deny rule fails at: {}.", failing.join(", "))
             }],
-            grid: Some(Grid { header, rows, numeric }),
+            grid: Some(Grid {
+                header,
+                rows,
+                numeric,
+            }),
             bullets: Vec::new(),
         });
     }
@@ -237,7 +277,10 @@ mod tests {
         assert_eq!(v.len(), 13);
         assert!((v[0] * 3.6 - 40.0).abs() < 1e-12 && (v[12] * 3.6 - 160.0).abs() < 1e-9);
         let l = parse_speeds("120, 80,100 km/h").unwrap();
-        assert_eq!(l.iter().map(|x| (x * 3.6).round()).collect::<Vec<_>>(), vec![120.0, 80.0, 100.0]);
+        assert_eq!(
+            l.iter().map(|x| (x * 3.6).round()).collect::<Vec<_>>(),
+            vec![120.0, 80.0, 100.0]
+        );
         assert!(parse_speeds("160:40:10").is_err());
         assert!(parse_speeds("40:160").is_err());
         assert!(parse_speeds("fast").is_err());

@@ -91,7 +91,12 @@ pub static PARAMS: &[Param] = &[
         dim: Dim::MASS_PER_LENGTH,
         unit: "kg/m",
         get: |d| d.slab.as_ref().map(|s| s.beam.mass_per_length),
-        set: |d, v| d.slab.as_mut().map(|s| s.beam.mass_per_length = v).is_some(),
+        set: |d, v| {
+            d.slab
+                .as_mut()
+                .map(|s| s.beam.mass_per_length = v)
+                .is_some()
+        },
     },
     Param {
         key: "girder.bearing.stiffness",
@@ -116,26 +121,39 @@ pub static PARAMS: &[Param] = &[
 
 /// The parameter with this key (or alias).
 pub fn find_param(key: &str) -> Option<&'static Param> {
-    PARAMS.iter().find(|p| p.key == key || p.aliases.contains(&key))
+    PARAMS
+        .iter()
+        .find(|p| p.key == key || p.aliases.contains(&key))
 }
 
 /// Parses `KEY=MIN:MAX` (values with or without units: `support.stiffness=5 MN/m:100 MN/m`).
 pub fn parse_vary(text: &str) -> Result<(&'static Param, f64, f64), String> {
     let Some((key, range)) = text.split_once('=') else {
-        return Err(format!("`{text}`: expected KEY=MIN:MAX, for example support.stiffness=5e6:1e8"));
+        return Err(format!(
+            "`{text}`: expected KEY=MIN:MAX, for example support.stiffness=5e6:1e8"
+        ));
     };
     let key = key.trim();
     let Some(p) = find_param(key) else {
         let keys: Vec<&str> = PARAMS.iter().map(|p| p.key).collect();
-        return Err(format!("`{key}` cannot be varied; parameters: {}", keys.join(", ")));
+        return Err(format!(
+            "`{key}` cannot be varied; parameters: {}",
+            keys.join(", ")
+        ));
     };
     let Some((a, b)) = range.split_once(':') else {
         return Err(format!("`{range}`: expected MIN:MAX"));
     };
     let value = |s: &str| -> Result<f64, String> {
-        let (v, d) = units::parse_quantity_any(s.trim()).map_err(|e| format!("`{}`: {e}", s.trim()))?;
+        let (v, d) =
+            units::parse_quantity_any(s.trim()).map_err(|e| format!("`{}`: {e}", s.trim()))?;
         if d != p.dim && !(d == Dim::NONE && s.trim().parse::<f64>().is_ok()) {
-            return Err(format!("`{}` is {d}, but `{}` is in {}", s.trim(), p.key, p.dim));
+            return Err(format!(
+                "`{}` is {d}, but `{}` is in {}",
+                s.trim(),
+                p.key,
+                p.dim
+            ));
         }
         if !v.is_finite() {
             return Err(format!("`{}` is not finite", s.trim()));
@@ -156,11 +174,17 @@ pub struct Settings {
     pub samples: usize,
     /// Relative width at which bisection stops.
     pub tolerance: f64,
+    /// Whether to refine the objective's minimum by a golden-section search.
+    pub refine: bool,
 }
 
 impl Default for Settings {
     fn default() -> Settings {
-        Settings { samples: 7, tolerance: 0.01 }
+        Settings {
+            samples: 7,
+            tolerance: 0.01,
+            refine: true,
+        }
     }
 }
 
@@ -250,9 +274,15 @@ impl Runner<'_> {
         }
         let mut d = self.design.clone();
         (self.param.set)(&mut d, value);
-        let sol = solve::solve(&d).map_err(|source| TuneError::Solve { key: self.param.key, value, source })?;
+        let sol = solve::solve(&d).map_err(|source| TuneError::Solve {
+            key: self.param.key,
+            value,
+            source,
+        })?;
         let (_, ev) = judge(&d, &sol, self.rules);
-        let utilisation: Vec<Option<f64>> = (0..self.rules.rules.len()).map(|r| ev.get(0, r).and_then(|f| f.utilisation)).collect();
+        let utilisation: Vec<Option<f64>> = (0..self.rules.rules.len())
+            .map(|r| ev.get(0, r).and_then(|f| f.utilisation))
+            .collect();
         let objective = match self.objective {
             Some(m) => m.measure(&d, &sol).ok().map(|x| x.value),
             None => ev.worst_utilisation(0).map(|w| w.0),
@@ -278,7 +308,11 @@ impl Runner<'_> {
 /// Point between `a` and `b` at fraction `t` in the spacing of the search (geometric when both
 /// are positive).
 fn between(a: f64, b: f64, t: f64, geometric: bool) -> f64 {
-    if geometric { a * (b / a).powf(t) } else { a + (b - a) * t }
+    if geometric {
+        a * (b / a).powf(t)
+    } else {
+        a + (b - a) * t
+    }
 }
 
 /// Runs a tune of `param` over `[lo, hi]` (SI).
@@ -296,13 +330,30 @@ pub fn tune(
         return Err(TuneError::NoSuchPart(param.key));
     }
     let objective_metric = match objective {
-        Some(id) => Some(metrics::find(id).ok_or_else(|| TuneError::UnknownObjective(id.to_string()))?),
+        Some(id) => {
+            Some(metrics::find(id).ok_or_else(|| TuneError::UnknownObjective(id.to_string()))?)
+        }
         None => None,
     };
     let geometric = lo > 0.0;
-    let mut r = Runner { design, param, rules, objective: objective_metric, samples: Vec::new(), progress };
+    let mut r = Runner {
+        design,
+        param,
+        rules,
+        objective: objective_metric,
+        samples: Vec::new(),
+        progress,
+    };
     let n = settings.samples.max(2);
-    let grid: Vec<f64> = (0..n).map(|i| if i == n - 1 { hi } else { between(lo, hi, i as f64 / (n - 1) as f64, geometric) }).collect();
+    let grid: Vec<f64> = (0..n)
+        .map(|i| {
+            if i == n - 1 {
+                hi
+            } else {
+                between(lo, hi, i as f64 / (n - 1) as f64, geometric)
+            }
+        })
+        .collect();
     let mut states = Vec::new();
     for &x in &grid {
         states.push(r.eval(x, "sample")?);
@@ -320,16 +371,33 @@ pub fn tune(
     let non_monotonic = runs.len() > 1;
     let score = |s: &Sample| s.objective.unwrap_or(f64::INFINITY);
     let Some(&(i0, i1)) = runs.iter().min_by(|a, b| {
-        let best = |run: &(usize, usize)| states[run.0..=run.1].iter().map(score).fold(f64::INFINITY, f64::min);
+        let best = |run: &(usize, usize)| {
+            states[run.0..=run.1]
+                .iter()
+                .map(score)
+                .fold(f64::INFINITY, f64::min)
+        };
         best(a).total_cmp(&best(b))
     }) else {
-        return Ok(finish(r, param, rules, objective, None, None, non_monotonic));
+        return Ok(finish(
+            r,
+            param,
+            rules,
+            objective,
+            None,
+            None,
+            non_monotonic,
+        ));
     };
     let width_ok = |a: f64, b: f64| (b - a).abs() <= settings.tolerance * a.abs().max(b.abs());
     let bisect = |r: &mut Runner<'_>, mut pass: f64, mut fail: f64| -> Result<Bound, TuneError> {
         let mut limited_by = Vec::new();
         while !width_ok(pass, fail) {
-            let (a, b) = if pass < fail { (pass, fail) } else { (fail, pass) };
+            let (a, b) = if pass < fail {
+                (pass, fail)
+            } else {
+                (fail, pass)
+            };
             let mid = between(a, b, 0.5, geometric);
             let s = r.eval(mid, "bisection")?;
             if s.passes {
@@ -340,17 +408,34 @@ pub fn tune(
             }
         }
         if limited_by.is_empty() {
-            limited_by = r.samples.iter().find(|s| s.value == fail).map(|s| s.failed.clone()).unwrap_or_default();
+            limited_by = r
+                .samples
+                .iter()
+                .find(|s| s.value == fail)
+                .map(|s| s.failed.clone())
+                .unwrap_or_default();
         }
-        Ok(Bound { passing: pass, failing: Some(fail), limited_by })
+        Ok(Bound {
+            passing: pass,
+            failing: Some(fail),
+            limited_by,
+        })
     };
     let lower = if i0 == 0 {
-        Bound { passing: grid[0], failing: None, limited_by: Vec::new() }
+        Bound {
+            passing: grid[0],
+            failing: None,
+            limited_by: Vec::new(),
+        }
     } else {
         bisect(&mut r, grid[i0], grid[i0 - 1])?
     };
     let upper = if i1 == n - 1 {
-        Bound { passing: grid[n - 1], failing: None, limited_by: Vec::new() }
+        Bound {
+            passing: grid[n - 1],
+            failing: None,
+            limited_by: Vec::new(),
+        }
     } else {
         bisect(&mut r, grid[i1], grid[i1 + 1])?
     };
@@ -358,11 +443,21 @@ pub fn tune(
     // neighbours (solved values within the range).
     let (a_lim, b_lim) = (lower.passing, upper.passing);
     let inside = |s: &Sample| s.passes && s.value >= a_lim && s.value <= b_lim;
-    let mut pts: Vec<(f64, f64)> = r.samples.iter().filter(|s| inside(s)).map(|s| (s.value, score(s))).collect();
+    let mut pts: Vec<(f64, f64)> = r
+        .samples
+        .iter()
+        .filter(|s| inside(s))
+        .map(|s| (s.value, score(s)))
+        .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let k = (0..pts.len()).min_by(|&i, &j| pts[i].1.total_cmp(&pts[j].1)).expect("a passing sample");
-    let (a, b) = (pts[k.saturating_sub(1)].0, pts[(k + 1).min(pts.len() - 1)].0);
-    if pts[k].1.is_finite() && a < b {
+    let k = (0..pts.len())
+        .min_by(|&i, &j| pts[i].1.total_cmp(&pts[j].1))
+        .expect("a passing sample");
+    let (a, b) = (
+        pts[k.saturating_sub(1)].0,
+        pts[(k + 1).min(pts.len() - 1)].0,
+    );
+    if settings.refine && pts[k].1.is_finite() && a < b {
         // Golden-section search in the search's spacing: t ∈ [0, 1] maps to [a, b].
         let g = (5f64.sqrt() - 1.0) / 2.0;
         let (a0, b0) = (a, b);
@@ -375,7 +470,10 @@ pub fn tune(
         };
         let mut f1 = f(&mut r, t1)?;
         let mut f2 = f(&mut r, t2)?;
-        while !width_ok(between(a0, b0, ta, geometric), between(a0, b0, tb, geometric)) {
+        while !width_ok(
+            between(a0, b0, ta, geometric),
+            between(a0, b0, tb, geometric),
+        ) {
             if f1 <= f2 {
                 tb = t2;
                 t2 = t1;
@@ -397,7 +495,15 @@ pub fn tune(
         .filter(|s| inside(s))
         .filter_map(|s| s.objective.map(|o| (s.value, o)))
         .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.total_cmp(&y.0)));
-    Ok(finish(r, param, rules, objective, Some((lower, upper)), best, non_monotonic))
+    Ok(finish(
+        r,
+        param,
+        rules,
+        objective,
+        Some((lower, upper)),
+        best,
+        non_monotonic,
+    ))
 }
 
 fn finish(

@@ -1,0 +1,48 @@
+//! Benchmark: `trackcheck sweep` of the three presets (full 16-wheel train, default accuracy)
+//! from 40 to 160 km/h in steps of 10 km/h, 39 solves one after another. Prints the wall time
+//! per design and the total.
+//!
+//! ```text
+//! cargo bench --bench sweep            # SWEEP_SPEEDS=40:160:40 for a shorter run
+//! ```
+use std::path::Path;
+use std::time::Instant;
+
+fn main() {
+    let names = ["dbb", "rpfs", "ssfs"];
+    let designs: Vec<_> = names
+        .iter()
+        .map(|n| {
+            trackcheck::input::load_design(Path::new(&format!("presets/{n}.yaml")))
+                .expect("preset loads")
+                .design
+        })
+        .collect();
+    let spec = std::env::var("SWEEP_SPEEDS").unwrap_or_else(|_| "40:160:10".into());
+    let speeds = trackcheck::sweep::parse_speeds(&spec).expect("speed list");
+    let rules = trackcheck::rules::spec::default_rules();
+    println!(
+        "threads: {}, speeds: {spec} km/h ({} per design)",
+        rayon::current_num_threads(),
+        speeds.len()
+    );
+    let start = Instant::now();
+    let mut failing = 0;
+    for d in &designs {
+        let t = Instant::now();
+        let sw = trackcheck::sweep::sweep(std::slice::from_ref(d), &speeds, &rules, &mut |_, _| {})
+            .expect("solves");
+        failing += sw.points.iter().filter(|p| !p.failed.is_empty()).count();
+        println!(
+            "{:<5} {:>8.2} s  ({} speeds)",
+            d.name,
+            t.elapsed().as_secs_f64(),
+            speeds.len()
+        );
+    }
+    println!(
+        "total {:.2} s for {} solves; {failing} design-speed points fail a deny rule",
+        start.elapsed().as_secs_f64(),
+        designs.len() * speeds.len()
+    );
+}

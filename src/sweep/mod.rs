@@ -12,7 +12,7 @@ pub mod tune;
 
 use serde::Serialize;
 
-use crate::metrics::{self, Unit};
+use crate::metrics;
 use crate::model::Design;
 use crate::report::layout::{Grid, Section};
 use crate::report::{Value, fmt};
@@ -182,7 +182,10 @@ pub fn sections(sweep: &Sweep) -> Vec<Section> {
         header.extend(
             metrics::METRICS
                 .iter()
-                .map(|m| format!("{} ({})", m.id(), m.unit().display_symbol_or_ratio())),
+                .map(|m| match m.unit().display_symbol() {
+                    "" => m.id().to_string(),
+                    u => format!("{} ({u})", m.id()),
+                }),
         );
         let rows = sweep
             .points
@@ -259,11 +262,6 @@ pub fn csv(sweep: &Sweep) -> String {
         }
     }
     s
-}
-
-/// A metric's unit, for callers that name metrics by id.
-pub fn unit_of(id: &str) -> Option<Unit> {
-    metrics::find(id).map(|m| m.unit())
 }
 
 #[cfg(test)]

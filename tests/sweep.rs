@@ -90,7 +90,7 @@ fn tune_support_stiffness_bound_agrees_with_solves() {
     );
     assert_eq!(lower.limited_by, vec!["rail-displacement".to_string()]);
 
-    let disp = metrics::find(&rules.rules[0].metric.to_string()).unwrap();
+    let disp = metrics::find(rules.rules[0].metric).unwrap();
     let at = |k: f64| {
         let mut d = design.clone();
         d.support.as_mut().unwrap().stiffness = k;

@@ -93,8 +93,8 @@ pub fn insertion_loss(baseline: &[BandLevel], design: &[BandLevel]) -> Vec<IlBan
         .zip(design)
         .map(|(b, d)| {
             debug_assert_eq!(b.nominal_hz, d.nominal_hz);
-            let il =
-                (b.level_db.is_finite() && d.level_db.is_finite()).then(|| b.level_db - d.level_db);
+            let il = (b.level_db.is_finite() && d.level_db.is_finite())
+                .then_some(b.level_db - d.level_db);
             IlBand {
                 band: *d,
                 baseline_db: b.level_db,

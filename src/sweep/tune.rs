@@ -316,6 +316,7 @@ fn between(a: f64, b: f64, t: f64, geometric: bool) -> f64 {
 }
 
 /// Runs a tune of `param` over `[lo, hi]` (SI).
+#[allow(clippy::too_many_arguments)]
 pub fn tune(
     design: &Design,
     param: &'static Param,

@@ -14,5 +14,6 @@ pub mod report;
 pub mod rules;
 pub mod solve;
 pub mod timedomain;
+pub mod sweep;
 pub mod units;
 pub mod yaml;

@@ -19,9 +19,16 @@ fn main() {
     let names = ["dbb", "rpfs", "ssfs"];
     let designs: Vec<_> = names
         .iter()
-        .map(|n| trackcheck::input::load_design(Path::new(&format!("presets/{n}.yaml"))).expect("preset loads").design)
+        .map(|n| {
+            trackcheck::input::load_design(Path::new(&format!("presets/{n}.yaml")))
+                .expect("preset loads")
+                .design
+        })
         .collect();
-    let repeats: usize = std::env::var("BENCH_REPEATS").ok().and_then(|v| v.parse().ok()).unwrap_or(3);
+    let repeats: usize = std::env::var("BENCH_REPEATS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
     println!("threads: {}", rayon::current_num_threads());
     let mut best_total = f64::INFINITY;
     for run in 0..repeats {
@@ -42,7 +49,9 @@ fn main() {
         best_total = best_total.min(total);
         println!("run {run}: all three {total:.3} s");
     }
-    println!("best of {repeats}: {best_total:.3} s wall for dbb + rpfs + ssfs (16 wheels, default accuracy)");
+    println!(
+        "best of {repeats}: {best_total:.3} s wall for dbb + rpfs + ssfs (16 wheels, default accuracy)"
+    );
     if let Some(mb) = peak_rss_mb() {
         println!("peak resident memory: {mb:.0} MB");
     }

@@ -6,11 +6,20 @@
 use std::path::PathBuf;
 
 fn main() -> miette::Result<()> {
-    let path = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "presets/rpfs.yaml".into()));
+    let path = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .unwrap_or_else(|| "presets/rpfs.yaml".into()),
+    );
     let loaded = trackcheck::input::load_design(&path)?;
     let design = loaded.design;
     let solution = trackcheck::solve::solve(&design)?;
-    println!("{} ({} wheels at {:.1} km/h)", design.name, design.train.wheels.len(), design.train.speed * 3.6);
+    println!(
+        "{} ({} wheels at {:.1} km/h)",
+        design.name,
+        design.train.wheels.len(),
+        design.train.speed * 3.6
+    );
     for metric in trackcheck::metrics::METRICS {
         match metric.measure(&design, &solution) {
             Ok(m) => println!(

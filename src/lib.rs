@@ -13,7 +13,7 @@ pub mod model;
 pub mod report;
 pub mod rules;
 pub mod solve;
-pub mod timedomain;
 pub mod sweep;
+pub mod timedomain;
 pub mod units;
 pub mod yaml;

@@ -21,7 +21,10 @@ fn preset(name: &str) -> Design {
 fn solved(name: &'static str) -> &'static Solution {
     static CACHE: OnceLock<[Solution; 3]> = OnceLock::new();
     let all = CACHE.get_or_init(|| ["dbb", "rpfs", "ssfs"].map(|n| solve(&preset(n)).unwrap()));
-    &all[["dbb", "rpfs", "ssfs"].iter().position(|&n| n == name).unwrap()]
+    &all[["dbb", "rpfs", "ssfs"]
+        .iter()
+        .position(|&n| n == name)
+        .unwrap()]
 }
 
 fn max_force(s: &Solution) -> f64 {
@@ -31,39 +34,82 @@ fn lead_rail(s: &Solution) -> f64 {
     s.wheels[0].rail_displacement.max()
 }
 fn track_deflection(s: &Solution) -> f64 {
-    s.wheels.iter().map(|w| w.track_deflection().max()).fold(0.0, f64::max)
+    s.wheels
+        .iter()
+        .map(|w| w.track_deflection().max())
+        .fold(0.0, f64::max)
 }
 fn uplift(s: &Solution) -> f64 {
-    s.passage.fastener_envelopes.iter().map(|e| e.max_uplift).fold(0.0, f64::max)
+    s.passage
+        .fastener_envelopes
+        .iter()
+        .map(|e| e.max_uplift)
+        .fold(0.0, f64::max)
 }
 fn bearing(s: &Solution) -> f64 {
     let p = &s.passage;
-    p.bearing_left.as_ref().unwrap().history.max().max(p.bearing_right.as_ref().unwrap().history.max())
+    p.bearing_left
+        .as_ref()
+        .unwrap()
+        .history
+        .max()
+        .max(p.bearing_right.as_ref().unwrap().history.max())
 }
 
 /// The shipped YAML presets carry exactly the parameters of reference-cases.md (the designs
 /// built in code in `tests/common`).
 #[test]
 fn presets_match_reference_parameters() {
-    for (name, code) in [("dbb", dbb()), ("rpfs", rpfs()), ("ssfs", ssfs()), ("sheng2007-ballasted", sheng())] {
+    for (name, code) in [
+        ("dbb", dbb()),
+        ("rpfs", rpfs()),
+        ("ssfs", ssfs()),
+        ("sheng2007-ballasted", sheng()),
+    ] {
         let y = preset(name);
         assert_eq!(y.kind, code.kind, "{name}");
         assert!(rel(y.span, code.span) < 1e-6, "{name} span");
         assert_eq!(y.rail, code.rail, "{name} rail");
         assert!(rel(y.fastener.stiffness, code.fastener.stiffness) < 1e-9);
-        assert!(rel(y.fastener.spacing, code.fastener.spacing) < 1e-6, "{name} spacing");
-        assert_eq!(y.fasteners_per_cell(), code.fasteners_per_cell(), "{name} N");
-        assert_eq!(y.effective_girder().map(|g| g.bearing), code.effective_girder().map(|g| g.bearing));
+        assert!(
+            rel(y.fastener.spacing, code.fastener.spacing) < 1e-6,
+            "{name} spacing"
+        );
+        assert_eq!(
+            y.fasteners_per_cell(),
+            code.fasteners_per_cell(),
+            "{name} N"
+        );
+        assert_eq!(
+            y.effective_girder().map(|g| g.bearing),
+            code.effective_girder().map(|g| g.bearing)
+        );
         if let (Some(a), Some(b)) = (y.effective_girder(), code.effective_girder()) {
-            assert!(rel(a.beam.bending_stiffness, b.beam.bending_stiffness) < 1e-9, "{name} EI");
-            assert!(rel(a.beam.mass_per_length, b.beam.mass_per_length) < 1e-6, "{name} mass");
+            assert!(
+                rel(a.beam.bending_stiffness, b.beam.bending_stiffness) < 1e-9,
+                "{name} EI"
+            );
+            assert!(
+                rel(a.beam.mass_per_length, b.beam.mass_per_length) < 1e-6,
+                "{name} mass"
+            );
         }
-        assert_eq!(y.train.wheels.len(), code.train.wheels.len(), "{name} wheels");
+        assert_eq!(
+            y.train.wheels.len(),
+            code.train.wheels.len(),
+            "{name} wheels"
+        );
         for (a, b) in y.train.wheels.iter().zip(&code.train.wheels) {
-            assert!((a.offset - b.offset).abs() < 1e-9 && rel(a.load, b.load) < 1e-9, "{name} wheel");
+            assert!(
+                (a.offset - b.offset).abs() < 1e-9 && rel(a.load, b.load) < 1e-9,
+                "{name} wheel"
+            );
         }
         assert!(rel(y.train.speed, code.train.speed) < 1e-9);
-        assert_eq!(y.irregularity.harmonics.len(), code.irregularity.harmonics.len());
+        assert_eq!(
+            y.irregularity.harmonics.len(),
+            code.irregularity.harmonics.len()
+        );
     }
 }
 
@@ -83,13 +129,27 @@ fn orderings_behind_the_paper_conclusions() {
 /// reactions within 15 % (reference-cases.md §3; docs/reproduction.md explains each).
 #[test]
 fn maxima_within_paper_tolerances() {
-    for (name, force_kn, rail_mm, bearing_kn) in
-        [("dbb", 260.2, 3.43, 920.0), ("rpfs", 222.0, 3.58, 803.0), ("ssfs", 227.8, 5.8, 761.0)]
-    {
+    for (name, force_kn, rail_mm, bearing_kn) in [
+        ("dbb", 260.2, 3.43, 920.0),
+        ("rpfs", 222.0, 3.58, 803.0),
+        ("ssfs", 227.8, 5.8, 761.0),
+    ] {
         let s = solved(name);
-        assert!(rel(max_force(s) / 1e3, force_kn) < 0.10, "{name} force {}", max_force(s));
-        assert!(rel(lead_rail(s) * 1e3, rail_mm) < 0.10, "{name} rail {}", lead_rail(s));
-        assert!(rel(bearing(s) / 1e3, bearing_kn) < 0.15, "{name} bearing {}", bearing(s));
+        assert!(
+            rel(max_force(s) / 1e3, force_kn) < 0.10,
+            "{name} force {}",
+            max_force(s)
+        );
+        assert!(
+            rel(lead_rail(s) * 1e3, rail_mm) < 0.10,
+            "{name} rail {}",
+            lead_rail(s)
+        );
+        assert!(
+            rel(bearing(s) / 1e3, bearing_kn) < 0.15,
+            "{name} bearing {}",
+            bearing(s)
+        );
     }
 }
 
@@ -104,7 +164,11 @@ fn slab_passing_peaks() {
     for (name, n_s) in [("rpfs", 6), ("ssfs", 7)] {
         for q in [1, 2] {
             let p = peak(solved(name), q * n_s);
-            assert!(p > 1.5, "{name}: harmonic {} is not a peak (ratio {p})", q * n_s);
+            assert!(
+                p > 1.5,
+                "{name}: harmonic {} is not a peak (ratio {p})",
+                q * n_s
+            );
         }
     }
     assert!(peak(solved("dbb"), 6) < 1.5 && peak(solved("dbb"), 7) < 1.5);
@@ -116,7 +180,10 @@ fn slab_passing_peaks() {
 fn sheng_verification_case() {
     let d = preset("sheng2007-ballasted");
     let s = solve(&d).unwrap();
-    assert!((s.info.span_frequency - 66.667).abs() < 0.01, "cell frequency c/d");
+    assert!(
+        (s.info.span_frequency - 66.667).abs() < 0.01,
+        "cell frequency c/d"
+    );
     let f = &s.wheels[0].force;
     let mean = f.values.iter().sum::<f64>() / f.values.len() as f64;
     assert!(rel(mean, 100e3) < 1e-6, "mean {mean}");
@@ -148,14 +215,35 @@ fn convergence_at_defaults() {
     let maxima = |s: &Solution| -> Vec<(&'static str, f64)> {
         let p = &s.passage;
         vec![
-            ("wheel force", s.wheels.iter().map(|w| w.force.max()).fold(0.0, f64::max)),
-            ("rail displacement", s.wheels.iter().map(|w| w.rail_displacement.max()).fold(0.0, f64::max)),
+            (
+                "wheel force",
+                s.wheels.iter().map(|w| w.force.max()).fold(0.0, f64::max),
+            ),
+            (
+                "rail displacement",
+                s.wheels
+                    .iter()
+                    .map(|w| w.rail_displacement.max())
+                    .fold(0.0, f64::max),
+            ),
             ("track deflection", track_deflection(s)),
             ("uplift", uplift(s)),
-            ("compression", p.fastener_envelopes.iter().map(|e| e.max_compression).fold(0.0, f64::max)),
+            (
+                "compression",
+                p.fastener_envelopes
+                    .iter()
+                    .map(|e| e.max_compression)
+                    .fold(0.0, f64::max),
+            ),
             ("bearing", bearing(s)),
-            ("girder displacement", p.girder_displacement.as_ref().unwrap().history.max()),
-            ("girder acceleration", p.girder_acceleration.as_ref().unwrap().history.max_abs()),
+            (
+                "girder displacement",
+                p.girder_displacement.as_ref().unwrap().history.max(),
+            ),
+            (
+                "girder acceleration",
+                p.girder_acceleration.as_ref().unwrap().history.max_abs(),
+            ),
         ]
     };
     for name in ["dbb", "ssfs"] {
@@ -163,17 +251,33 @@ fn convergence_at_defaults() {
         let b = maxima(solved(name));
         let ring = solved(name).info.ring_spans;
         let variants: [(&str, Box<dyn Fn(&mut Design)>); 4] = [
-            ("2×n_B", Box::new(move |d: &mut Design| d.solver.ring_spans = Some(2 * ring))),
-            ("2×K", Box::new(|d: &mut Design| d.solver.max_frequency *= 2.0)),
-            ("2×β_max", Box::new(|d: &mut Design| d.solver.wavenumber_factor *= 2.0)),
-            ("2×elements", Box::new(|d: &mut Design| d.solver.beam_subdivision = 2)),
+            (
+                "2×n_B",
+                Box::new(move |d: &mut Design| d.solver.ring_spans = Some(2 * ring)),
+            ),
+            (
+                "2×K",
+                Box::new(|d: &mut Design| d.solver.max_frequency *= 2.0),
+            ),
+            (
+                "2×β_max",
+                Box::new(|d: &mut Design| d.solver.wavenumber_factor *= 2.0),
+            ),
+            (
+                "2×elements",
+                Box::new(|d: &mut Design| d.solver.beam_subdivision = 2),
+            ),
         ];
         for (what, change) in variants {
             let mut d = base.clone();
             change(&mut d);
             let m = maxima(&solve(&d).unwrap());
             for ((q, v), (_, v0)) in m.iter().zip(&b) {
-                assert!(rel(*v, *v0) < 0.005, "{name} {what}: {q} changed {:.3} %", 100.0 * rel(*v, *v0));
+                assert!(
+                    rel(*v, *v0) < 0.005,
+                    "{name} {what}: {q} changed {:.3} %",
+                    100.0 * rel(*v, *v0)
+                );
             }
         }
     }

@@ -8,7 +8,12 @@ use trackcheck::solve::solve;
 fn slow_stiff(d: f64, per_span: usize, k_rp: f64) -> Design {
     let mut des = dbb();
     des.span = d * per_span as f64;
-    des.fastener = Fastener { spacing: d, per_slab: per_span, stiffness: k_rp, ..des.fastener };
+    des.fastener = Fastener {
+        spacing: d,
+        per_slab: per_span,
+        stiffness: k_rp,
+        ..des.fastener
+    };
     des.slab = None;
     let g = des.girder.as_mut().unwrap();
     g.beam.bending_stiffness = 1e16;
@@ -61,7 +66,9 @@ fn discrete_static(ei: f64, k: f64, d: f64, w: f64, frac: f64) -> f64 {
     b[2 * il] = w;
     // Gaussian elimination.
     for c in 0..dof {
-        let p = (c..dof).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
+        let p = (c..dof)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap();
         a.swap(c, p);
         b.swap(c, p);
         for r in c + 1..dof {
@@ -118,7 +125,10 @@ fn discrete_fasteners_match_static_finite_model() {
         let x = 10.0 * d + frac * d;
         let got = rail_at(&s, x);
         let expect = discrete_static(des.rail.bending_stiffness, k, d, 100e3, frac);
-        assert!(rel(got, expect) < 0.005, "frac {frac}: {got:e} vs static FE {expect:e}");
+        assert!(
+            rel(got, expect) < 0.005,
+            "frac {frac}: {got:e} vs static FE {expect:e}"
+        );
     }
 }
 
@@ -137,7 +147,11 @@ fn hysteretic_static_shortfall() {
     let factor = num_complex::Complex64::new(1.0, eta).powf(-0.75).re;
     let mean = s.wheels[0].rail_displacement.values.iter().sum::<f64>()
         / s.wheels[0].rail_displacement.values.len() as f64;
-    assert!(rel(mean, boef * factor) < 0.01, "mean {mean:e} vs expected {:e}", boef * factor);
+    assert!(
+        rel(mean, boef * factor) < 0.01,
+        "mean {mean:e} vs expected {:e}",
+        boef * factor
+    );
     assert!(mean < boef * 0.985, "the hysteretic shortfall is present");
 }
 
@@ -158,7 +172,11 @@ fn girder_midspan_static_deflection() {
     // The axle is at mid-span at t = L/(2c).
     let t = 0.5 * des.span / des.train.speed;
     let i = ((t - h.start) / h.step).round() as usize;
-    assert!(rel(h.values[i], expect) < 0.01, "{:e} vs {expect:e}", h.values[i]);
+    assert!(
+        rel(h.values[i], expect) < 0.01,
+        "{:e} vs {expect:e}",
+        h.values[i]
+    );
     // The bearing reactions sum to slightly more than W (the rail presses the overhang).
     let sum = s.passage.bearing_left.as_ref().unwrap().history.values[i]
         + s.passage.bearing_right.as_ref().unwrap().history.values[i];

@@ -189,7 +189,11 @@ struct Progress {
 impl Progress {
     fn new(total: usize) -> Progress {
         use std::io::IsTerminal;
-        Progress { total, on: std::io::stderr().is_terminal(), started: std::time::Instant::now() }
+        Progress {
+            total,
+            on: std::io::stderr().is_terminal(),
+            started: std::time::Instant::now(),
+        }
     }
     fn start(&self, i: usize, name: &str) {
         if self.on {
@@ -224,8 +228,12 @@ pub fn write_annex(
             .zip(solutions)
             .enumerate()
             .map(|(i, (d, s))| {
-                let mut figs =
-                    crate::figures::figures(std::slice::from_ref(d), std::slice::from_ref(s), None, Some(rules));
+                let mut figs = crate::figures::figures(
+                    std::slice::from_ref(d),
+                    std::slice::from_ref(s),
+                    None,
+                    Some(rules),
+                );
                 // Element ids stay unique in the page that inlines every figure.
                 for f in &mut figs {
                     f.chart.id = format!("d{}-{}", i + 1, f.chart.id);
@@ -236,10 +244,19 @@ pub fn write_annex(
     } else {
         Vec::new()
     };
-    let input = report::annex::AnnexInput { report, designs, overlay: &overlay, per_design: &per_design };
+    let input = report::annex::AnnexInput {
+        report,
+        designs,
+        overlay: &overlay,
+        per_design: &per_design,
+    };
     match report::annex::write_dir(dir, &input) {
         Ok(files) => {
-            eprintln!("wrote {} ({} files)", dir.join("index.html").display(), files.len());
+            eprintln!(
+                "wrote {} ({} files)",
+                dir.join("index.html").display(),
+                files.len()
+            );
             true
         }
         Err(e) => {

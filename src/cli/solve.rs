@@ -101,15 +101,34 @@ fn summary<'a>(design: &'a Design, s: &'a Solution) -> Summary<'a> {
                 ),
                 Err(u) => (None, None, Some(u.0)),
             };
-            SummaryRow { id: m.id(), title: m.title(), unit: m.unit().si_symbol(), value, at, unavailable }
+            SummaryRow {
+                id: m.id(),
+                title: m.title(),
+                unit: m.unit().si_symbol(),
+                value,
+                at,
+                unavailable,
+            }
         })
         .collect();
-    Summary { design: &design.name, speed_m_per_s: s.speed, span_m: s.span, solver: &s.info, metrics }
+    Summary {
+        design: &design.name,
+        speed_m_per_s: s.speed,
+        span_m: s.span,
+        solver: &s.info,
+        metrics,
+    }
 }
 
 fn print_table(design: &Design, s: &Solution, out: &mut dyn Write) -> std::io::Result<()> {
     let i = &s.info;
-    writeln!(out, "trackcheck solve: {} ({}, {})", design.name, design.kind.as_str(), fmt::speed(s.speed))?;
+    writeln!(
+        out,
+        "trackcheck solve: {} ({}, {})",
+        design.name,
+        design.kind.as_str(),
+        fmt::speed(s.speed)
+    )?;
     writeln!(
         out,
         "Solver: ring of {} spans ({}); {} harmonics to {}; wavenumber cut-off {} rad/m; {} frequency points; {} iterations (residual {:.1e}); {} damping.",
@@ -157,7 +176,11 @@ displacements are train-induced (dead load not included)."
     )
 }
 
-fn write_series_csv(path: &Path, abscissa: &str, columns: &[(String, &Series)]) -> std::io::Result<()> {
+fn write_series_csv(
+    path: &Path,
+    abscissa: &str,
+    columns: &[(String, &Series)],
+) -> std::io::Result<()> {
     let mut out = String::new();
     out.push_str(abscissa);
     for (name, _) in columns {
@@ -165,7 +188,11 @@ fn write_series_csv(path: &Path, abscissa: &str, columns: &[(String, &Series)]) 
         out.push_str(name);
     }
     out.push('\n');
-    let n = columns.iter().map(|(_, s)| s.values.len()).min().unwrap_or(0);
+    let n = columns
+        .iter()
+        .map(|(_, s)| s.values.len())
+        .min()
+        .unwrap_or(0);
     for i in 0..n {
         out.push_str(&fmt::data(columns[0].1.abscissa(i)));
         for (_, s) in columns {
@@ -180,7 +207,16 @@ fn write_series_csv(path: &Path, abscissa: &str, columns: &[(String, &Series)]) 
 fn write_spectrum_csv(path: &Path, columns: &[(String, &Spectrum)]) -> std::io::Result<()> {
     let as_series: Vec<(String, Series)> = columns
         .iter()
-        .map(|(n, s)| (n.clone(), Series { start: s.first_hz, step: s.step_hz, values: s.values.clone() }))
+        .map(|(n, s)| {
+            (
+                n.clone(),
+                Series {
+                    start: s.first_hz,
+                    step: s.step_hz,
+                    values: s.values.clone(),
+                },
+            )
+        })
         .collect();
     let refs: Vec<(String, &Series)> = as_series.iter().map(|(n, s)| (n.clone(), s)).collect();
     write_series_csv(path, "frequency (Hz)", &refs)
@@ -189,31 +225,55 @@ fn write_spectrum_csv(path: &Path, columns: &[(String, &Spectrum)]) -> std::io::
 fn write_files(dir: &Path, s: &Solution) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let wheel = |j: usize| format!("wheel {} at {}", j + 1, fmt::position(s.wheels[j].offset));
-    let cols = |f: &dyn Fn(&crate::solve::WheelResult) -> Option<&Series>, unit: &str| -> Vec<(String, &Series)> {
+    let cols = |f: &dyn Fn(&crate::solve::WheelResult) -> Option<&Series>,
+                unit: &str|
+     -> Vec<(String, &Series)> {
         s.wheels
             .iter()
             .enumerate()
             .filter_map(|(j, w)| f(w).map(|v| (format!("{} ({unit})", wheel(j)), v)))
             .collect()
     };
-    write_series_csv(&dir.join("wheel-force.csv"), "time (s)", &cols(&|w| Some(&w.force), "N"))?;
-    write_series_csv(&dir.join("wheel-rail-displacement.csv"), "time (s)", &cols(&|w| Some(&w.rail_displacement), "m"))?;
+    write_series_csv(
+        &dir.join("wheel-force.csv"),
+        "time (s)",
+        &cols(&|w| Some(&w.force), "N"),
+    )?;
+    write_series_csv(
+        &dir.join("wheel-rail-displacement.csv"),
+        "time (s)",
+        &cols(&|w| Some(&w.rail_displacement), "m"),
+    )?;
     let g = cols(&|w| w.girder_displacement.as_ref(), "m");
     if !g.is_empty() {
         write_series_csv(&dir.join("wheel-girder-displacement.csv"), "time (s)", &g)?;
     }
-    let spectra: Vec<(String, &Spectrum)> =
-        s.wheels.iter().enumerate().map(|(j, w)| (format!("{} |P| (N)", wheel(j)), &w.force_spectrum)).collect();
+    let spectra: Vec<(String, &Spectrum)> = s
+        .wheels
+        .iter()
+        .enumerate()
+        .map(|(j, w)| (format!("{} |P| (N)", wheel(j)), &w.force_spectrum))
+        .collect();
     write_spectrum_csv(&dir.join("wheel-force-spectrum.csv"), &spectra)?;
     let p = &s.passage;
     let mut signals = vec![(
-        format!("fastener {} at {} force (N)", p.observed_fastener + 1, fmt::position(p.observed_fastener_position)),
+        format!(
+            "fastener {} at {} force (N)",
+            p.observed_fastener + 1,
+            fmt::position(p.observed_fastener_position)
+        ),
         &p.fastener_force,
     )];
     let named = [
-        ("slab displacement under that fastener (m)", &p.slab_displacement),
+        (
+            "slab displacement under that fastener (m)",
+            &p.slab_displacement,
+        ),
         ("girder mid-span displacement (m)", &p.girder_displacement),
-        ("girder mid-span acceleration (m/s^2)", &p.girder_acceleration),
+        (
+            "girder mid-span acceleration (m/s^2)",
+            &p.girder_acceleration,
+        ),
         ("left bearing reaction (N)", &p.bearing_left),
         ("right bearing reaction (N)", &p.bearing_right),
     ];
@@ -222,7 +282,10 @@ fn write_files(dir: &Path, s: &Solution) -> std::io::Result<()> {
             signals.push((name.to_string(), sig));
         }
     }
-    let hist: Vec<(String, &Series)> = signals.iter().map(|(n, s)| (n.clone(), &s.history)).collect();
+    let hist: Vec<(String, &Series)> = signals
+        .iter()
+        .map(|(n, s)| (n.clone(), &s.history))
+        .collect();
     write_series_csv(&dir.join("passage.csv"), "time (s)", &hist)?;
     let spec: Vec<(String, &Spectrum)> = signals
         .iter()
@@ -282,7 +345,10 @@ pub fn run(args: &SolveArgs, ui: &Ui) -> ExitCode {
     }
     if let Some(dir) = &args.out {
         if let Err(e) = write_files(dir, s) {
-            eprintln!("error: cannot write the result files to {}: {e}", dir.display());
+            eprintln!(
+                "error: cannot write the result files to {}: {e}",
+                dir.display()
+            );
             return ExitCode::from(EXIT_INPUT);
         }
         eprintln!("wrote histories and spectra to {}", dir.display());

@@ -86,7 +86,8 @@ fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
     let rule = rules.and_then(|r| {
         r.rules.iter().find_map(|rule| match rule.limit {
             Limit::Absolute { value }
-                if rule.metric == "track.deflection.max" || rule.metric == "rail.displacement.max" =>
+                if rule.metric == "track.deflection.max"
+                    || rule.metric == "rail.displacement.max" =>
             {
                 Some((rule, value))
             }
@@ -117,7 +118,11 @@ fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
 /// The wheel with the largest track deflection (rail relative to girder: the quantity the
 /// 4 mm rule judges).
 fn worst_rail_wheel(s: &Solution) -> usize {
-    let d: Vec<f64> = s.wheels.iter().map(|w| w.track_deflection().max()).collect();
+    let d: Vec<f64> = s
+        .wheels
+        .iter()
+        .map(|w| w.track_deflection().max())
+        .collect();
     let mut best = 0;
     for (j, v) in d.iter().enumerate() {
         if *v > d[best] {
@@ -225,13 +230,22 @@ pub fn figures(
         let j = worst_rail_wheel(it.solution);
         let w = &it.solution.wheels[j];
         c.curves.push(curve(
-            format!("{}, wheel {}, relative to the girder", it.design.name, j + 1),
+            format!(
+                "{}, wheel {}, relative to the girder",
+                it.design.name,
+                j + 1
+            ),
             position_points(it.solution, j, &w.track_deflection(), 1e3),
             it.color,
         ));
         let mut lead = curve(
             format!("{}, leading wheel, absolute", it.design.name),
-            position_points(it.solution, 0, &it.solution.wheels[0].rail_displacement, 1e3),
+            position_points(
+                it.solution,
+                0,
+                &it.solution.wheels[0].rail_displacement,
+                1e3,
+            ),
             it.color,
         );
         lead.dashed = true;

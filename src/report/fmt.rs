@@ -123,10 +123,18 @@ pub fn data(v: f64) -> String {
 
 /// An axis tick label: as many decimals as the tick step needs, no exponent notation.
 pub fn tick(v: f64, step: f64) -> String {
-    let decimals = if step > 0.0 && step.is_finite() { (-(step.log10().floor())).clamp(0.0, 6.0) as usize } else { 0 };
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-(step.log10().floor())).clamp(0.0, 6.0) as usize
+    } else {
+        0
+    };
     // A step like 2.5 needs one more decimal than its magnitude says.
     let scaled = step * 10f64.powi(decimals as i32);
-    let decimals = if step > 0.0 && (scaled.round() - scaled).abs() > 1e-6 { decimals + 1 } else { decimals };
+    let decimals = if step > 0.0 && (scaled.round() - scaled).abs() > 1e-6 {
+        decimals + 1
+    } else {
+        decimals
+    };
     fixed(v, decimals)
 }
 

@@ -286,7 +286,11 @@ pub fn sections(report: &Report) -> Vec<Section> {
             .iter()
             .map(|r| {
                 let mut row = vec![r.band_text.clone()];
-                row.extend(r.levels.iter().map(|l| l.as_ref().map(|v| v.text.clone()).unwrap_or_else(|| "—".into())));
+                row.extend(r.levels.iter().map(|l| {
+                    l.as_ref()
+                        .map(|v| v.text.clone())
+                        .unwrap_or_else(|| "—".into())
+                }));
                 row
             })
             .collect();

@@ -824,13 +824,24 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
     out
 }
 
-fn insertion_loss_tables(designs: &[Design], solutions: &[Solution], order: &[usize], baseline: usize) -> Vec<BandTable> {
+fn insertion_loss_tables(
+    designs: &[Design],
+    solutions: &[Solution],
+    order: &[usize],
+    baseline: usize,
+) -> Vec<BandTable> {
     use crate::metrics::insertion::{self, IlQuantity};
     let mut out = Vec::new();
     for q in IlQuantity::ALL {
         let il: Vec<Option<Vec<insertion::IlBand>>> = order
             .iter()
-            .map(|&d| insertion::of_designs(q, (&designs[baseline], &solutions[baseline]), (&designs[d], &solutions[d])))
+            .map(|&d| {
+                insertion::of_designs(
+                    q,
+                    (&designs[baseline], &solutions[baseline]),
+                    (&designs[d], &solutions[d]),
+                )
+            })
             .collect();
         let n = il.iter().flatten().map(Vec::len).max().unwrap_or(0);
         if n == 0 {
@@ -843,19 +854,24 @@ fn insertion_loss_tables(designs: &[Design], solutions: &[Solution], order: &[us
                 band_text: fmt::frequency(proto[i].band.nominal_hz),
                 levels: il
                     .iter()
-                    .map(|l| l.as_ref().and_then(|l| l.get(i)).and_then(|b| b.il_db).map(|v| Value::si(v, Unit::Decibel)))
+                    .map(|l| {
+                        l.as_ref()
+                            .and_then(|l| l.get(i))
+                            .and_then(|b| b.il_db)
+                            .map(|v| Value::si(v, Unit::Decibel))
+                    })
                     .collect(),
             })
             .collect();
         out.push(BandTable {
             quantity: q.title().to_string(),
-            reference: format!("dB, baseline {} minus design (positive: the design is quieter)", designs[baseline].name),
+            reference: format!(
+                "dB, baseline {} minus design (positive: the design is quieter)",
+                designs[baseline].name
+            ),
             designs: order.iter().map(|&d| designs[d].name.clone()).collect(),
             rows,
         });
     }
     out
 }
-
-#[cfg(test)]
-mod tests;

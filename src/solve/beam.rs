@@ -65,7 +65,7 @@ const Z: c64 = c64::new(0.0, 0.0);
 
 fn inv2(m: &B2) -> Option<B2> {
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    if !(det.norm() > 0.0) || !det.is_finite() {
+    if det.norm() == 0.0 || !det.is_finite() {
         return None;
     }
     let d = 1.0 / det;
@@ -83,7 +83,10 @@ fn mul2(a: &B2, b: &B2) -> B2 {
 }
 
 fn mulv(a: &B2, v: [c64; 2]) -> [c64; 2] {
-    [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
+    [
+        a[0][0] * v[0] + a[0][1] * v[1],
+        a[1][0] * v[0] + a[1][1] * v[1],
+    ]
 }
 
 fn transpose(a: &B2) -> B2 {
@@ -221,7 +224,12 @@ mod tests {
         let k = element_stiffness(ei, m, omega, l);
         let kk = ei.re / (l * l * l);
         let k11 = kk * 12.0 - m * l / 420.0 * omega * omega * 156.0;
-        assert!((k[0][0].re - k11).abs() / k11.abs() < 1e-6, "{} vs {}", k[0][0].re, k11);
+        assert!(
+            (k[0][0].re - k11).abs() / k11.abs() < 1e-6,
+            "{} vs {}",
+            k[0][0].re,
+            k11
+        );
         let k24 = kk * 2.0 * l * l + m * l / 420.0 * omega * omega * 3.0 * l * l;
         assert!((k[1][3].re - k24).abs() / k24.abs() < 1e-6);
     }
@@ -249,7 +257,9 @@ mod tests {
         let ground = [(1, c64::new(1e8, 2e7)), (4, c64::new(1e8, 2e7))];
         let nodes: Vec<usize> = (0..beam.x.len()).collect();
         for omega in [1.0, 100.0, 900.0] {
-            let h = beam.receptance(ei, 2000.0, omega, &ground, &nodes, &nodes).unwrap();
+            let h = beam
+                .receptance(ei, 2000.0, omega, &ground, &nodes, &nodes)
+                .unwrap();
             for i in 0..nodes.len() {
                 for j in 0..nodes.len() {
                     let d = (h[i][j] - h[j][i]).norm() / h[i][i].norm().max(1e-30);

@@ -154,9 +154,19 @@ pub(crate) fn setup_point(
     let omega = grid.omega(nu);
     let freq_hz = omega / (2.0 * PI);
     let n = grid.n;
-    let rail_ei = law.complex(design.rail.bending_stiffness, design.rail.loss_factor, Part::Rail, omega);
+    let rail_ei = law.complex(
+        design.rail.bending_stiffness,
+        design.rail.loss_factor,
+        Part::Rail,
+        omega,
+    );
     let rail = FreeRail::new(rail_ei, design.rail.mass_per_length, omega);
-    let kf = law.complex(design.fastener.stiffness, design.fastener.loss_factor, Part::Fastener, omega);
+    let kf = law.complex(
+        design.fastener.stiffness,
+        design.fastener.loss_factor,
+        Part::Fastener,
+        omega,
+    );
     let beta_star = omega / grid.c;
     let mu = c64::from_polar(1.0, -beta_star * grid.span);
     // Circulant E^H G_per E: first column c_n = e^{iβ* n d}·G_per(n d).
@@ -173,7 +183,10 @@ pub(crate) fn setup_point(
     })?;
     // R̂ = (1/N)·W^H (E^H R E) W.
     let x: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * grid.d).collect();
-    let ph: Vec<c64> = x.iter().map(|&xi| c64::from_polar(1.0, beta_star * xi)).collect();
+    let ph: Vec<c64> = x
+        .iter()
+        .map(|&xi| c64::from_polar(1.0, beta_star * xi))
+        .collect();
     let mut a = Mat::<c64>::zeros(n, n);
     let mut row = vec![ZERO; n];
     for i in 0..n {
@@ -204,7 +217,10 @@ pub(crate) fn setup_point(
         for i in 0..n {
             let v = a_tilde[(i, j)] * n as f64;
             if !v.is_finite() {
-                return Err(SolveError::Singular { what: "cell", freq_hz });
+                return Err(SolveError::Singular {
+                    what: "cell",
+                    freq_hz,
+                });
             }
             a_tilde[(i, j)] = v;
         }
@@ -277,13 +293,27 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
     let inv_c = 1.0 / grid.c;
     let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
     let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
-    faer::linalg::matmul::matmul(d, faer::Accum::Replace, pt.a_tilde.as_ref(), b, c64::new(inv_c, 0.0), faer::Par::Seq);
+    faer::linalg::matmul::matmul(
+        d,
+        faer::Accum::Replace,
+        pt.a_tilde.as_ref(),
+        b,
+        c64::new(inv_c, 0.0),
+        faer::Par::Seq,
+    );
 }
 
 /// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
 /// `k + K`), before the `ω ↔ −ω` symmetrisation and without the ω-independent output phase
 /// `e^{i2πk·s_j/L}` (applied once by [`Tables::postmultiply`]).
-pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], out: &mut [c64], sc: &mut Scratch) {
+pub(crate) fn apply_point(
+    grid: &Grid,
+    tables: &Tables,
+    pt: &Point,
+    pt_in: &[c64],
+    out: &mut [c64],
+    sc: &mut Scratch,
+) {
     if pt.m_lo > pt.m_hi {
         return;
     }
@@ -297,9 +327,13 @@ pub(crate) fn apply_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64
     for k in pt.m_lo..=pt.m_hi {
         let slot = (k + kk) as usize;
         let bracket = sc.g[slot]
-            * (sc.s[slot] * inv_c - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
+            * (sc.s[slot] * inv_c
+                - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
             * w;
-        for (o, a) in out[slot * wheels..(slot + 1) * wheels].iter_mut().zip(&sc.a) {
+        for (o, a) in out[slot * wheels..(slot + 1) * wheels]
+            .iter_mut()
+            .zip(&sc.a)
+        {
             *o += bracket * a;
         }
     }
@@ -330,7 +364,13 @@ pub(crate) struct PointResponse {
 }
 
 /// Fastener forces, lower-structure displacements and observed quantities at this ω.
-pub(crate) fn respond_point(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) -> PointResponse {
+pub(crate) fn respond_point(
+    grid: &Grid,
+    tables: &Tables,
+    pt: &Point,
+    pt_in: &[c64],
+    sc: &mut Scratch,
+) -> PointResponse {
     let n = grid.n;
     let mut observed = [ZERO; N_OBS];
     if pt.m_lo > pt.m_hi {

@@ -7,7 +7,10 @@
 use num_complex::Complex64 as c64;
 
 fn dot(u: &[c64], v: &[c64]) -> f64 {
-    u.iter().zip(v).map(|(a, b)| a.re * b.re + a.im * b.im).sum()
+    u.iter()
+        .zip(v)
+        .map(|(a, b)| a.re * b.re + a.im * b.im)
+        .sum()
 }
 
 fn norm(u: &[c64]) -> f64 {
@@ -40,7 +43,11 @@ pub(crate) fn gmres(
         let r: Vec<c64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
         let beta = norm(&r);
         if beta / bnorm <= tol || iterations >= max_iter {
-            return GmresResult { x, iterations, residual: beta / bnorm };
+            return GmresResult {
+                x,
+                iterations,
+                residual: beta / bnorm,
+            };
         }
         let mut v: Vec<Vec<c64>> = vec![r.iter().map(|z| z / beta).collect()];
         let mut h = vec![vec![0.0f64; restart]; restart + 1];
@@ -111,7 +118,9 @@ mod tests {
     #[test]
     fn solves_real_linear_system() {
         let n = 30;
-        let b: Vec<c64> = (0..n).map(|i| c64::new(i as f64, 1.0 - i as f64 * 0.1)).collect();
+        let b: Vec<c64> = (0..n)
+            .map(|i| c64::new(i as f64, 1.0 - i as f64 * 0.1))
+            .collect();
         // A x = (2 + i)x + 0.3·conj(x shifted)
         let op = |x: &[c64]| -> Vec<c64> {
             (0..n)

@@ -79,7 +79,9 @@ impl LowerStructure {
             let left = 0.5 * (bay - s.length);
             let fast_x: Vec<f64> = (0..n_rp).map(|j| (j as f64 + 0.5) * d - left).collect();
             let sup_x: Vec<f64> = (0..sp.per_slab)
-                .map(|j| 0.5 * s.length + (j as f64 - (sp.per_slab as f64 - 1.0) / 2.0) * sp.spacing)
+                .map(|j| {
+                    0.5 * s.length + (j as f64 - (sp.per_slab as f64 - 1.0) / 2.0) * sp.spacing
+                })
                 .collect();
             let mut pts = vec![0.0, s.length];
             pts.extend(&fast_x);
@@ -112,7 +114,9 @@ impl LowerStructure {
                 design.fastener_positions()
             };
             let (b0, b1) = (g.bearing.offset, l - g.bearing.offset);
-            let profile_x: Vec<f64> = (0..PROFILE).map(|q| l * q as f64 / (PROFILE - 1) as f64).collect();
+            let profile_x: Vec<f64> = (0..PROFILE)
+                .map(|q| l * q as f64 / (PROFILE - 1) as f64)
+                .collect();
             let mut pts = vec![0.0, l, 0.5 * l, b0, b1];
             pts.extend(&load_x);
             pts.extend(&profile_x);
@@ -128,7 +132,12 @@ impl LowerStructure {
                 bearing_eta: g.bearing.loss_factor,
             }
         });
-        LowerStructure { n_fast, slab, girder, law }
+        LowerStructure {
+            n_fast,
+            slab,
+            girder,
+            law,
+        }
     }
 
     /// Whether a girder (and so the observed girder and bearing quantities) exists.
@@ -143,13 +152,25 @@ impl LowerStructure {
         // Girder receptance at its load points, plus the observed rows.
         let girder = match &self.girder {
             Some(g) => {
-                let ei = law.complex(g.beam.bending_stiffness, g.beam.loss_factor, Part::Girder, omega);
+                let ei = law.complex(
+                    g.beam.bending_stiffness,
+                    g.beam.loss_factor,
+                    Part::Girder,
+                    omega,
+                );
                 let kb = law.complex(g.bearing_k, g.bearing_eta, Part::Bearing, omega);
                 let ground = [(g.bearings[0], kb), (g.bearings[1], kb)];
                 let mut obs = g.loads.clone();
                 obs.extend([g.mid, g.bearings[0], g.bearings[1]]);
                 obs.extend(&g.profile);
-                let h = g.line.receptance(ei, g.beam.mass_per_length, omega, &ground, &g.loads, &obs)?;
+                let h = g.line.receptance(
+                    ei,
+                    g.beam.mass_per_length,
+                    omega,
+                    &ground,
+                    &g.loads,
+                    &obs,
+                )?;
                 Some((h, kb))
             }
             None => None,
@@ -166,7 +187,11 @@ impl LowerStructure {
                     }
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
                     for o in 0..N_OBS {
-                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
+                        let scale = if o == 1 || o == 2 {
+                            *kb
+                        } else {
+                            c64::new(1.0, 0.0)
+                        };
                         for j in 0..n {
                             transfer[o * n + j] = scale * h[n + o][j];
                         }
@@ -174,11 +199,18 @@ impl LowerStructure {
                 }
             }
             Some(s) => {
-                let ei = law.complex(s.beam.bending_stiffness, s.beam.loss_factor, Part::Slab, omega);
+                let ei = law.complex(
+                    s.beam.bending_stiffness,
+                    s.beam.loss_factor,
+                    Part::Slab,
+                    omega,
+                );
                 let ks = law.complex(s.support_k, s.support_eta, Part::Support, omega);
                 let mut pts = s.fast.clone();
                 pts.extend(&s.sup);
-                let hs = s.line.receptance(ei, s.beam.mass_per_length, omega, &[], &pts, &pts)?;
+                let hs = s
+                    .line
+                    .receptance(ei, s.beam.mass_per_length, omega, &[], &pts, &pts)?;
                 let (nf, na) = (s.fast.len(), s.sup.len());
                 let n_a = na * s.count;
                 // M = I/k + blockdiag(H_s,aa) + H_g,aa
@@ -232,7 +264,11 @@ impl LowerStructure {
                 if let Some((h, kb)) = &girder {
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
                     for o in 0..N_OBS {
-                        let scale = if o == 1 || o == 2 { *kb } else { c64::new(1.0, 0.0) };
+                        let scale = if o == 1 || o == 2 {
+                            *kb
+                        } else {
+                            c64::new(1.0, 0.0)
+                        };
                         for col in 0..n {
                             let mut acc = c64::new(0.0, 0.0);
                             for a in 0..n_a {
@@ -254,7 +290,11 @@ mod tests {
     use crate::model::*;
 
     fn floating() -> Design {
-        let beam = |ei, m, eta| Beam { bending_stiffness: ei, mass_per_length: m, loss_factor: eta };
+        let beam = |ei, m, eta| Beam {
+            bending_stiffness: ei,
+            mass_per_length: m,
+            loss_factor: eta,
+        };
         Design {
             name: "t".into(),
             description: None,
@@ -269,13 +309,35 @@ mod tests {
                 type_name: "x".into(),
                 clip_force_per_seat: None,
             },
-            slab: Some(Slab { beam: beam(2.34e8, 2323.2, 0.05), length: 5.8, count: 6 }),
-            support: Some(SlabSupport { stiffness: 1.74e8, loss_factor: 0.25, spacing: 1.45, per_slab: 4 }),
+            slab: Some(Slab {
+                beam: beam(2.34e8, 2323.2, 0.05),
+                length: 5.8,
+                count: 6,
+            }),
+            support: Some(SlabSupport {
+                stiffness: 1.74e8,
+                loss_factor: 0.25,
+                spacing: 1.45,
+                per_slab: 4,
+            }),
             girder: Some(Girder {
                 beam: beam(1.533e11, 2.0163e4, 0.05),
-                bearing: Bearing { stiffness: 1e13, loss_factor: 0.01, offset: 0.65 },
+                bearing: Bearing {
+                    stiffness: 1e13,
+                    loss_factor: 0.01,
+                    offset: 0.65,
+                },
             }),
-            train: Train { name: None, wheels: vec![Wheel { offset: 0.0, load: 1e5 }], wheel_mass: 1350.0, contact_stiffness: 2.8e9, speed: 33.3 },
+            train: Train {
+                name: None,
+                wheels: vec![Wheel {
+                    offset: 0.0,
+                    load: 1e5,
+                }],
+                wheel_mass: 1350.0,
+                contact_stiffness: 2.8e9,
+                speed: 33.3,
+            },
             irregularity: Irregularity::default(),
             damping: Damping::Hysteretic,
             observe: Observe::default(),
@@ -306,7 +368,11 @@ mod tests {
                 let scale = (0..r.nrows()).map(|i| r[(i, i)].norm()).fold(0.0, f64::max);
                 for i in 0..r.nrows() {
                     for j in 0..i {
-                        assert!((r[(i, j)] - r[(j, i)]).norm() <= 1e-8 * scale, "{:?} ω {omega}", d.kind);
+                        assert!(
+                            (r[(i, j)] - r[(j, i)]).norm() <= 1e-8 * scale,
+                            "{:?} ω {omega}",
+                            d.kind
+                        );
                     }
                 }
             }
@@ -321,7 +387,12 @@ mod tests {
             for omega in [0.4, 7.0, 23.0, 90.0, 380.0, 1200.0, 2500.0] {
                 let r = ls.response(omega).unwrap().r;
                 for i in 0..r.nrows() {
-                    assert!(r[(i, i)].im < 0.0, "{:?} ω {omega}: R_{i}{i} = {}", d.kind, r[(i, i)]);
+                    assert!(
+                        r[(i, i)].im < 0.0,
+                        "{:?} ω {omega}: R_{i}{i} = {}",
+                        d.kind,
+                        r[(i, i)]
+                    );
                 }
             }
         }
@@ -336,7 +407,9 @@ mod tests {
                 let (p, m) = (ls.response(omega).unwrap(), ls.response(-omega).unwrap());
                 for i in 0..p.r.nrows() {
                     for j in 0..p.r.ncols() {
-                        assert!((p.r[(i, j)].conj() - m.r[(i, j)]).norm() <= 1e-9 * p.r[(i, i)].norm());
+                        assert!(
+                            (p.r[(i, j)].conj() - m.r[(i, j)]).norm() <= 1e-9 * p.r[(i, i)].norm()
+                        );
                     }
                 }
                 for (a, b) in p.transfer.iter().zip(&m.transfer) {

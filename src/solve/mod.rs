@@ -6,6 +6,8 @@
 //! with their full dynamic coupling (each operator application is one pass over the stored
 //! factorisations), and a final pass for the fastener, slab, girder and bearing histories.
 #![allow(non_snake_case)]
+// Dense numerical kernels read clearer with explicit index loops.
+#![allow(clippy::needless_range_loop)]
 
 mod beam;
 mod cell;
@@ -66,7 +68,12 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         .map(|nu| cell::setup_point(design, &grid, &law, &lower, &tables, nu))
         .collect::<Result<_, _>>()?;
     if timing {
-        eprintln!("[timing] {}: setup of {} points {:.3} s", design.name, points.len(), clock.elapsed().as_secs_f64());
+        eprintln!(
+            "[timing] {}: setup of {} points {:.3} s",
+            design.name,
+            points.len(),
+            clock.elapsed().as_secs_f64()
+        );
     }
 
     let (j_n, k_n, slots) = (tables.wheels(), grid.k_max, grid.slots());
@@ -129,9 +136,12 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         design.solver.max_iterations,
         RESTART,
     );
-    if !(res.residual <= design.solver.tolerance) {
+    if res.residual.is_nan() || res.residual > design.solver.tolerance {
         if !res.residual.is_finite() {
-            return Err(SolveError::NonFinite { what: "wheel/rail force", freq_hz: 0.0 });
+            return Err(SolveError::NonFinite {
+                what: "wheel/rail force",
+                freq_hz: 0.0,
+            });
         }
         return Err(SolveError::NotConverged {
             iterations: res.iterations,
@@ -139,7 +149,12 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         });
     }
     if timing {
-        eprintln!("[timing] {}: wheel solve {} iterations, at {:.3} s", design.name, res.iterations, clock.elapsed().as_secs_f64());
+        eprintln!(
+            "[timing] {}: wheel solve {} iterations, at {:.3} s",
+            design.name,
+            res.iterations,
+            clock.elapsed().as_secs_f64()
+        );
     }
     let p = full(&res.x, true);
     let u = product(&p);
@@ -147,7 +162,11 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
     let (passage, profile) = passage_results(design, &grid, &tables, &points, &lower, &p)?;
     let wheels = wheel_results(design, &grid, &p, &u, profile.as_deref());
     if timing {
-        eprintln!("[timing] {}: passage done at {:.3} s", design.name, clock.elapsed().as_secs_f64());
+        eprintln!(
+            "[timing] {}: passage done at {:.3} s",
+            design.name,
+            clock.elapsed().as_secs_f64()
+        );
     }
     let info = SolveInfo {
         ring_spans: grid.ring,
@@ -213,15 +232,28 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let span = design.span;
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
-    let max_order = design.irregularity.harmonics.iter().map(|h| h.order as usize).max().unwrap_or(0);
-    let k_max = ((design.solver.max_frequency / f0).ceil() as usize).max(max_order).max(1);
+    let max_order = design
+        .irregularity
+        .harmonics
+        .iter()
+        .map(|h| h.order as usize)
+        .max()
+        .unwrap_or(0);
+    let k_max = ((design.solver.max_frequency / f0).ceil() as usize)
+        .max(max_order)
+        .max(1);
     let d = design.fastener.spacing;
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
     let period = span / c;
     let (ring, reason) = match design.solver.ring_spans {
         Some(n) => (n, "set in the design file".to_string()),
         None => {
-            let train_len = -design.train.wheels.iter().map(|w| w.offset).fold(0.0, f64::min);
+            let train_len = -design
+                .train
+                .wheels
+                .iter()
+                .map(|w| w.offset)
+                .fold(0.0, f64::min);
             let by_len = ((2.0 * train_len + RING_MARGIN_M) / span).ceil() as usize;
             let mut slowest: Option<(f64, &str, f64, f64)> = None; // (time, name, f, eta)
             let mut consider = |f: Option<f64>, eta: f64, part: Part, name: &'static str| {
@@ -235,10 +267,20 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
                 }
             };
             if let Some(g) = design.effective_girder() {
-                consider(design.girder_first_mode(), g.beam.loss_factor, Part::Girder, "girder first mode");
+                consider(
+                    design.girder_first_mode(),
+                    g.beam.loss_factor,
+                    Part::Girder,
+                    "girder first mode",
+                );
             }
             if let Some(sp) = design.support {
-                consider(design.slab_bounce_frequency(), sp.loss_factor, Part::Support, "slab bounce");
+                consider(
+                    design.slab_bounce_frequency(),
+                    sp.loss_factor,
+                    Part::Support,
+                    "slab bounce",
+                );
             }
             let by_decay = slowest.map_or(0, |s| (s.0 / period).ceil() as usize);
             let ring = by_decay.max(by_len).max(RING_MIN);
@@ -246,9 +288,9 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
                 Some((t, name, f, eta)) if by_decay >= by_len && by_decay >= RING_MIN => format!(
                     "{name} {f:.2} Hz, loss factor {eta:.3}: {RING_DECAY_DB:.0} dB decay in {t:.2} s"
                 ),
-                _ if by_len >= RING_MIN => format!(
-                    "ring length at least twice the train length plus {RING_MARGIN_M:.0} m"
-                ),
+                _ if by_len >= RING_MIN => {
+                    format!("ring length at least twice the train length plus {RING_MARGIN_M:.0} m")
+                }
                 _ => "minimum ring size".to_string(),
             };
             (ring, reason)
@@ -302,7 +344,12 @@ fn profile_at(profile: &[Series], span: f64, x: f64, t: f64) -> f64 {
         let q = q.clamp(0, profile.len() as isize - 1) as usize;
         sample(&profile[q], t)
     };
-    let (p0, p1, p2, p3) = (v(i as isize - 1), v(i as isize), v(i as isize + 1), v(i as isize + 2));
+    let (p0, p1, p2, p3) = (
+        v(i as isize - 1),
+        v(i as isize),
+        v(i as isize + 1),
+        v(i as isize + 2),
+    );
     // At the girder ends use the linear form (no neighbour beyond the end).
     if i == 0 || i + 2 >= profile.len() {
         return p1 * (1.0 - u) + p2 * u;
@@ -313,7 +360,13 @@ fn profile_at(profile: &[Series], span: f64, x: f64, t: f64) -> f64 {
         + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * u * u * u)
 }
 
-fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64], profile: Option<&[Series]>) -> Vec<WheelResult> {
+fn wheel_results(
+    design: &Design,
+    grid: &Grid,
+    p: &[c64],
+    u: &[c64],
+    profile: Option<&[Series]>,
+) -> Vec<WheelResult> {
     let (k_n, slots) = (grid.k_max, grid.slots());
     let period = grid.span / grid.c;
     let m = (8 * k_n).next_power_of_two().max(256);
@@ -326,7 +379,11 @@ fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64], profile: Op
         .map(|(j, w)| {
             let ph: Vec<c64> = (0..=k_n).map(|k| p[j * slots + k_n + k]).collect();
             let uh: Vec<c64> = (0..=k_n).map(|k| u[j * slots + k_n + k]).collect();
-            let series = |v: Vec<f64>| Series { start: 0.0, step: period / m as f64, values: v };
+            let series = |v: Vec<f64>| Series {
+                start: 0.0,
+                step: period / m as f64,
+                values: v,
+            };
             WheelResult {
                 offset: w.offset,
                 static_load: w.load,
@@ -359,7 +416,13 @@ fn wheel_results(design: &Design, grid: &Grid, p: &[c64], u: &[c64], profile: Op
 
 /// Time history on the passage window from the positive half of the ω grid:
 /// `x(t) = (Δω/2π)·2 Re Σ_ν X_ν e^{iω_ν t}`.
-fn passage_history(grid: &Grid, spectrum: &[c64], t_start: f64, m: usize, fft: &dyn rustfft::Fft<f64>) -> Series {
+fn passage_history(
+    grid: &Grid,
+    spectrum: &[c64],
+    t_start: f64,
+    m: usize,
+    fft: &dyn rustfft::Fft<f64>,
+) -> Series {
     let mut buf = vec![ZERO; m];
     for (nu, x) in spectrum.iter().enumerate() {
         buf[nu % m] += x * c64::from_polar(1.0, nu as f64 * grid.d_omega * t_start);
@@ -376,7 +439,11 @@ fn passage_history(grid: &Grid, spectrum: &[c64], t_start: f64, m: usize, fft: &
             scale * (v * c64::from_polar(1.0, 0.5 * grid.d_omega * t)).re
         })
         .collect();
-    Series { start: t_start, step: dt, values }
+    Series {
+        start: t_start,
+        step: dt,
+        values,
+    }
 }
 
 fn passage_results(
@@ -404,7 +471,12 @@ fn passage_results(
         .flatten_iter()
         .collect();
     for (nu, r) in responses.iter().enumerate() {
-        if r.fastener.iter().chain(&r.under_fastener).chain(&r.observed).any(|v| !v.is_finite()) {
+        if r.fastener
+            .iter()
+            .chain(&r.under_fastener)
+            .chain(&r.observed)
+            .any(|v| !v.is_finite())
+        {
             return Err(SolveError::NonFinite {
                 what: "fastener force",
                 freq_hz: grid.omega(nu) / (2.0 * PI),
@@ -428,9 +500,16 @@ fn passage_results(
     let positions = design.fastener_positions();
     let observed = match design.observe.fastener_position {
         Some(x) => (0..n)
-            .min_by(|&a, &b| (positions[a] - x).abs().total_cmp(&(positions[b] - x).abs()))
+            .min_by(|&a, &b| {
+                (positions[a] - x)
+                    .abs()
+                    .total_cmp(&(positions[b] - x).abs())
+            })
             .unwrap_or(0),
-        None => positions.iter().position(|&x| x >= 0.5 * grid.span - 1e-9).unwrap_or(0),
+        None => positions
+            .iter()
+            .position(|&x| x >= 0.5 * grid.span - 1e-9)
+            .unwrap_or(0),
     };
     let histories: Vec<Series> = (0..n)
         .into_par_iter()
@@ -455,7 +534,12 @@ fn passage_results(
         .collect();
     let fastener_force = Signal {
         history: histories[observed].clone(),
-        spectrum: spectrum_of(&responses.iter().map(|r| r.fastener[observed]).collect::<Vec<_>>()),
+        spectrum: spectrum_of(
+            &responses
+                .iter()
+                .map(|r| r.fastener[observed])
+                .collect::<Vec<_>>(),
+        ),
     };
     let (slab_displacement, slab_displacement_envelope) = if design.has_slab_layer() {
         let env = (0..n)
@@ -468,7 +552,12 @@ fn passage_results(
             .into_iter()
             .fold(0.0, f64::max);
         (
-            Some(signal(responses.iter().map(|r| r.under_fastener[observed]).collect())),
+            Some(signal(
+                responses
+                    .iter()
+                    .map(|r| r.under_fastener[observed])
+                    .collect(),
+            )),
             Some(env),
         )
     } else {

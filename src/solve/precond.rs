@@ -23,7 +23,12 @@ pub(crate) struct BlockPreconditioner {
 
 impl BlockPreconditioner {
     /// Builds the blocks; `compliance(k)` is `g_k + 1/k_H`.
-    pub(crate) fn new(grid: &Grid, tables: &Tables, points: &[Point], compliance: &dyn Fn(usize) -> f64) -> Self {
+    pub(crate) fn new(
+        grid: &Grid,
+        tables: &Tables,
+        points: &[Point],
+        compliance: &dyn Fn(usize) -> f64,
+    ) -> Self {
         let s = &tables.offsets;
         let j_n = s.len();
         // Distinct separations Δ = s_l − s_j.
@@ -93,7 +98,11 @@ impl BlockPreconditioner {
                 c.partial_piv_lu().inverse()
             })
             .collect();
-        BlockPreconditioner { wheels: j_n, k_max: kk, inv }
+        BlockPreconditioner {
+            wheels: j_n,
+            k_max: kk,
+            inv,
+        }
     }
 
     /// Applies the inverse blocks to `x` (layout `x[j·K + k − 1]`).

@@ -66,7 +66,11 @@ mod tests {
     /// The closed-form lattice sum equals the brute-force sum of shifted Green's functions.
     #[test]
     fn lattice_sum_matches_direct_sum() {
-        let rail = FreeRail::new(c64::new(1.3247e7, 1.3247e7 * 0.05), 120.0, 2.0 * std::f64::consts::PI * 40.0);
+        let rail = FreeRail::new(
+            c64::new(1.3247e7, 1.3247e7 * 0.05),
+            120.0,
+            2.0 * std::f64::consts::PI * 40.0,
+        );
         let span = 5.8;
         let mu = c64::from_polar(1.0, -0.7);
         for xi in [0.0, 0.29, 2.0, 5.5] {
@@ -75,7 +79,10 @@ mod tests {
                 direct += mu.powi(n) * rail.g(xi - n as f64 * span);
             }
             let closed = rail.g_periodic(xi, span, mu);
-            assert!((closed - direct).norm() / closed.norm() < 1e-6, "ξ = {xi}: {closed} vs {direct}");
+            assert!(
+                (closed - direct).norm() / closed.norm() < 1e-6,
+                "ξ = {xi}: {closed} vs {direct}"
+            );
         }
     }
 

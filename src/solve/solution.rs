@@ -110,7 +110,13 @@ impl WheelResult {
         match &self.girder_displacement {
             None => self.rail_displacement.clone(),
             Some(g) => Series {
-                values: self.rail_displacement.values.iter().zip(&g.values).map(|(r, g)| r - g).collect(),
+                values: self
+                    .rail_displacement
+                    .values
+                    .iter()
+                    .zip(&g.values)
+                    .map(|(r, g)| r - g)
+                    .collect(),
                 ..self.rail_displacement.clone()
             },
         }

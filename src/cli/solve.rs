@@ -79,6 +79,18 @@ struct Summary<'a> {
     metrics: Vec<SummaryRow>,
 }
 
+/// `wheel 3 at 17.56 m t = 0.566 s`: where a metric's value occurs.
+fn location_text(l: &crate::metrics::Location) -> String {
+    let mut t = l.item.clone();
+    if let Some(x) = l.position_m {
+        t.push_str(&format!(" at {}", fmt::position(x)));
+    }
+    if let Some(x) = l.time_s {
+        t.push_str(&format!(" t = {}", fmt::time(x)));
+    }
+    t
+}
+
 fn summary<'a>(design: &'a Design, s: &'a Solution) -> Summary<'a> {
     let metrics = METRICS
         .iter()
@@ -87,16 +99,7 @@ fn summary<'a>(design: &'a Design, s: &'a Solution) -> Summary<'a> {
             let (value, at, unavailable) = match r {
                 Ok(v) => (
                     Some(fmt::round_sig(v.value, 6)),
-                    v.at.map(|l| {
-                        let mut t = l.item.clone();
-                        if let Some(x) = l.position_m {
-                            t.push_str(&format!(" at {}", fmt::position(x)));
-                        }
-                        if let Some(x) = l.time_s {
-                            t.push_str(&format!(" t = {}", fmt::time(x)));
-                        }
-                        t
-                    }),
+                    v.at.as_ref().map(location_text),
                     None,
                 ),
                 Err(u) => (None, None, Some(u.0)),
@@ -152,17 +155,7 @@ fn print_table(design: &Design, s: &Solution, out: &mut dyn Write) -> std::io::R
         let (value, at) = match m.measure(design, s) {
             Ok(v) => (
                 fmt::quantity(m.unit().to_display(v.value), m.unit()),
-                v.at.map(|l| {
-                    let mut t = l.item.clone();
-                    if let Some(x) = l.position_m {
-                        t.push_str(&format!(" at {}", fmt::position(x)));
-                    }
-                    if let Some(x) = l.time_s {
-                        t.push_str(&format!(" t = {}", fmt::time(x)));
-                    }
-                    t
-                })
-                .unwrap_or_default(),
+                v.at.as_ref().map(location_text).unwrap_or_default(),
             ),
             Err(u) => ("n/a".to_string(), u.0.to_string()),
         };

@@ -11,12 +11,18 @@ fn two_designs(rail_peak_b: f64) -> (Vec<Design>, Vec<Solution>) {
     let a = rpfs_design("A");
     let mut b = rpfs_design(ODD_NAME);
     b.fastener.clip_force_per_seat = Some(16.5e3);
-    let sa = solution(&a, &Knobs::default());
+    // No girder displacement under the wheels: the plotted track deflection (rail relative to
+    // the girder) then equals the rail displacement the knobs set.
+    let flat = Knobs {
+        girder_under_wheel: 0.0,
+        ..Knobs::default()
+    };
+    let sa = solution(&a, &flat);
     let sb = solution(
         &b,
         &Knobs {
             rail_peak: rail_peak_b,
-            ..Knobs::default()
+            ..flat
         },
     );
     (vec![a, b], vec![sa, sb])

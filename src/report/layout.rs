@@ -236,23 +236,6 @@ pub fn sections(report: &Report) -> Vec<Section> {
     });
 
     for b in &report.bands {
-        let mut header = vec!["band".to_string()];
-        header.extend(b.designs.iter().cloned());
-        let rows = b
-            .rows
-            .iter()
-            .map(|r| {
-                let mut row = vec![r.band_text.clone()];
-                row.extend(r.levels.iter().map(|l| {
-                    l.as_ref()
-                        .map(|v| v.text.clone())
-                        .unwrap_or_else(|| "—".into())
-                }));
-                row
-            })
-            .collect();
-        let mut numeric = vec![true];
-        numeric.extend(b.designs.iter().map(|_| true));
         out.push(Section {
             title: format!("One-third-octave band levels: {}", b.quantity),
             level: 3,
@@ -260,11 +243,19 @@ pub fn sections(report: &Report) -> Vec<Section> {
                 "Band exposure levels in {}: each band's share of the integral of the squared signal over the whole passage.",
                 b.reference
             )],
-            grid: Some(Grid {
-                header,
-                rows,
-                numeric,
-            }),
+            grid: Some(band_grid(b)),
+            bullets: Vec::new(),
+        });
+    }
+    for b in &report.insertion_loss {
+        out.push(Section {
+            title: format!("Insertion loss: {}", b.quantity),
+            level: 3,
+            paragraphs: vec![format!(
+                "One-third-octave insertion loss in {}, bands 1–200 Hz up to the solver's frequency limit; —: no energy in the band.",
+                b.reference
+            )],
+            grid: Some(band_grid(b)),
             bullets: Vec::new(),
         });
     }
@@ -278,43 +269,7 @@ pub fn sections(report: &Report) -> Vec<Section> {
             bullets: report.ranking[1..].to_vec(),
         });
     }
-    for b in &report.insertion_loss {
-        let mut header = vec!["band".to_string()];
-        header.extend(b.designs.iter().cloned());
-        let rows = b
-            .rows
-            .iter()
-            .map(|r| {
-                let mut row = vec![r.band_text.clone()];
-                row.extend(r.levels.iter().map(|l| {
-                    l.as_ref()
-                        .map(|v| v.text.clone())
-                        .unwrap_or_else(|| "—".into())
-                }));
-                row
-            })
-            .collect();
-        let mut numeric = vec![true];
-        numeric.extend(b.designs.iter().map(|_| true));
-        out.push(Section {
-            title: format!("Insertion loss: {}", b.quantity),
-            level: 3,
-            paragraphs: vec![format!(
-                "One-third-octave insertion loss in {}, bands 1–200 Hz up to the solver's frequency limit; —: no energy in the band.",
-                b.reference
-            )],
-            grid: Some(Grid { header, rows, numeric }),
-            bullets: Vec::new(),
-        });
-    }
 
-    out.push(Section {
-        title: "How the designs are ranked".into(),
-        level: 2,
-        paragraphs: vec![report.ranking[0].clone()],
-        grid: None,
-        bullets: report.ranking[1..].to_vec(),
-    });
     out.push(Section {
         title: "Notes".into(),
         level: 2,
@@ -330,4 +285,30 @@ pub fn sections(report: &Report) -> Vec<Section> {
         bullets: Vec::new(),
     });
     out
+}
+
+/// A band table (levels or insertion loss) as a grid: one row per band, one column per design.
+fn band_grid(b: &super::BandTable) -> Grid {
+    let mut header = vec!["band".to_string()];
+    header.extend(b.designs.iter().cloned());
+    let rows = b
+        .rows
+        .iter()
+        .map(|r| {
+            let mut row = vec![r.band_text.clone()];
+            row.extend(r.levels.iter().map(|l| {
+                l.as_ref()
+                    .map(|v| v.text.clone())
+                    .unwrap_or_else(|| "—".into())
+            }));
+            row
+        })
+        .collect();
+    let mut numeric = vec![true];
+    numeric.extend(b.designs.iter().map(|_| true));
+    Grid {
+        header,
+        rows,
+        numeric,
+    }
 }

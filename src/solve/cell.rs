@@ -61,7 +61,6 @@ impl Grid {
 /// Everything stored for one ω of the grid.
 pub(crate) struct Point {
     pub(crate) omega: f64,
-    pub(crate) rail: FreeRail,
     /// `Ã = N·Â⁻¹`.
     a_tilde: Mat<c64>,
     /// Circulant eigenvalues `Λ`.
@@ -235,7 +234,6 @@ pub(crate) fn setup_point(
     Ok(Point {
         omega,
         g_band,
-        rail,
         a_tilde,
         lambda,
         kf_inv: 1.0 / kf,
@@ -345,9 +343,8 @@ pub(crate) fn apply_point(
 pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
     let w = grid.d_omega / (2.0 * PI);
-    let beta_star = pt.omega / grid.c;
     for k in pt.m_lo..=pt.m_hi {
-        let g = pt.rail.g_hat(beta_star - 2.0 * PI * k as f64 / grid.span);
+        let g = pt.g_band[(k - pt.m_lo) as usize];
         let r = k.rem_euclid(n) as usize;
         out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde[(r, r)] / grid.span);
     }

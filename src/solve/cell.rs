@@ -74,6 +74,8 @@ pub(crate) struct Point {
     pub(crate) m_hi: i64,
     /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi`, evaluated once here for every product.
     g_band: Vec<c64>,
+    /// `e^{iβ*·s_l}` for every wheel `l` (`β* = ω/c`): the ω-dependent part of the load phases.
+    travel: Vec<c64>,
 }
 
 /// Per-design constant tables shared by all products.
@@ -231,9 +233,15 @@ pub(crate) fn setup_point(
     let g_band = (m_lo..=m_hi)
         .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
         .collect();
+    let travel = tables
+        .offsets
+        .iter()
+        .map(|&s| c64::from_polar(1.0, beta_star * s))
+        .collect();
     Ok(Point {
         omega,
         g_band,
+        travel,
         a_tilde,
         lambda,
         kf_inv: 1.0 / kf,
@@ -245,47 +253,44 @@ pub(crate) fn setup_point(
 
 /// Scratch buffers of one worker.
 pub(crate) struct Scratch {
-    s: Vec<c64>,
-    g: Vec<c64>,
     b: Vec<c64>,
     d: Vec<c64>,
-    a: Vec<c64>,
+    /// Group buffers of [`apply_group`]: travel phases `J × G`, folded sums `S` and brackets,
+    /// both `G × (2K+1)`.
+    group_a: Vec<c64>,
+    group_s: Vec<c64>,
+    group_bracket: Vec<c64>,
 }
 
 impl Scratch {
-    pub(crate) fn new(grid: &Grid, wheels: usize) -> Self {
+    /// Buffers for products over groups of at most `group` grid points.
+    pub(crate) fn new(grid: &Grid, wheels: usize, group: usize) -> Self {
         Scratch {
-            s: vec![ZERO; grid.slots()],
-            g: vec![ZERO; grid.slots()],
             b: vec![ZERO; grid.n],
             d: vec![ZERO; grid.n],
-            a: vec![ZERO; wheels],
+            group_a: vec![ZERO; wheels * group],
+            group_s: vec![ZERO; group * grid.slots()],
+            group_bracket: vec![ZERO; group * grid.slots()],
         }
     }
 }
 
-/// Folds the moving loads at one ω into `B` and solves the cell: leaves `S_m`, `Ĝ(β_m)` in
-/// `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
+/// Folds the moving loads at one ω into `B` (left in `sc.b`) and solves the cell:
+/// `D = (1/c)·Ã·B` in `sc.d`.
 ///
 /// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
 /// of each load's phase, applied once per product by [`Tables::premultiply`].
 fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
     let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
-    let beta_star = pt.omega / grid.c;
-    for (l, a) in sc.a.iter_mut().enumerate() {
-        *a = c64::from_polar(1.0, beta_star * tables.offsets[l]);
-    }
-    sc.b.iter_mut().for_each(|v| *v = ZERO);
+    sc.b.fill(ZERO);
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
         let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
             .iter()
-            .zip(&sc.a)
+            .zip(&pt.travel)
             .map(|(p, a)| p * a)
             .sum();
         let g = pt.g_band[(m - pt.m_lo) as usize];
-        sc.s[slot] = s;
-        sc.g[slot] = g;
         sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
     }
     let inv_c = 1.0 / grid.c;
@@ -301,40 +306,104 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
     );
 }
 
-/// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
-/// `k + K`), before the `ω ↔ −ω` symmetrisation and without the ω-independent output phase
-/// `e^{i2πk·s_j/L}` (applied once by [`Tables::postmultiply`]).
-pub(crate) fn apply_point(
+/// Adds the contributions of the grid points `pts` (consecutive ω) to the rail displacement
+/// under every wheel, harmonic `k` (harmonic-major `(2K+1) × J`, slot `k + K`), before the
+/// `ω ↔ −ω` symmetrisation and without the ω-independent output phase `e^{i2πk·s_j/L}` (applied
+/// once by [`Tables::postmultiply`]).
+///
+/// Per point the work is the fold of the loads into `B`, `D = (1/c)·Ã·B` and the bracket
+/// `Ĝ_k·(S_k/c − e^{−iπk/N}·D_{k mod N}/L)·Δω/2π` of every harmonic in its band. The two
+/// products with the wheel phases, `S_k(ω) = Σ_l P̃_{l,k}·e^{iβ*s_l}` and
+/// `u_{j,k} += Σ_ω bracket_k(ω)·e^{−iβ*s_j}`, are done for the whole group as two matrix
+/// products over the union of the points' bands (a point contributes zero outside its band).
+pub(crate) fn apply_group(
     grid: &Grid,
     tables: &Tables,
-    pt: &Point,
+    pts: &[Point],
     pt_in: &[c64],
     out: &mut [c64],
     sc: &mut Scratch,
 ) {
-    if pt.m_lo > pt.m_hi {
+    let active = || pts.iter().filter(|p| p.m_lo <= p.m_hi);
+    let (Some(lo), Some(hi)) = (
+        active().map(|p| p.m_lo).min(),
+        active().map(|p| p.m_hi).max(),
+    ) else {
         return;
-    }
-    load_and_solve(grid, tables, pt, pt_in, sc);
-    let (kk, n, wheels) = (grid.k_max as i64, grid.n as i64, tables.wheels());
+    };
+    let (kk, n, wheels, g_n) = (grid.k_max as i64, grid.n, tables.wheels(), pts.len());
+    let width = (hi - lo + 1) as usize;
+    let slot_lo = (lo + kk) as usize;
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
-    for a in sc.a.iter_mut() {
-        *a = a.conj();
+    for (g, pt) in pts.iter().enumerate() {
+        sc.group_a[g * wheels..(g + 1) * wheels].copy_from_slice(&pt.travel);
     }
-    for k in pt.m_lo..=pt.m_hi {
-        let slot = (k + kk) as usize;
-        let bracket = sc.g[slot]
-            * (sc.s[slot] * inv_c
-                - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
-            * w;
-        for (o, a) in out[slot * wheels..(slot + 1) * wheels]
-            .iter_mut()
-            .zip(&sc.a)
-        {
-            *o += bracket * a;
+    let a = faer::MatRef::from_column_major_slice(&sc.group_a[..wheels * g_n], wheels, g_n);
+    let loads = faer::MatRef::from_column_major_slice(
+        &pt_in[slot_lo * wheels..(slot_lo + width) * wheels],
+        wheels,
+        width,
+    );
+    let s_mat =
+        faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..g_n * width], g_n, width);
+    faer::linalg::matmul::matmul(
+        s_mat,
+        faer::Accum::Replace,
+        a.transpose(),
+        loads,
+        c64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
+    let bracket = &mut sc.group_bracket[..g_n * width];
+    bracket.fill(ZERO);
+    for (g, pt) in pts.iter().enumerate() {
+        if pt.m_lo > pt.m_hi {
+            continue;
+        }
+        sc.b.fill(ZERO);
+        for m in pt.m_lo..=pt.m_hi {
+            let slot = (m + kk) as usize;
+            let s = sc.group_s[(m - lo) as usize * g_n + g];
+            let gm = pt.g_band[(m - pt.m_lo) as usize];
+            sc.b[m.rem_euclid(n as i64) as usize] += gm * s * tables.half_phase[slot];
+        }
+        let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
+        let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
+        faer::linalg::matmul::matmul(
+            d,
+            faer::Accum::Replace,
+            pt.a_tilde.as_ref(),
+            b,
+            c64::new(inv_c, 0.0),
+            faer::Par::Seq,
+        );
+        for m in pt.m_lo..=pt.m_hi {
+            let slot = (m + kk) as usize;
+            let i = (m - lo) as usize * g_n + g;
+            let gm = pt.g_band[(m - pt.m_lo) as usize];
+            bracket[i] = gm
+                * (sc.group_s[i] * inv_c
+                    - inv_l
+                        * tables.half_phase[slot].conj()
+                        * sc.d[m.rem_euclid(n as i64) as usize])
+                * w;
         }
     }
+    let bracket = faer::MatRef::from_column_major_slice(bracket, g_n, width);
+    let o = faer::MatMut::from_column_major_slice_mut(
+        &mut out[slot_lo * wheels..(slot_lo + width) * wheels],
+        wheels,
+        width,
+    );
+    faer::linalg::matmul::matmul(
+        o,
+        faer::Accum::Add,
+        a.conjugate(),
+        bracket,
+        c64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
 }
 
 /// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every

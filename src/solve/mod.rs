@@ -116,6 +116,9 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
             rhs[j * k_n + k - 1] = z * phase - y_static[j * slots + kk as usize + k];
         }
     }
+    // The last operator application, kept so the final rail displacements reuse it (GMRES
+    // ends by applying the operator to the solution it returns, for the true residual).
+    let mut last: Option<(Vec<c64>, Vec<c64>)> = None;
     let mut apply = |x: &[c64]| -> Vec<c64> {
         let y = product(&full(x, false));
         let mut out = vec![ZERO; j_n * k_n];
@@ -125,6 +128,7 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
                 out[i] = (g_k(k) + 1.0 / k_h) * x[i] + y[j * slots + kk as usize + k];
             }
         }
+        last = Some((x.to_vec(), y));
         out
     };
     let precond = |x: &[c64]| pre.apply(x);
@@ -157,7 +161,11 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
         );
     }
     let p = full(&res.x, true);
-    let u = product(&p);
+    // The products are linear in the loads: u(x + static) = u(x) + u(static).
+    let u = match last {
+        Some((x, y)) if x == res.x => y.iter().zip(&y_static).map(|(a, b)| a + b).collect(),
+        _ => product(&p),
+    };
 
     let (passage, profile) = passage_results(design, &grid, &tables, &points, &lower, &p)?;
     let wheels = wheel_results(design, &grid, &p, &u, profile.as_deref());
@@ -198,12 +206,10 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Ve
     let partial: Vec<Vec<c64>> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, j_n),
+            || Scratch::new(grid, j_n, CHUNK),
             |sc, chunk| {
                 let mut out = vec![ZERO; j_n * slots];
-                for pt in chunk {
-                    cell::apply_point(grid, tables, pt, &pt_in, &mut out, sc);
-                }
+                cell::apply_group(grid, tables, chunk, &pt_in, &mut out, sc);
                 out
             },
         )
@@ -460,7 +466,7 @@ fn passage_results(
     let responses: Vec<cell::PointResponse> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, j_n),
+            || Scratch::new(grid, j_n, 0),
             |sc, chunk| {
                 chunk
                     .iter()

@@ -12,9 +12,14 @@ use num_complex::Complex64 as c64;
 const SMALL_ARGUMENT: f64 = 0.05;
 
 /// 4×4 dynamic stiffness of a beam element of length `l` (DOFs `w₁, θ₁, w₂, θ₂`).
+#[cfg(test)]
 pub(crate) fn element_stiffness(ei: c64, mass: f64, omega: f64, l: f64) -> [[c64; 4]; 4] {
-    let lam4 = mass * omega * omega / ei;
-    let lam = lam4.powf(0.25);
+    let lam = (mass * omega * omega / ei).powf(0.25);
+    element_stiffness_with(ei, mass, omega, lam, l)
+}
+
+/// [`element_stiffness`] with the wavenumber `λ = (mω²/EI*)^{1/4}` given.
+fn element_stiffness_with(ei: c64, mass: f64, omega: f64, lam: c64, l: f64) -> [[c64; 4]; 4] {
     let a = lam * l;
     if a.norm() < SMALL_ARGUMENT {
         let k = ei / (l * l * l);
@@ -98,6 +103,10 @@ fn transpose(a: &B2) -> B2 {
 pub(crate) struct BeamLine {
     /// Node positions, strictly increasing.
     pub(crate) x: Vec<f64>,
+    /// Distinct element lengths (within 1 nm), each element's matrix computed once per ω.
+    lengths: Vec<f64>,
+    /// Index into `lengths` of each element.
+    length_of: Vec<usize>,
 }
 
 impl BeamLine {
@@ -123,7 +132,25 @@ impl BeamLine {
             y.push(*x.last().expect("a beam has nodes"));
             x = y;
         }
-        BeamLine { x }
+        let mut lengths: Vec<f64> = Vec::new();
+        let length_of = x
+            .windows(2)
+            .map(|w| {
+                let l = w[1] - w[0];
+                lengths
+                    .iter()
+                    .position(|&v| (v - l).abs() < 1e-9)
+                    .unwrap_or_else(|| {
+                        lengths.push(l);
+                        lengths.len() - 1
+                    })
+            })
+            .collect();
+        BeamLine {
+            x,
+            lengths,
+            length_of,
+        }
     }
 
     /// Index of the node at position `p` (within 1 µm).
@@ -133,8 +160,9 @@ impl BeamLine {
         i
     }
 
-    /// Receptances `H[o][l]`: downward displacement at node `obs[o]` per unit downward force at
-    /// node `loads[l]`, with grounded springs `ground` (node, complex stiffness).
+    /// Receptances `H[o·loads.len() + l]` (row-major `obs × loads`): downward displacement at
+    /// node `obs[o]` per unit downward force at node `loads[l]`, with grounded springs `ground`
+    /// (node, complex stiffness).
     ///
     /// Returns `None` when the dynamic stiffness is singular (an undamped resonance exactly on
     /// `omega`).
@@ -146,12 +174,18 @@ impl BeamLine {
         ground: &[(usize, c64)],
         loads: &[usize],
         obs: &[usize],
-    ) -> Option<Vec<Vec<c64>>> {
+    ) -> Option<Vec<c64>> {
         let n = self.x.len();
         let mut d: Vec<B2> = vec![[[Z; 2]; 2]; n];
         let mut b: Vec<B2> = vec![[[Z; 2]; 2]; n.saturating_sub(1)];
+        let lam = (mass * omega * omega / ei).powf(0.25);
+        let elements: Vec<[[c64; 4]; 4]> = self
+            .lengths
+            .iter()
+            .map(|&l| element_stiffness_with(ei, mass, omega, lam, l))
+            .collect();
         for e in 0..n - 1 {
-            let k = element_stiffness(ei, mass, omega, self.x[e + 1] - self.x[e]);
+            let k = &elements[self.length_of[e]];
             for i in 0..2 {
                 for j in 0..2 {
                     d[e][i][j] += k[i][j];
@@ -181,7 +215,8 @@ impl BeamLine {
             dinv.push(inv2(&dp)?);
             lmul.push(l);
         }
-        let mut out = vec![vec![Z; loads.len()]; obs.len()];
+        let nl = loads.len();
+        let mut out = vec![Z; obs.len() * nl];
         let mut rhs = vec![[Z; 2]; n];
         for (li, &load) in loads.iter().enumerate() {
             rhs.iter_mut().for_each(|v| *v = [Z; 2]);
@@ -199,7 +234,7 @@ impl BeamLine {
                 rhs[i] = mulv(&dinv[i], v);
             }
             for (oi, &o) in obs.iter().enumerate() {
-                out[oi][li] = rhs[o][0];
+                out[oi * nl + li] = rhs[o][0];
             }
         }
         Some(out)
@@ -246,7 +281,7 @@ mod tests {
             .receptance(c64::new(ei, 0.0), m, 1e-3, &ground, &[mid], &[mid])
             .unwrap();
         let expect = len.powi(3) / (48.0 * ei);
-        assert!((h[0][0].re - expect).abs() / expect < 1e-6);
+        assert!((h[0].re - expect).abs() / expect < 1e-6);
     }
 
     /// Receptances are symmetric (reciprocity) at any frequency, with damping.
@@ -260,9 +295,10 @@ mod tests {
             let h = beam
                 .receptance(ei, 2000.0, omega, &ground, &nodes, &nodes)
                 .unwrap();
-            for i in 0..nodes.len() {
-                for j in 0..nodes.len() {
-                    let d = (h[i][j] - h[j][i]).norm() / h[i][i].norm().max(1e-30);
+            let m = nodes.len();
+            for i in 0..m {
+                for j in 0..m {
+                    let d = (h[i * m + j] - h[j * m + i]).norm() / h[i * m + i].norm().max(1e-30);
                     assert!(d < 1e-8, "H[{i}][{j}] asymmetric at ω = {omega}: {d}");
                 }
             }

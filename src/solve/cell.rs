@@ -182,48 +182,20 @@ pub(crate) fn setup_point(
         what: "lower-structure",
         freq_hz,
     })?;
-    // R̂ = (1/N)·W^H (E^H R E) W.
-    let x: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * grid.d).collect();
-    let ph: Vec<c64> = x
-        .iter()
-        .map(|&xi| c64::from_polar(1.0, beta_star * xi))
-        .collect();
-    let mut a = Mat::<c64>::zeros(n, n);
-    let mut row = vec![ZERO; n];
-    for i in 0..n {
-        for j in 0..n {
-            row[j] = ph[i] * resp.r[(i, j)] * ph[j].conj();
-        }
-        tables.fft_inv.process(&mut row);
-        for j in 0..n {
-            a[(i, j)] = row[j];
-        }
-    }
-    let mut col = vec![ZERO; n];
-    let inv_n = 1.0 / n as f64;
-    for j in 0..n {
-        for i in 0..n {
-            col[i] = a[(i, j)];
-        }
-        tables.fft_fwd.process(&mut col);
-        for i in 0..n {
-            a[(i, j)] = col[i] * inv_n;
-        }
-    }
+    let mut a = dft_basis(&resp.r, beta_star, grid, tables);
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
     let mut a_tilde = a.partial_piv_lu().inverse();
     for j in 0..n {
-        for i in 0..n {
-            let v = a_tilde[(i, j)] * n as f64;
+        for v in a_tilde.col_as_slice_mut(j) {
+            *v *= n as f64;
             if !v.is_finite() {
                 return Err(SolveError::Singular {
                     what: "cell",
                     freq_hz,
                 });
             }
-            a_tilde[(i, j)] = v;
         }
     }
     let k = grid.k_max as i64;
@@ -251,12 +223,40 @@ pub(crate) fn setup_point(
     })
 }
 
+/// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch
+/// of row transforms and one batch of column transforms.
+fn dft_basis(r: &Mat<c64>, beta_star: f64, grid: &Grid, tables: &Tables) -> Mat<c64> {
+    let n = grid.n;
+    let ph: Vec<c64> = (0..n)
+        .map(|i| c64::from_polar(1.0, beta_star * (i as f64 + 0.5) * grid.d))
+        .collect();
+    // Column-major R scaled by the phases: column j holds ph_i·R_ij·conj(ph_j); transposed so
+    // that each row of E^H R E is contiguous for the batched inverse transform.
+    let mut rows = vec![ZERO; n * n];
+    for j in 0..n {
+        let pj = ph[j].conj();
+        for (i, v) in r.col_as_slice(j).iter().enumerate() {
+            rows[i * n + j] = ph[i] * v * pj;
+        }
+    }
+    tables.fft_inv.process(&mut rows);
+    let mut cols = vec![ZERO; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            cols[j * n + i] = rows[i * n + j];
+        }
+    }
+    tables.fft_fwd.process(&mut cols);
+    let inv_n = 1.0 / n as f64;
+    Mat::from_fn(n, n, |i, j| cols[j * n + i] * inv_n)
+}
+
 /// Scratch buffers of one worker.
 pub(crate) struct Scratch {
     b: Vec<c64>,
     d: Vec<c64>,
     /// Group buffers of [`apply_group`]: travel phases `J × G`, folded sums `S` and brackets,
-    /// both `G × (2K+1)`.
+    /// both `(2K+1) × G` (one contiguous column per grid point).
     group_a: Vec<c64>,
     group_s: Vec<c64>,
     group_bracket: Vec<c64>,
@@ -283,6 +283,7 @@ impl Scratch {
 fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
     let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
     sc.b.fill(ZERO);
+    let mut r = pt.m_lo.rem_euclid(n as i64) as usize;
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
         let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
@@ -291,7 +292,11 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
             .map(|(p, a)| p * a)
             .sum();
         let g = pt.g_band[(m - pt.m_lo) as usize];
-        sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
+        sc.b[r] += g * s * tables.half_phase[slot];
+        r += 1;
+        if r == n {
+            r = 0;
+        }
     }
     let inv_c = 1.0 / grid.c;
     let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
@@ -345,28 +350,37 @@ pub(crate) fn apply_group(
         wheels,
         width,
     );
-    let s_mat =
-        faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..g_n * width], g_n, width);
+    // Sᵀ (width × G, one contiguous column per point) = loadsᵀ·A.
+    let s_t = faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..width * g_n], width, g_n);
     faer::linalg::matmul::matmul(
-        s_mat,
+        s_t,
         faer::Accum::Replace,
-        a.transpose(),
-        loads,
+        loads.transpose(),
+        a,
         c64::new(1.0, 0.0),
         faer::Par::Seq,
     );
-    let bracket = &mut sc.group_bracket[..g_n * width];
-    bracket.fill(ZERO);
+    let half = &tables.half_phase[slot_lo..slot_lo + width];
     for (g, pt) in pts.iter().enumerate() {
+        let bracket = &mut sc.group_bracket[g * width..(g + 1) * width];
         if pt.m_lo > pt.m_hi {
+            bracket.fill(ZERO);
             continue;
         }
+        let (c0, c1) = ((pt.m_lo - lo) as usize, (pt.m_hi - lo) as usize + 1);
+        bracket[..c0].fill(ZERO);
+        bracket[c1..].fill(ZERO);
+        let s = &sc.group_s[g * width + c0..g * width + c1];
+        let half = &half[c0..c1];
+        let r0 = pt.m_lo.rem_euclid(n as i64) as usize;
         sc.b.fill(ZERO);
-        for m in pt.m_lo..=pt.m_hi {
-            let slot = (m + kk) as usize;
-            let s = sc.group_s[(m - lo) as usize * g_n + g];
-            let gm = pt.g_band[(m - pt.m_lo) as usize];
-            sc.b[m.rem_euclid(n as i64) as usize] += gm * s * tables.half_phase[slot];
+        let mut r = r0;
+        for ((gm, s), h) in pt.g_band.iter().zip(s).zip(half) {
+            sc.b[r] += gm * s * h;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
         }
         let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
         let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
@@ -378,19 +392,17 @@ pub(crate) fn apply_group(
             c64::new(inv_c, 0.0),
             faer::Par::Seq,
         );
-        for m in pt.m_lo..=pt.m_hi {
-            let slot = (m + kk) as usize;
-            let i = (m - lo) as usize * g_n + g;
-            let gm = pt.g_band[(m - pt.m_lo) as usize];
-            bracket[i] = gm
-                * (sc.group_s[i] * inv_c
-                    - inv_l
-                        * tables.half_phase[slot].conj()
-                        * sc.d[m.rem_euclid(n as i64) as usize])
-                * w;
+        let mut r = r0;
+        for (((o, gm), s), h) in bracket[c0..c1].iter_mut().zip(&pt.g_band).zip(s).zip(half) {
+            *o = gm * (s * inv_c - inv_l * h.conj() * sc.d[r]) * w;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
         }
     }
-    let bracket = faer::MatRef::from_column_major_slice(bracket, g_n, width);
+    let bracket_t =
+        faer::MatRef::from_column_major_slice(&sc.group_bracket[..width * g_n], width, g_n);
     let o = faer::MatMut::from_column_major_slice_mut(
         &mut out[slot_lo * wheels..(slot_lo + width) * wheels],
         wheels,
@@ -400,7 +412,7 @@ pub(crate) fn apply_group(
         o,
         faer::Accum::Add,
         a.conjugate(),
-        bracket,
+        bracket_t.transpose(),
         c64::new(1.0, 0.0),
         faer::Par::Seq,
     );

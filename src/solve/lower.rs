@@ -182,7 +182,7 @@ impl LowerStructure {
                 if let Some((h, kb)) = &girder {
                     for i in 0..n {
                         for j in 0..n {
-                            r[(i, j)] = h[i][j];
+                            r[(i, j)] = h[i * n + j];
                         }
                     }
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
@@ -193,7 +193,7 @@ impl LowerStructure {
                             c64::new(1.0, 0.0)
                         };
                         for j in 0..n {
-                            transfer[o * n + j] = scale * h[n + o][j];
+                            transfer[o * n + j] = scale * h[(n + o) * n + j];
                         }
                     }
                 }
@@ -212,13 +212,14 @@ impl LowerStructure {
                     .line
                     .receptance(ei, s.beam.mass_per_length, omega, &[], &pts, &pts)?;
                 let (nf, na) = (s.fast.len(), s.sup.len());
+                let np = nf + na;
                 let n_a = na * s.count;
                 // M = I/k + blockdiag(H_s,aa) + H_g,aa
                 let mut m = Mat::<c64>::zeros(n_a, n_a);
                 for b in 0..s.count {
                     for i in 0..na {
                         for j in 0..na {
-                            m[(b * na + i, b * na + j)] = hs[nf + i][nf + j];
+                            m[(b * na + i, b * na + j)] = hs[(nf + i) * np + nf + j];
                         }
                     }
                 }
@@ -228,7 +229,7 @@ impl LowerStructure {
                 if let Some((h, _)) = &girder {
                     for i in 0..n_a {
                         for j in 0..n_a {
-                            m[(i, j)] += h[i][j];
+                            m[(i, j)] += h[i * n_a + j];
                         }
                     }
                 }
@@ -237,7 +238,7 @@ impl LowerStructure {
                 for b in 0..s.count {
                     for i in 0..na {
                         for j in 0..nf {
-                            haf[(b * na + i, b * nf + j)] = hs[nf + i][j];
+                            haf[(b * na + i, b * nf + j)] = hs[(nf + i) * np + j];
                         }
                     }
                 }
@@ -246,36 +247,44 @@ impl LowerStructure {
                 if !x[(0, 0)].is_finite() {
                     return None;
                 }
+                // R = blockdiag(H_s,ff) − blockdiag(H_s,fa)·X, one slab's rows at a time.
+                let hs_m = faer::MatRef::from_row_major_slice(&hs, np, np);
                 for b in 0..s.count {
-                    for i in 0..nf {
-                        let row = b * nf + i;
-                        for j in 0..nf {
-                            r[(row, b * nf + j)] = hs[i][j];
-                        }
-                        for a in 0..na {
-                            let h = hs[i][nf + a];
-                            let xa = b * na + a;
-                            for col in 0..n {
-                                r[(row, col)] -= h * x[(xa, col)];
-                            }
+                    let mut rows = r.as_mut().submatrix_mut(b * nf, 0, nf, n);
+                    faer::linalg::matmul::matmul(
+                        rows.as_mut(),
+                        faer::Accum::Replace,
+                        hs_m.submatrix(0, nf, nf, na),
+                        x.as_ref().submatrix(b * na, 0, na, n),
+                        c64::new(-1.0, 0.0),
+                        faer::Par::Seq,
+                    );
+                    let mut block = rows.submatrix_mut(0, b * nf, nf, nf);
+                    for j in 0..nf {
+                        for i in 0..nf {
+                            block[(i, j)] += hs_m[(i, j)];
                         }
                     }
                 }
                 if let Some((h, kb)) = &girder {
+                    // Transfer = H_g,oa·X with the bearing rows scaled to reactions.
                     transfer = vec![c64::new(0.0, 0.0); N_OBS * n];
-                    for o in 0..N_OBS {
-                        let scale = if o == 1 || o == 2 {
-                            *kb
-                        } else {
-                            c64::new(1.0, 0.0)
-                        };
-                        for col in 0..n {
-                            let mut acc = c64::new(0.0, 0.0);
-                            for a in 0..n_a {
-                                acc += h[n_a + o][a] * x[(a, col)];
-                            }
-                            transfer[o * n + col] = scale * acc;
-                        }
+                    let h_oa = faer::MatRef::from_row_major_slice(
+                        &h[n_a * n_a..(n_a + N_OBS) * n_a],
+                        N_OBS,
+                        n_a,
+                    );
+                    let t = faer::MatMut::from_row_major_slice_mut(&mut transfer, N_OBS, n);
+                    faer::linalg::matmul::matmul(
+                        t,
+                        faer::Accum::Replace,
+                        h_oa,
+                        x.as_ref(),
+                        c64::new(1.0, 0.0),
+                        faer::Par::Seq,
+                    );
+                    for v in &mut transfer[n..3 * n] {
+                        *v *= kb;
                     }
                 }
             }

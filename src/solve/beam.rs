@@ -197,44 +197,56 @@ impl BeamLine {
         for &(node, k) in ground {
             d[node][0][0] += k;
         }
-        // Block LDLᵀ-style forward elimination (the matrix is complex symmetric).
-        let mut dinv: Vec<B2> = Vec::with_capacity(n);
-        let mut lmul: Vec<B2> = Vec::with_capacity(n);
-        let mut dp = d[0];
-        dinv.push(inv2(&dp)?);
-        lmul.push([[Z; 2]; 2]);
+        // Block LDLᵀ of the block-tridiagonal dynamic stiffness (complex symmetric: the block
+        // below the diagonal is Bᵀ) with the Schur complements S^L from the left. Column j of the
+        // inverse: G_jj from the backward recursion below, G_ij = up_i·G_{i+1,j} above the
+        // diagonal with up_i = −(S^L_i)⁻¹·B_i, and its transpose below: one 2×2 product per node
+        // and load.
+        let neg = |m: B2| [[-m[0][0], -m[0][1]], [-m[1][0], -m[1][1]]];
+        let add = |a: B2, c: B2| {
+            [
+                [a[0][0] + c[0][0], a[0][1] + c[0][1]],
+                [a[1][0] + c[1][0], a[1][1] + c[1][1]],
+            ]
+        };
+        let mut sl_inv: Vec<B2> = vec![[[Z; 2]; 2]; n];
+        let mut up: Vec<B2> = vec![[[Z; 2]; 2]; n];
+        let mut sl = d[0];
         for i in 1..n {
-            let l = mul2(&transpose(&b[i - 1]), &dinv[i - 1]);
-            let lb = mul2(&l, &b[i - 1]);
-            dp = d[i];
-            for r in 0..2 {
-                for c in 0..2 {
-                    dp[r][c] -= lb[r][c];
-                }
-            }
-            dinv.push(inv2(&dp)?);
-            lmul.push(l);
+            sl_inv[i - 1] = inv2(&sl)?;
+            up[i - 1] = neg(mul2(&sl_inv[i - 1], &b[i - 1]));
+            sl = add(d[i], mul2(&transpose(&b[i - 1]), &up[i - 1]));
+        }
+        sl_inv[n - 1] = inv2(&sl)?;
+        // Diagonal blocks by the backward recursion G_jj = (S^L_j)⁻¹ + up_j·G_{j+1,j+1}·up_jᵀ
+        // (free of the cancellation in S^L + S^R − D when the beam is nearly free at low ω).
+        let mut diag: Vec<B2> = vec![[[Z; 2]; 2]; n];
+        diag[n - 1] = sl_inv[n - 1];
+        for j in (0..n - 1).rev() {
+            diag[j] = add(
+                sl_inv[j],
+                mul2(&mul2(&up[j], &diag[j + 1]), &transpose(&up[j])),
+            );
         }
         let nl = loads.len();
         let mut out = vec![Z; obs.len() * nl];
-        let mut rhs = vec![[Z; 2]; n];
-        for (li, &load) in loads.iter().enumerate() {
-            rhs.iter_mut().for_each(|v| *v = [Z; 2]);
-            rhs[load][0] = c64::new(1.0, 0.0);
-            // The forward sweep leaves the zeros ahead of the unit load untouched.
-            for i in load + 1..n {
-                let t = mulv(&lmul[i], rhs[i - 1]);
-                rhs[i][0] -= t[0];
-                rhs[i][1] -= t[1];
+        let mut col = vec![Z; n];
+        for (li, &j) in loads.iter().enumerate() {
+            let v = [diag[j][0][0], diag[j][1][0]];
+            col[j] = v[0];
+            let mut u = v;
+            for i in (0..j).rev() {
+                u = mulv(&up[i], u);
+                col[i] = u[0];
             }
-            rhs[n - 1] = mulv(&dinv[n - 1], rhs[n - 1]);
-            for i in (0..n - 1).rev() {
-                let t = mulv(&b[i], rhs[i + 1]);
-                let v = [rhs[i][0] - t[0], rhs[i][1] - t[1]];
-                rhs[i] = mulv(&dinv[i], v);
+            // Below the diagonal by symmetry: G_ij = G_jiᵀ = G_ii·up_{i−1}ᵀ⋯up_jᵀ.
+            let mut w = [c64::new(1.0, 0.0), Z];
+            for i in j + 1..n {
+                w = mulv(&transpose(&up[i - 1]), w);
+                col[i] = diag[i][0][0] * w[0] + diag[i][0][1] * w[1];
             }
             for (oi, &o) in obs.iter().enumerate() {
-                out[oi * nl + li] = rhs[o][0];
+                out[oi * nl + li] = col[o];
             }
         }
         Some(out)

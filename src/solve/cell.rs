@@ -171,12 +171,13 @@ pub(crate) fn setup_point(
     let beta_star = omega / grid.c;
     let mu = c64::from_polar(1.0, -beta_star * grid.span);
     // Circulant E^H G_per E: first column c_n = e^{iβ* n d}·G_per(n d).
-    let mut lambda: Vec<c64> = (0..n)
-        .map(|j| {
-            let xi = j as f64 * grid.d;
-            c64::from_polar(1.0, beta_star * xi) * rail.g_periodic(xi, grid.span, mu)
-        })
-        .collect();
+    let step = c64::from_polar(1.0, beta_star * grid.d);
+    let mut phase = c64::new(1.0, 0.0);
+    let mut lambda = rail.g_periodic_row(grid.d, n, mu);
+    for v in &mut lambda {
+        *v *= phase;
+        phase *= step;
+    }
     tables.fft_fwd.process(&mut lambda);
     let resp = lower.response(omega).ok_or(SolveError::Singular {
         what: "lower-structure",
@@ -227,9 +228,13 @@ pub(crate) fn setup_point(
 /// of row transforms and one batch of column transforms.
 fn dft_basis(r: &Mat<c64>, beta_star: f64, grid: &Grid, tables: &Tables) -> Mat<c64> {
     let n = grid.n;
-    let ph: Vec<c64> = (0..n)
-        .map(|i| c64::from_polar(1.0, beta_star * (i as f64 + 0.5) * grid.d))
-        .collect();
+    let step = c64::from_polar(1.0, beta_star * grid.d);
+    let mut ph = Vec::with_capacity(n);
+    let mut v = c64::from_polar(1.0, 0.5 * beta_star * grid.d);
+    for _ in 0..n {
+        ph.push(v);
+        v *= step;
+    }
     // Column-major R scaled by the phases: column j holds ph_i·R_ij·conj(ph_j); transposed so
     // that each row of E^H R E is contiguous for the batched inverse transform.
     let mut rows = vec![ZERO; n * n];

@@ -248,7 +248,10 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let k_max = ((design.solver.max_frequency / f0).ceil() as usize)
         .max(max_order)
         .max(1);
-    let d = design.fastener.spacing;
+    // The cell holds exactly N fasteners: the pitch is L/N (validation snaps the spacing to it;
+    // designs built in code may carry a rounded spacing). The lattice sums on the fastener grid
+    // rely on N·d = L.
+    let d = span / design.fasteners_per_cell() as f64;
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
     let period = span / c;
     let (ring, reason) = match design.solver.ring_spans {

@@ -47,6 +47,7 @@ impl FreeRail {
     }
 
     /// Lattice sum `G_per(ξ) = Σ_n μⁿ·G(ξ − nL)` for `0 ≤ ξ < L`, in closed form.
+    #[cfg(test)]
     pub(crate) fn g_periodic(&self, xi: f64, span: f64, mu: c64) -> c64 {
         let k = self.kappa;
         let i = c64::new(0.0, 1.0);
@@ -56,6 +57,30 @@ impl FreeRail {
             (-s * xi).exp() / (1.0 - el / mu) + (-s * (span - xi)).exp() * mu / (1.0 - mu * el)
         };
         c * (sum(k) + i * sum(i * k))
+    }
+
+    /// `G_per(j·d)` for `j = 0..n` with `n·d = L`: [`FreeRail::g_periodic`] on the fastener grid,
+    /// with the exponentials `e^{−s·j·d}` and `e^{−s(L − j·d)}` taken as powers of `e^{−s·d}`.
+    pub(crate) fn g_periodic_row(&self, d: f64, n: usize, mu: c64) -> Vec<c64> {
+        let k = self.kappa;
+        let i = c64::new(0.0, 1.0);
+        let c = -1.0 / (4.0 * self.ei * k * k * k);
+        let powers = |s: c64| -> Vec<c64> {
+            let step = (-s * d).exp();
+            let mut p = Vec::with_capacity(n + 1);
+            let mut v = c64::new(1.0, 0.0);
+            for _ in 0..=n {
+                p.push(v);
+                v *= step;
+            }
+            p
+        };
+        let (p1, p2) = (powers(k), powers(i * k));
+        let coef = |el: c64| (1.0 / (1.0 - el / mu), mu / (1.0 - mu * el));
+        let ((a1, b1), (a2, b2)) = (coef(p1[n]), coef(p2[n]));
+        (0..n)
+            .map(|j| c * (p1[j] * a1 + p1[n - j] * b1 + i * (p2[j] * a2 + p2[n - j] * b2)))
+            .collect()
     }
 }
 
@@ -83,6 +108,25 @@ mod tests {
                 (closed - direct).norm() / closed.norm() < 1e-6,
                 "ξ = {xi}: {closed} vs {direct}"
             );
+        }
+    }
+
+    /// The row on the fastener grid equals the closed form at each point.
+    #[test]
+    fn lattice_row_matches_closed_form() {
+        for omega in [0.3, 40.0, 2300.0] {
+            let rail = FreeRail::new(c64::new(1.3247e7, 1.3247e7 * 0.01), 120.0, omega);
+            let (d, n) = (0.58, 60);
+            let span = d * n as f64;
+            let mu = c64::from_polar(1.0, -0.7);
+            let row = rail.g_periodic_row(d, n, mu);
+            for (j, v) in row.iter().enumerate() {
+                let closed = rail.g_periodic(j as f64 * d, span, mu);
+                assert!(
+                    (v - closed).norm() <= 1e-12 * closed.norm(),
+                    "ω = {omega}, j = {j}: {v} vs {closed}"
+                );
+            }
         }
     }
 

@@ -68,7 +68,7 @@ fn rule_text(r: &Rule) -> String {
         String::new(),
         format!(
             "Requirement: {} {}",
-            r.metric().title(),
+            r.measure_title(),
             report::requirement(r)
         ),
         format!("Document:    {}", r.document),
@@ -105,14 +105,27 @@ fn rule_text(r: &Rule) -> String {
         s.push_str(&format!(
             "\n{}\n",
             wrap(
-                "Relative rule: evaluated by `trackcheck compare` against the baseline design (the first, or --baseline). The baseline itself has a reduction of 0 % by definition and fails; `trackcheck check` skips the rule.",
+                if r.insertion_loss().is_some() {
+                    "Insertion-loss rule: evaluated by `trackcheck compare` against the baseline design (the first, or --baseline), band by band; the worst band of the range is judged. Utilisation = 10^((required − IL)/20), the design's band amplitude over the allowed one. The baseline's insertion loss against itself is 0 dB by definition, so it fails a positive requirement; `trackcheck check`, `sweep` and `tune` skip the rule (no baseline)."
+                } else {
+                    "Relative rule: evaluated by `trackcheck compare` against the baseline design (the first, or --baseline). The baseline itself has a reduction of 0 % by definition and fails; `trackcheck check` skips the rule."
+                },
                 96,
                 ""
             )
         ));
     }
     s.push('\n');
-    s.push_str(&metric_text(r.metric()));
+    match r.metric() {
+        Some(m) => s.push_str(&metric_text(m)),
+        None => {
+            s.push_str(&format!("Measured `{}`: {}\n\n", r.metric, r.measure_title()));
+            for para in r.measure_doc().split('\n') {
+                s.push_str(&wrap(para, 96, "  "));
+                s.push('\n');
+            }
+        }
+    }
     s
 }
 

@@ -18,6 +18,21 @@ use crate::solve::{Signal, Solution};
 /// Highest nominal band centre of an insertion loss, Hz.
 pub const IL_MAX_BAND_HZ: f64 = 200.0;
 
+/// The nominal one-third-octave band centres an insertion loss is given in (ISO 266, 1–200 Hz).
+pub const NOMINAL_BANDS_HZ: [f64; 24] = [
+    1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0,
+    50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0,
+];
+
+/// The exact centre `10^(n/10)` Hz of the band with this nominal centre (`None` if it is not
+/// one of [`NOMINAL_BANDS_HZ`]).
+pub fn exact_centre_hz(nominal_hz: f64) -> Option<f64> {
+    NOMINAL_BANDS_HZ
+        .iter()
+        .position(|&b| (b - nominal_hz).abs() <= 1e-9 * b)
+        .map(|n| 10f64.powf(n as f64 / 10.0))
+}
+
 /// A quantity whose insertion loss is reported.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -38,6 +53,58 @@ impl IlQuantity {
         match self {
             IlQuantity::BearingForce => "bearing-force",
             IlQuantity::GirderAcceleration => "girder-acceleration",
+        }
+    }
+
+    /// The quantity with this id (`bearing-force`, `girder-acceleration`).
+    pub fn find(id: &str) -> Option<IlQuantity> {
+        IlQuantity::ALL.into_iter().find(|q| q.id() == id)
+    }
+
+    /// The id an insertion-loss rule reports as its measured quantity
+    /// (`insertion-loss.bearing-force`), in the place of a metric id.
+    pub fn measure_id(self) -> &'static str {
+        match self {
+            IlQuantity::BearingForce => "insertion-loss.bearing-force",
+            IlQuantity::GirderAcceleration => "insertion-loss.girder-acceleration",
+        }
+    }
+
+    /// Short name of the measured value of an insertion-loss rule, for report headers.
+    pub fn measure_title(self) -> &'static str {
+        match self {
+            IlQuantity::BearingForce => "worst-band insertion loss of left bearing force",
+            IlQuantity::GirderAcceleration => {
+                "worst-band insertion loss of girder mid-span acceleration"
+            }
+        }
+    }
+
+    /// Documentation of the measured value of an insertion-loss rule (for `explain`).
+    pub fn measure_doc(self) -> &'static str {
+        match self {
+            IlQuantity::BearingForce => {
+                "Insertion loss of the train-induced force of the left bearing against the \
+                 baseline design, per one-third-octave band: IL_b = L_b(baseline) − L_b(design), \
+                 positive when the design transmits less. A rule takes the smallest IL over the \
+                 bands of its range (the worst band).\n\
+                 Unit: dB (the level reference, 1 N, cancels).\n\
+                 Computed: band exposure levels of the bearing force spectrum of both designs \
+                 (as `bearing.force.band-level.max`, base-10 bands of IEC 61260-1 with ISO 266 \
+                 nominal centres), subtracted band by band; bands where either design has no \
+                 energy are left out."
+            }
+            IlQuantity::GirderAcceleration => {
+                "Insertion loss of the girder mid-span acceleration against the baseline \
+                 design, per one-third-octave band: IL_b = L_b(baseline) − L_b(design), positive \
+                 when the design's girder vibrates less. A rule takes the smallest IL over the \
+                 bands of its range (the worst band).\n\
+                 Unit: dB (the level reference, 10⁻⁶ m/s², cancels).\n\
+                 Computed: band exposure levels of the girder acceleration spectrum of both \
+                 designs (as `girder.acceleration.band-level.max`, base-10 bands of IEC 61260-1 \
+                 with ISO 266 nominal centres), subtracted band by band; bands where either \
+                 design has no energy are left out."
+            }
         }
     }
 
@@ -125,6 +192,27 @@ pub fn min_in_range(il: &[IlBand], from_hz: f64, to_hz: f64) -> Option<(f64, f64
         })
         .filter_map(|b| b.il_db.map(|v| (v, b.band.nominal_hz)))
         .min_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// The nominal band centres of [`NOMINAL_BANDS_HZ`] in `[from_hz, to_hz]`.
+pub fn bands_in_range(from_hz: f64, to_hz: f64) -> Vec<f64> {
+    NOMINAL_BANDS_HZ
+        .iter()
+        .copied()
+        .filter(|&b| b >= from_hz * (1.0 - 1e-9) && b <= to_hz * (1.0 + 1e-9))
+        .collect()
+}
+
+/// The nominal centres of the bands of `[from_hz, to_hz]` that `il` does not hold (above the
+/// solver's frequency limit of either design).
+pub fn missing_bands(il: &[IlBand], from_hz: f64, to_hz: f64) -> Vec<f64> {
+    bands_in_range(from_hz, to_hz)
+        .into_iter()
+        .filter(|&c| {
+            !il.iter()
+                .any(|b| (b.band.nominal_hz - c).abs() <= 1e-9 * c)
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -183,6 +183,25 @@ pub struct ReductionRow {
     pub is_baseline: bool,
 }
 
+/// An insertion-loss rule's worst band against the baseline.
+#[derive(Debug, Clone, Serialize)]
+pub struct InsertionLossRow {
+    /// The smallest insertion loss over the rule's bands.
+    pub worst: Value,
+    /// Nominal centre of the band where it occurs, Hz.
+    pub worst_band_hz: f64,
+    /// Its text (`31.5 Hz`).
+    pub worst_band_text: String,
+    /// The required insertion loss.
+    pub required: Value,
+    /// The rule's band range (`31.5–80 Hz`).
+    pub bands_text: String,
+    /// Bands judged (both designs have energy in them).
+    pub bands_judged: usize,
+    /// Whether this design is the baseline (0 dB by definition).
+    pub is_baseline: bool,
+}
+
 /// One rule judged for one design.
 #[derive(Debug, Clone, Serialize)]
 pub struct FindingRow {
@@ -212,6 +231,9 @@ pub struct FindingRow {
     pub margin: Option<Value>,
     /// Relative rules: the comparison with the baseline.
     pub reduction: Option<ReductionRow>,
+    /// Insertion-loss rules: the worst band (left out of JSON for other rules).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub insertion_loss: Option<InsertionLossRow>,
     /// Where the value occurs.
     pub at: Option<String>,
     /// Why skipped, or why the baseline fails.
@@ -346,9 +368,23 @@ fn location_text(l: &Location) -> String {
     parts.join(" ")
 }
 
-/// The rule's requirement in words and numbers (`≤ 4.00 mm`).
+/// A band range as text: `31.5–80 Hz`, or `the 63 Hz band` for one band.
+pub fn band_range(from_hz: f64, to_hz: f64) -> String {
+    if from_hz == to_hz {
+        format!("the {} band", fmt::frequency(from_hz))
+    } else {
+        format!(
+            "{}–{}",
+            fmt::frequency(from_hz).trim_end_matches(" Hz"),
+            fmt::frequency(to_hz)
+        )
+    }
+}
+
+/// The rule's requirement in words and numbers (`≤ 4.00 mm`; for an insertion-loss rule
+/// `IL ≥ 10.0 dB in every band 31.5–80 Hz (left bearing force vs the baseline)`).
 pub fn requirement(rule: &Rule) -> String {
-    let unit = rule.metric().unit();
+    let unit = rule.unit();
     match rule.limit {
         Limit::Absolute { value } => {
             format!(
@@ -369,6 +405,22 @@ pub fn requirement(rule: &Rule) -> String {
             "reduction {} {} below the baseline",
             rule.comparison.pretty(),
             fmt::percent(fraction)
+        ),
+        Limit::InsertionLoss {
+            quantity,
+            min_db,
+            from_hz,
+            to_hz,
+        } => format!(
+            "IL {} {} {} ({} vs the baseline)",
+            rule.comparison.pretty(),
+            fmt::quantity(min_db, Unit::Decibel),
+            if from_hz == to_hz {
+                format!("in {}", band_range(from_hz, to_hz))
+            } else {
+                format!("in every band {}", band_range(from_hz, to_hz))
+            },
+            quantity.title()
         ),
     }
 }
@@ -405,8 +457,8 @@ fn source_tag(rule: &Rule) -> String {
 }
 
 fn message(rule: &Rule, f: &Finding, design: &Design, baseline: Option<&str>) -> String {
-    let unit = rule.metric().unit();
-    let title = rule.metric().title();
+    let unit = rule.unit();
+    let title = rule.measure_title();
     let (Some(m), Some(limit)) = (&f.measured, f.limit) else {
         return format!(
             "{}: skipped, {}",
@@ -429,6 +481,34 @@ fn message(rule: &Rule, f: &Finding, design: &Design, baseline: Option<&str>) ->
         .map(|u| format!("; utilisation {}", fmt::utilisation(u)))
         .unwrap_or_default();
     let body = match (rule.limit, f.reduction) {
+        (Limit::InsertionLoss { quantity, .. }, _) if f.insertion_loss.is_some() => {
+            let il = f.insertion_loss.expect("checked");
+            let base = baseline.unwrap_or("the baseline");
+            let worst = format!(
+                "worst band {} at {}",
+                fmt::frequency(il.worst_band_hz),
+                q(il.worst_db)
+            );
+            let required = format!("required {}", requirement(rule));
+            if il.is_baseline {
+                format!(
+                    "{}: {} is the baseline, IL against itself {} by definition ({worst}); {required}",
+                    quantity.title(),
+                    design.name,
+                    q(0.0)
+                )
+            } else if f.status == Status::Fail {
+                format!(
+                    "{} insertion loss against {base}: {worst}, below the {required}",
+                    quantity.title()
+                )
+            } else {
+                format!(
+                    "{} insertion loss against {base}: {worst}; {required}",
+                    quantity.title()
+                )
+            }
+        }
         (Limit::Reduction { .. }, Some(r)) => {
             let base = baseline.unwrap_or("the baseline");
             if r.is_baseline {
@@ -537,7 +617,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
             document: r.document.clone(),
             clause: r.clause.clone(),
             metric: r.metric,
-            metric_title: r.metric().title(),
+            metric_title: r.measure_title(),
             requirement: requirement(r),
             severity: r.severity,
             warn_at: r.warn_at,
@@ -556,7 +636,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
 
     let mut findings = Vec::new();
     for (ri, rule) in rules.rules.iter().enumerate() {
-        let unit = rule.metric().unit();
+        let unit = rule.unit();
         for &d in &order {
             let Some(f) = ev.get(d, ri) else { continue };
             let (effect, mark) = if f.is_failure(rule, ev.deny_warnings) {
@@ -600,6 +680,26 @@ pub fn build(input: BuildInput<'_>) -> Report {
                     baseline_value: Value::si(r.baseline_value, unit),
                     is_baseline: r.is_baseline,
                 }),
+                insertion_loss: match (rule.limit, f.insertion_loss) {
+                    (
+                        Limit::InsertionLoss {
+                            min_db,
+                            from_hz,
+                            to_hz,
+                            ..
+                        },
+                        Some(il),
+                    ) => Some(InsertionLossRow {
+                        worst: Value::si(il.worst_db, Unit::Decibel),
+                        worst_band_hz: il.worst_band_hz,
+                        worst_band_text: fmt::frequency(il.worst_band_hz),
+                        required: Value::si(min_db, Unit::Decibel),
+                        bands_text: band_range(from_hz, to_hz),
+                        bands_judged: il.bands,
+                        is_baseline: il.is_baseline,
+                    }),
+                    _ => None,
+                },
                 at: f
                     .measured
                     .as_ref()

@@ -17,12 +17,27 @@
 //! and its utilisation is `measured/((1 − r)·baseline)`. The baseline itself has reduction 0 %
 //! by definition and fails a positive target: the requirement is for the design to be built,
 //! and the report says so.
+//!
+//! An insertion-loss rule (`limit: {insertion-loss: 10 dB, quantity: …, bands: …}`) needs the
+//! baseline's *band levels*, not a scalar: it takes the one-third-octave band levels of the
+//! quantity for the design and for the baseline case (both solutions are in `cases`),
+//! `IL_b = L_b(baseline) − L_b(design)` ([`crate::metrics::insertion`]), and judges the worst
+//! band of its range, the smallest IL. The measured value is that IL with its band; the margin
+//! is `IL − required` (dB). Its utilisation is taken on the amplitude scale, like a reduction
+//! rule's: the requirement allows the design at most `10^(−required/20)` of the baseline's band
+//! amplitude, and the design has `10^(−IL/20)` of it, so `u = 10^((required − IL)/20)` for the
+//! worst band (1 at the limit, above 1 when it fails; 2 means twice the allowed amplitude). A
+//! range reaching above the solver's frequency limit, of either design, is skipped with the
+//! reason, as is a design (or baseline) without that quantity (rigid ground). The baseline's
+//! insertion loss against itself is 0 dB in every band, so it fails a positive requirement.
 
 use serde::Serialize;
 
 use super::{Comparison, Limit, Rule, RuleSet, Severity};
-use crate::metrics::{self, Measurement};
+use crate::metrics::insertion;
+use crate::metrics::{self, Location, Measurement};
 use crate::model::Design;
+use crate::report::fmt;
 use crate::solve::Solution;
 
 /// Outcome of one rule for one design.
@@ -64,6 +79,19 @@ pub struct Reduction {
     pub is_baseline: bool,
 }
 
+/// How an insertion-loss rule's design compares with the baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InsertionLoss {
+    /// The smallest insertion loss over the rule's bands, dB.
+    pub worst_db: f64,
+    /// Nominal centre of the band where it occurs, Hz.
+    pub worst_band_hz: f64,
+    /// Number of bands of the range that were judged (both designs have energy in them).
+    pub bands: usize,
+    /// Whether this design is the baseline (its insertion loss is 0 dB by definition).
+    pub is_baseline: bool,
+}
+
 /// One rule evaluated for one design.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Finding {
@@ -83,6 +111,8 @@ pub struct Finding {
     pub margin: Option<f64>,
     /// For relative rules, the comparison with the baseline.
     pub reduction: Option<Reduction>,
+    /// For insertion-loss rules, the worst band.
+    pub insertion_loss: Option<InsertionLoss>,
     /// Why the rule was skipped, or an explanation of the outcome (baseline).
     pub reason: Option<String>,
 }
@@ -241,6 +271,10 @@ pub fn evaluate(
     let mut findings = Vec::new();
     for (d, case) in cases.iter().enumerate() {
         for (ri, rule) in rules.rules.iter().enumerate() {
+            if let Limit::InsertionLoss { .. } = rule.limit {
+                findings.push(judge_insertion_loss(rule, ri, d, cases, baseline));
+                continue;
+            }
             let mi = metric_index(rule.metric);
             let base = baseline
                 .and_then(|b| measured[b][mi].clone())
@@ -266,7 +300,130 @@ fn skipped(rule: usize, design: usize, reason: impl Into<String>) -> Finding {
         utilisation: None,
         margin: None,
         reduction: None,
+        insertion_loss: None,
         reason: Some(reason.into()),
+    }
+}
+
+/// Status from whether the rule holds and its utilisation.
+fn status(holds: bool, utilisation: Option<f64>, warn_at: Option<f64>) -> Status {
+    if !holds {
+        Status::Fail
+    } else if let (Some(u), Some(w)) = (utilisation, warn_at)
+        && u >= w
+    {
+        Status::Near
+    } else {
+        Status::Pass
+    }
+}
+
+/// Judges an insertion-loss rule for design `d` against the baseline case (module docs).
+fn judge_insertion_loss(
+    rule: &Rule,
+    ri: usize,
+    d: usize,
+    cases: &[Case<'_>],
+    baseline: Option<usize>,
+) -> Finding {
+    let Limit::InsertionLoss {
+        quantity,
+        min_db,
+        from_hz,
+        to_hz,
+    } = rule.limit
+    else {
+        unreachable!("called for insertion-loss rules only")
+    };
+    let case = cases[d];
+    if let Some(why) = rule.when.mismatch(case.design) {
+        return skipped(ri, d, why);
+    }
+    let Some(b) = baseline else {
+        return skipped(
+            ri,
+            d,
+            "no baseline design: insertion-loss rules need `compare`",
+        );
+    };
+    let Some(own) = quantity.band_levels(case.design, case.solution) else {
+        return skipped(
+            ri,
+            d,
+            format!("the design has no {} (rigid ground)", quantity.title()),
+        );
+    };
+    let base = cases[b];
+    let Some(base_levels) = quantity.band_levels(base.design, base.solution) else {
+        return skipped(
+            ri,
+            d,
+            format!(
+                "the baseline design has no {} (rigid ground)",
+                quantity.title()
+            ),
+        );
+    };
+    let il = insertion::insertion_loss(&base_levels, &own);
+    let missing = insertion::missing_bands(&il, from_hz, to_hz);
+    if let Some(&top) = missing.last() {
+        let list: Vec<String> = missing.iter().map(|&f| fmt::frequency(f)).collect();
+        let edge = insertion::exact_centre_hz(top).expect("a nominal band") * 10f64.powf(0.05);
+        return skipped(
+            ri,
+            d,
+            format!(
+                "the band(s) {} reach above the solver's frequency limit of this design or the                  baseline; raise `solver.max-frequency` to at least {} (the band's upper edge)",
+                list.join(", "),
+                fmt::frequency(edge.ceil())
+            ),
+        );
+    }
+    let Some((worst, band)) = insertion::min_in_range(&il, from_hz, to_hz) else {
+        return skipped(
+            ri,
+            d,
+            "no band of the range has energy in both this design and the baseline",
+        );
+    };
+    let judged = insertion::bands_in_range(from_hz, to_hz)
+        .iter()
+        .filter(|&&c| {
+            il.iter()
+                .any(|x| (x.band.nominal_hz - c).abs() <= 1e-9 * c && x.il_db.is_some())
+        })
+        .count();
+    let is_baseline = b == d;
+    let holds = rule.comparison.holds(worst, min_db);
+    let utilisation = Some(10f64.powf((min_db - worst) / 20.0));
+    Finding {
+        rule: ri,
+        design: d,
+        status: status(holds, utilisation, rule.warn_at),
+        measured: Some(Measurement {
+            value: worst,
+            at: Some(Location {
+                item: quantity.title().to_string(),
+                band_hz: Some(band),
+                ..Location::default()
+            }),
+        }),
+        limit: Some(min_db),
+        utilisation,
+        margin: Some(worst - min_db),
+        reduction: None,
+        insertion_loss: Some(InsertionLoss {
+            worst_db: worst,
+            worst_band_hz: band,
+            bands: judged,
+            is_baseline,
+        }),
+        reason: is_baseline.then(|| {
+            "this is the baseline: its insertion loss against itself is 0 dB in every band by \
+             definition, so it cannot meet a positive requirement (the requirement is for the \
+             design to be built)"
+                .to_string()
+        }),
     }
 }
 
@@ -343,6 +500,7 @@ fn judge(
             };
             ((1.0 - fraction) * base.value, c)
         }
+        Limit::InsertionLoss { .. } => unreachable!("judged by judge_insertion_loss"),
     };
     let value = if reduction.is_some_and(|r| r.is_baseline) {
         reduction.unwrap().baseline_value
@@ -350,7 +508,7 @@ fn judge(
         m.value
     };
     let holds = comparison.holds(value, limit);
-    let ratio_scale = rule.metric().unit().is_ratio_scale();
+    let ratio_scale = rule.unit().is_ratio_scale();
     let utilisation = if !ratio_scale {
         None
     } else if comparison.is_upper() {
@@ -363,24 +521,16 @@ fn judge(
     } else {
         value - limit
     });
-    let status = if !holds {
-        Status::Fail
-    } else if let (Some(u), Some(w)) = (utilisation, rule.warn_at)
-        && u >= w
-    {
-        Status::Near
-    } else {
-        Status::Pass
-    };
     Finding {
         rule: ri,
         design: d,
-        status,
+        status: status(holds, utilisation, rule.warn_at),
         measured: Some(m),
         limit: Some(limit),
         utilisation,
         margin,
         reduction,
+        insertion_loss: None,
         reason,
     }
 }

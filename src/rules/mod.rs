@@ -10,6 +10,7 @@ pub mod spec;
 
 use serde::Serialize;
 
+use crate::metrics::insertion::IlQuantity;
 use crate::metrics::{self, Metric, Unit};
 use crate::model::{Design, TrackKind};
 
@@ -197,6 +198,20 @@ pub enum Limit {
         /// Required reduction as a fraction (0.1 = 10 %).
         fraction: f64,
     },
+    /// The one-third-octave insertion loss of `quantity` against the baseline design
+    /// (`IL_b = L_b(baseline) − L_b(design)`, dB) must reach `min_db` in every band whose
+    /// nominal centre lies in `[from_hz, to_hz]`: the design passes if the worst band's IL is
+    /// `≥ min_db` (`>` for `comparison: ">"`).
+    InsertionLoss {
+        /// The quantity whose band levels are compared.
+        quantity: IlQuantity,
+        /// Required insertion loss, dB.
+        min_db: f64,
+        /// Nominal centre of the lowest band of the range, Hz.
+        from_hz: f64,
+        /// Nominal centre of the highest band of the range, Hz.
+        to_hz: f64,
+    },
 }
 
 /// Where a rule applies.
@@ -247,7 +262,9 @@ pub struct Rule {
     pub document: String,
     /// Clause, if known.
     pub clause: Option<String>,
-    /// The metric's id (registered in [`metrics::METRICS`]).
+    /// The metric's id (registered in [`metrics::METRICS`]); for an insertion-loss rule the
+    /// id of its quantity's insertion loss (`insertion-loss.bearing-force`, see
+    /// [`IlQuantity::measure_id`]).
     pub metric: &'static str,
     /// Comparison.
     pub comparison: Comparison,
@@ -272,13 +289,50 @@ pub struct Rule {
 }
 
 impl Rule {
-    /// The rule's metric.
-    pub fn metric(&self) -> &'static dyn Metric {
-        metrics::find(self.metric).expect("validated rules name registered metrics")
+    /// The rule's metric; `None` for an insertion-loss rule, which measures band levels
+    /// against the baseline instead.
+    pub fn metric(&self) -> Option<&'static dyn Metric> {
+        match self.limit {
+            Limit::InsertionLoss { .. } => None,
+            _ => Some(metrics::find(self.metric).expect("validated rules name registered metrics")),
+        }
+    }
+    /// The quantity of an insertion-loss rule.
+    pub fn insertion_loss(&self) -> Option<IlQuantity> {
+        match self.limit {
+            Limit::InsertionLoss { quantity, .. } => Some(quantity),
+            _ => None,
+        }
+    }
+    /// The dimension of the measured value (dB for an insertion-loss rule).
+    pub fn unit(&self) -> Unit {
+        match self.metric() {
+            Some(m) => m.unit(),
+            None => Unit::Decibel,
+        }
+    }
+    /// Short name of the measured value, for report headers.
+    pub fn measure_title(&self) -> &'static str {
+        match (self.metric(), self.insertion_loss()) {
+            (Some(m), _) => m.title(),
+            (None, Some(q)) => q.measure_title(),
+            (None, None) => unreachable!("a rule measures a metric or an insertion loss"),
+        }
+    }
+    /// Documentation of the measured value (the metric's, or the insertion loss's).
+    pub fn measure_doc(&self) -> &'static str {
+        match (self.metric(), self.insertion_loss()) {
+            (Some(m), _) => m.doc(),
+            (None, Some(q)) => q.measure_doc(),
+            (None, None) => unreachable!("a rule measures a metric or an insertion loss"),
+        }
     }
     /// Whether the limit needs a baseline design.
     pub fn is_relative(&self) -> bool {
-        matches!(self.limit, Limit::Reduction { .. })
+        matches!(
+            self.limit,
+            Limit::Reduction { .. } | Limit::InsertionLoss { .. }
+        )
     }
 }
 

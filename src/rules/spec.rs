@@ -12,6 +12,7 @@ use serde::de::{self, MapAccess, Visitor};
 use super::{Comparison, Conditions, Confidence, Limit, Rule, RuleSet, Severity, design_property};
 use crate::metrics::{self, Unit};
 use crate::model::TrackKind;
+use crate::report::fmt;
 use crate::units::{self, Quantity, dim};
 use crate::yaml::{self, Problem, Problems, SourceMap, Span, Spanned};
 
@@ -96,9 +97,21 @@ struct RawLimitMap {
     design: Option<Spanned<String>>,
     factor: Option<Spanned<f64>>,
     reduction: Option<Spanned<Scalar>>,
+    insertion_loss: Option<Spanned<Scalar>>,
+    quantity: Option<Spanned<String>>,
+    bands: Option<Spanned<RawBands>>,
 }
 
-/// `limit: 4 mm` or `limit: {design: …, factor: …}` or `limit: {reduction: 10 %}`.
+/// `bands: {from: 31.5 Hz, to: 80 Hz}` of an insertion-loss limit.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+struct RawBands {
+    from: Option<Spanned<Quantity<dim::Frequency>>>,
+    to: Option<Spanned<Quantity<dim::Frequency>>>,
+}
+
+/// `limit: 4 mm` or `limit: {design: …, factor: …}` or `limit: {reduction: 10 %}` or
+/// `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: …, to: …}}`.
 #[derive(Debug)]
 #[allow(clippy::large_enum_variant)] // parsed once per rule; boxing buys nothing
 enum RawLimit {
@@ -113,7 +126,7 @@ impl<'de> Deserialize<'de> for RawLimit {
             type Value = RawLimit;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
                 f.write_str(
-                    "a value with a unit (`4 mm`), or a mapping with `design:` or `reduction:`",
+                    "a value with a unit (`4 mm`), or a mapping with `design:`, `reduction:` or `insertion-loss:`",
                 )
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<RawLimit, E> {
@@ -285,6 +298,14 @@ fn validate(
     let r = raw.value;
     let was_removed = |key: &str| removed.iter().any(|p| p == &format!("{prefix}.{key}"));
     let before = cx.problems.len();
+    // An insertion-loss limit names its own quantity instead of a metric.
+    let il_map = match &r.limit {
+        Some(Spanned {
+            value: RawLimit::Map(m),
+            ..
+        }) if m.insertion_loss.is_some() || was_removed("limit.insertion-loss") => Some(m),
+        _ => None,
+    };
     let require = |cx: &mut Ctx<'_>, key: &str, present: bool| {
         if !present && !was_removed(key) {
             cx.err(
@@ -300,7 +321,7 @@ fn validate(
         ("id", r.id.is_some()),
         ("title", r.title.is_some()),
         ("document", r.document.is_some()),
-        ("metric", r.metric.is_some()),
+        ("metric", r.metric.is_some() || il_map.is_some()),
         ("comparison", r.comparison.is_some()),
         ("limit", r.limit.is_some()),
         ("severity", r.severity.is_some()),
@@ -333,7 +354,16 @@ fn validate(
         }
     }
 
-    let metric = r.metric.as_ref().and_then(|m| match metrics::find(&m.value) {
+    if let (Some(m), Some(_)) = (&r.metric, il_map) {
+        cx.err(
+            "insertion_loss_metric",
+            "an insertion-loss rule names its quantity in the limit, not a metric",
+            m.span,
+            "remove `metric:`",
+            Some("write `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}` without `metric:`".into()),
+        );
+    }
+    let metric = r.metric.as_ref().filter(|_| il_map.is_none()).and_then(|m| match metrics::find(&m.value) {
         Some(x) => Some(x),
         None => {
             let help = match metrics::suggest(&m.value) {
@@ -388,7 +418,14 @@ fn validate(
 
     // The limit, checked against the metric's unit and the comparison.
     let mut limit = None;
-    if let (Some(l), Some(m)) = (&r.limit, metric) {
+    if let (Some(l), Some(map)) = (&r.limit, il_map) {
+        limit = insertion_loss_limit(cx, l.span, map, prefix, removed);
+        if let (Some(c), Some(cs)) = (comparison, &r.comparison)
+            && c.is_upper()
+        {
+            cx.err("impossible_comparison", format!("impossible comparison: an insertion-loss requirement is a lower bound, but the comparison is `{}`", c.symbol()), cs.span, "use `>=` (at least this insertion loss)", Some("`comparison: \">=\"` with `limit: {insertion-loss: 10 dB, …}` means IL ≥ 10 dB in every band of the range".into()));
+        }
+    } else if let (Some(l), Some(m)) = (&r.limit, metric) {
         let unit = m.unit();
         let value_limit = |cx: &mut Ctx<'_>, s: &Spanned<Scalar>| -> Option<f64> {
             match parse_value(&s.value.0) {
@@ -447,7 +484,13 @@ fn validate(
                     map.reduction.is_some(),
                 ];
                 if kinds.iter().filter(|&&k| k).count() != 1 {
-                    cx.err("bad_limit", "a limit needs exactly one of `value`, `design` or `reduction`", l.span, "ambiguous or empty limit", Some("write `limit: 4 mm`, `limit: {design: fastener.clip-force-per-seat}` or `limit: {reduction: 10 %}`".into()));
+                    cx.err("bad_limit", "a limit needs exactly one of `value`, `design`, `reduction` or `insertion-loss`", l.span, "ambiguous or empty limit", Some("write `limit: 4 mm`, `limit: {design: fastener.clip-force-per-seat}`, `limit: {reduction: 10 %}` or `limit: {insertion-loss: 10 dB, quantity: …, bands: …}`".into()));
+                    None
+                } else if let Some(q) = map.quantity.as_ref() {
+                    cx.err("bad_limit", "`quantity:` belongs to an insertion-loss limit", q.span, "no `insertion-loss:` in this limit", Some("write `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}`, or remove `quantity:`".into()));
+                    None
+                } else if let Some(b) = map.bands.as_ref() {
+                    cx.err("bad_limit", "`bands:` belongs to an insertion-loss limit", b.span, "no `insertion-loss:` in this limit", Some("write `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}`, or remove `bands:`".into()));
                     None
                 } else if let Some(v) = &map.value {
                     value_limit(cx, v).map(|value| Limit::Absolute { value })
@@ -607,12 +650,16 @@ fn validate(
         return None;
     }
     let text = |s: &Option<Spanned<String>>| s.as_ref().map(|x| x.value.clone());
+    let metric = match limit? {
+        Limit::InsertionLoss { quantity, .. } => quantity.measure_id(),
+        _ => metric?.id(),
+    };
     Some(Rule {
         id: text(&r.id)?,
         title: text(&r.title)?,
         document: text(&r.document)?,
         clause: text(&r.clause),
-        metric: metric?.id(),
+        metric,
         comparison: comparison?,
         limit: limit?,
         severity: severity?,
@@ -623,6 +670,203 @@ fn validate(
         notes: text(&r.notes),
         help: text(&r.help)?,
         file: file.to_string(),
+    })
+}
+
+/// The bands of an insertion-loss range as written: the nominal centre, or a problem.
+fn band_centre(cx: &mut Ctx<'_>, q: &Spanned<Quantity<dim::Frequency>>) -> Option<f64> {
+    use crate::metrics::insertion::{IL_MAX_BAND_HZ, NOMINAL_BANDS_HZ};
+    let f = q.value.si;
+    let range_help = "insertion losses are given in the one-third-octave bands 1–200 Hz (ISO 266 nominal centres: 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, … 160, 200 Hz)";
+    if !(f >= NOMINAL_BANDS_HZ[0] * (1.0 - 1e-9) && f <= IL_MAX_BAND_HZ * (1.0 + 1e-9)) {
+        cx.err(
+            "bad_bands",
+            format!(
+                "the band {} is outside the insertion-loss bands 1–200 Hz",
+                fmt::frequency(f)
+            ),
+            q.span,
+            "outside 1–200 Hz",
+            Some(range_help.into()),
+        );
+        return None;
+    }
+    if let Some(&c) = NOMINAL_BANDS_HZ.iter().find(|&&c| (c - f).abs() <= 1e-6 * c) {
+        return Some(c);
+    }
+    let above = NOMINAL_BANDS_HZ.iter().position(|&c| c > f).unwrap_or(0);
+    let below = NOMINAL_BANDS_HZ[above.saturating_sub(1)];
+    cx.err(
+        "bad_bands",
+        format!(
+            "{} is not a one-third-octave band centre",
+            fmt::frequency(f)
+        ),
+        q.span,
+        format!(
+            "between the bands {} and {}",
+            fmt::frequency(below),
+            fmt::frequency(NOMINAL_BANDS_HZ[above])
+        ),
+        Some(format!("name a band by its nominal centre; {range_help}")),
+    );
+    None
+}
+
+/// Validates `limit: {insertion-loss: 10 dB, quantity: …, bands: {from: …, to: …}}`.
+fn insertion_loss_limit(
+    cx: &mut Ctx<'_>,
+    at: Span,
+    map: &RawLimitMap,
+    prefix: &str,
+    removed: &[String],
+) -> Option<Limit> {
+    use crate::metrics::insertion::IlQuantity;
+    let was_removed = |key: &str| removed.iter().any(|p| p == &format!("{prefix}.limit.{key}"));
+    let form = "write `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}`";
+    let quantities: Vec<String> = IlQuantity::ALL
+        .iter()
+        .map(|q| format!("`{}`", q.id()))
+        .collect();
+    let mut ok = true;
+    for (key, present) in [
+        ("value", map.value.is_some()),
+        ("design", map.design.is_some()),
+        ("factor", map.factor.is_some()),
+        ("reduction", map.reduction.is_some()),
+    ] {
+        if present {
+            cx.err(
+                "bad_limit",
+                format!("an insertion-loss limit has no `{key}`"),
+                at,
+                "mixed limit forms",
+                Some(format!("{form}; `{key}:` belongs to another form")),
+            );
+            ok = false;
+        }
+    }
+    let min_db = map.insertion_loss.as_ref().and_then(|v| {
+        match parse_value(&v.value.0) {
+            Ok((db, Unit::Decibel)) if db.is_finite() => Some(db),
+            Ok((_, u)) => {
+                cx.err(
+                    "limit_unit",
+                    format!(
+                        "an insertion loss is a level difference in dB, but `{}` is {}",
+                        v.value.0.trim(),
+                        u.dimension_name()
+                    ),
+                    v.span,
+                    "expected dB",
+                    Some("write for example `insertion-loss: 10 dB` (positive: the design is quieter than the baseline)".into()),
+                );
+                None
+            }
+            Err(e) => {
+                cx.err(
+                    "bad_limit",
+                    format!("cannot read the insertion loss `{}`", v.value.0),
+                    v.span,
+                    e,
+                    Some("write for example `insertion-loss: 10 dB`".into()),
+                );
+                None
+            }
+        }
+    });
+    let quantity = match &map.quantity {
+        None => {
+            if !was_removed("quantity") {
+                cx.err(
+                    "missing",
+                    "an insertion-loss limit needs `quantity:`",
+                    at,
+                    "no `quantity:`",
+                    Some(format!("{form}; quantities: {}", quantities.join(", "))),
+                );
+            }
+            None
+        }
+        Some(q) => {
+            let found = IlQuantity::find(&q.value);
+            if found.is_none() {
+                let sugg = yaml::suggest(&q.value, IlQuantity::ALL.iter().map(|q| q.id()))
+                    .map(|s| format!("did you mean `{s}`? "))
+                    .unwrap_or_default();
+                cx.err(
+                    "unknown_quantity",
+                    format!("unknown insertion-loss quantity `{}`", q.value),
+                    q.span,
+                    format!("expected {}", quantities.join(" or ")),
+                    Some(format!(
+                        "{sugg}insertion loss is computed for the left bearing force (`bearing-force`) and the girder mid-span acceleration (`girder-acceleration`)"
+                    )),
+                );
+            }
+            found
+        }
+    };
+    let mut range = None;
+    match &map.bands {
+        None => {
+            if !was_removed("bands") {
+                cx.err(
+                    "missing",
+                    "an insertion-loss limit needs `bands:`",
+                    at,
+                    "no `bands:`",
+                    Some(format!("{form}; `from` and `to` are nominal one-third-octave band centres")),
+                );
+            }
+        }
+        Some(b) => {
+            let mut end = |key: &str, v: &Option<Spanned<Quantity<dim::Frequency>>>| match v {
+                None => {
+                    if !was_removed(&format!("bands.{key}")) {
+                        cx.err(
+                            "missing",
+                            format!("the band range needs `{key}:`"),
+                            b.span,
+                            format!("no `{key}:`"),
+                            Some("write `bands: {from: 31.5 Hz, to: 80 Hz}` (both ends included; one band: the same value twice)".into()),
+                        );
+                    }
+                    None
+                }
+                Some(q) => band_centre(cx, q),
+            };
+            let from = end("from", &b.value.from);
+            let to = end("to", &b.value.to);
+            if let (Some(a), Some(z)) = (from, to) {
+                if a > z {
+                    cx.err(
+                        "bad_bands",
+                        format!(
+                            "the band range is reversed: `from` ({}) is above `to` ({})",
+                            fmt::frequency(a),
+                            fmt::frequency(z)
+                        ),
+                        b.span,
+                        "from > to",
+                        Some(format!(
+                            "write `bands: {{from: {}, to: {}}}`",
+                            fmt::frequency(z),
+                            fmt::frequency(a)
+                        )),
+                    );
+                } else {
+                    range = Some((a, z));
+                }
+            }
+        }
+    }
+    let ((from_hz, to_hz), quantity, min_db) = (range?, quantity?, min_db?);
+    ok.then_some(Limit::InsertionLoss {
+        quantity,
+        min_db,
+        from_hz,
+        to_hz,
     })
 }
 

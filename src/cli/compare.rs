@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::{EXIT_INPUT, Ui, out};
+use crate::metrics::insertion::IlQuantity;
 use crate::model::Design;
 use crate::report::{self, BuildInput, Format, Kind};
 use crate::rules::{RuleSet, eval, spec};
@@ -21,11 +22,15 @@ the ranking was made.\n\n\
 Designs are ranked by verdict (pass, pass with warnings, fail), then by the number of \
 failing rules, then by worst utilisation (the largest measured/limit ratio over every judged \
 rule; lower is better), then input order.\n\n\
-Relative rules (for example: max bearing reaction at least 10 % below the baseline) compare \
-each design with the baseline, the first design unless --baseline names another. They are \
-evaluated for every design, the baseline included: its reduction is 0 % by definition, so it \
-fails a reduction target (the target is a requirement on the design to be built), and the \
-report says so.\n\n\
+Relative rules (for example: max bearing reaction at least 10 % below the baseline, or \
+insertion loss at least 10 dB in every one-third-octave band 31.5–80 Hz) compare each design \
+with the baseline, the first design unless --baseline names another. They are evaluated for \
+every design, the baseline included: its reduction is 0 % and its insertion loss 0 dB by \
+definition, so it fails a positive target (the target is a requirement on the design to be \
+built), and the report says so.\n\n\
+The report lists the one-third-octave insertion loss (baseline level − design level, dB, \
+1–200 Hz) of the left bearing force and the girder mid-span acceleration of every design; \
+--figure draws one of them.\n\n\
 Without --rules the built-in rules/metro-elevated.yaml is used (`trackcheck rules` lists it). \
 Fastener forces are reported per rail seat: half the merged two-rail model force.";
 
@@ -36,7 +41,8 @@ pub const AFTER_HELP: &str = concat!(
     "  1  at least one design fails a deny rule (or has a warning, under --deny-warnings)\n",
     "  2  input or tool error: a design or rule file is invalid (every problem is printed,\n",
     "     pointing at the value), a file cannot be read or written, or a solve failed\n\n",
-    "Example:\n  trackcheck compare presets/dbb.yaml presets/rpfs.yaml presets/ssfs.yaml --format markdown --output comparison.md"
+    "Examples:\n  trackcheck compare presets/dbb.yaml presets/rpfs.yaml presets/ssfs.yaml --format markdown --output comparison.md\n",
+    "  trackcheck compare presets/dbb.yaml presets/ssfs.yaml --rules examples/rules/insertion-loss.yaml --figure il.svg"
 );
 
 /// Arguments of `trackcheck compare`.
@@ -49,6 +55,19 @@ pub struct CompareArgs {
     /// Name of the baseline design for relative rules (default: the first design).
     #[arg(long, value_name = "NAME")]
     pub baseline: Option<String>,
+
+    /// Also write an SVG figure of the one-third-octave insertion loss of every design against
+    /// the baseline (see --figure-quantity): one series per design, bands on a logarithmic
+    /// frequency axis, and the required insertion loss of every insertion-loss rule on that
+    /// quantity drawn over its bands.
+    #[arg(long, value_name = "FILE.svg")]
+    pub figure: Option<PathBuf>,
+
+    /// The quantity of --figure: `bearing-force` (left bearing force) or `girder-acceleration`
+    /// (girder mid-span acceleration). Default: the quantity of the first insertion-loss rule,
+    /// else `bearing-force`.
+    #[arg(long, value_name = "QUANTITY")]
+    pub figure_quantity: Option<String>,
 
     /// Common report options.
     #[command(flatten)]
@@ -302,10 +321,62 @@ pub fn finish(
     ExitCode::from(report.exit_code)
 }
 
+/// Writes `compare --figure`: the insertion loss of one quantity against the baseline.
+fn write_il_figure(
+    path: &Path,
+    quantity: IlQuantity,
+    rules: &RuleSet,
+    designs: &[Design],
+    solutions: &[Solution],
+    baseline: usize,
+) -> bool {
+    let Some(fig) = crate::figures::insertion_loss_figure(
+        designs,
+        solutions,
+        baseline,
+        quantity,
+        Some(rules),
+    ) else {
+        eprintln!(
+            "note: no design other than the baseline has a {}; no figure written",
+            quantity.title()
+        );
+        return true;
+    };
+    match std::fs::write(path, fig.svg()) {
+        Ok(()) => {
+            eprintln!("wrote {}", path.display());
+            true
+        }
+        Err(e) => {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            false
+        }
+    }
+}
+
 /// Runs `trackcheck compare`.
 pub fn run(args: &CompareArgs, ui: &Ui) -> ExitCode {
     let Some(rules) = load_rules(&args.report.rules, ui) else {
         return ExitCode::from(EXIT_INPUT);
+    };
+    let quantity = match &args.figure_quantity {
+        Some(q) => match IlQuantity::find(q) {
+            Some(q) => q,
+            None => {
+                let ids: Vec<_> = IlQuantity::ALL.iter().map(|q| q.id()).collect();
+                eprintln!(
+                    "error: --figure-quantity `{q}` is not an insertion-loss quantity; expected {}",
+                    ids.join(" or ")
+                );
+                return ExitCode::from(EXIT_INPUT);
+            }
+        },
+        None => rules
+            .rules
+            .iter()
+            .find_map(|r| r.insertion_loss())
+            .unwrap_or(IlQuantity::BearingForce),
     };
     let Some((designs, solutions)) = load_and_solve(&args.designs, ui) else {
         return ExitCode::from(EXIT_INPUT);
@@ -327,6 +398,11 @@ pub fn run(args: &CompareArgs, ui: &Ui) -> ExitCode {
             }
         },
     };
+    if let Some(path) = &args.figure
+        && !write_il_figure(path, quantity, &rules, &designs, &solutions, baseline)
+    {
+        return ExitCode::from(EXIT_INPUT);
+    }
     finish(
         Kind::Compare,
         &rules,

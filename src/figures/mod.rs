@@ -8,6 +8,7 @@
 pub mod svg;
 
 use crate::metrics::FORCE_LEVEL_REFERENCE_N;
+use crate::metrics::insertion::{self, IlQuantity};
 use crate::metrics::signal::third_octave_levels;
 use crate::model::Design;
 use crate::report::fmt;
@@ -103,6 +104,7 @@ fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
             ),
             y: value * 1e3,
             color: "#B00000",
+            x_range: None,
         },
         None => LimitLine {
             label: format!(
@@ -111,6 +113,7 @@ fn rail_limit(rules: Option<&RuleSet>) -> LimitLine {
             ),
             y: RAIL_DISPLACEMENT_LIMIT_M * 1e3,
             color: "#B00000",
+            x_range: None,
         },
     }
 }
@@ -157,8 +160,7 @@ pub fn figures(
         y_label: y.to_string(),
         curves: Vec::new(),
         limits: Vec::new(),
-        categories: None,
-        include_zero: false,
+        ..Chart::default()
     };
     let mut out = Vec::new();
     let with_wheels: Vec<&Item> = items
@@ -289,6 +291,7 @@ pub fn figures(
                 ),
                 y: -clip * 1e-3,
                 color: it.color,
+                x_range: None,
             });
         }
     }
@@ -376,13 +379,125 @@ pub fn figures(
         });
     }
 
-    out.extend(band_figures(&items, baseline));
+    out.extend(band_figures(&items));
+    if let Some(b) = baseline.filter(|_| designs.len() > 1) {
+        out.extend(insertion_loss_figure(
+            designs,
+            solutions,
+            b,
+            IlQuantity::BearingForce,
+            rules,
+        ));
+    }
     out
 }
 
-/// One-third-octave levels of both bearing forces, and the insertion loss of each design's left
-/// bearing force against the baseline's.
-fn band_figures(items: &[Item], baseline: Option<usize>) -> Vec<Figure> {
+/// The element id of the insertion-loss figure of a quantity (`fig-insertion-loss` for the
+/// bearing force, `fig-insertion-loss-girder-acceleration`).
+pub fn insertion_loss_figure_id(quantity: IlQuantity) -> String {
+    match quantity {
+        IlQuantity::BearingForce => "fig-insertion-loss".into(),
+        q => format!("fig-insertion-loss-{}", q.id()),
+    }
+}
+
+/// The one-third-octave insertion loss of `quantity` of every design against the baseline
+/// (`designs[baseline]`): one series per design other than the baseline, each point at its
+/// band's exact centre `10^(n/10)` Hz on a logarithmic frequency axis; a 0 dB line (same as
+/// the baseline); and, for every insertion-loss rule of `rules` on this quantity, its required
+/// IL drawn over its band range (from the lower edge of its first band to the upper edge of
+/// its last). `None` when no other design has the quantity.
+pub fn insertion_loss_figure(
+    designs: &[Design],
+    solutions: &[Solution],
+    baseline: usize,
+    quantity: IlQuantity,
+    rules: Option<&RuleSet>,
+) -> Option<Figure> {
+    let base_name = &designs[baseline].name;
+    let mut c = Chart {
+        id: insertion_loss_figure_id(quantity),
+        title: format!(
+            "Insertion loss of the {} against {}",
+            quantity.title(),
+            base_name
+        ),
+        x_label: "one-third-octave band centre frequency (Hz)".into(),
+        y_label: "insertion loss = baseline level − design level (dB)".into(),
+        include_zero: true,
+        log_x: true,
+        limits: vec![LimitLine {
+            label: format!("0 dB: same as {base_name}"),
+            y: 0.0,
+            color: "#555555",
+            x_range: None,
+        }],
+        ..Chart::default()
+    };
+    for (i, (d, s)) in designs.iter().zip(solutions).enumerate() {
+        if i == baseline {
+            continue;
+        }
+        let Some(il) = insertion::of_designs(
+            quantity,
+            (&designs[baseline], &solutions[baseline]),
+            (d, s),
+        ) else {
+            continue;
+        };
+        let points = il
+            .iter()
+            .filter_map(|b| b.il_db.map(|v| (b.band.centre_hz, v)))
+            .collect();
+        c.curves.push(Curve {
+            label: format!("{} vs {base_name}", d.name),
+            points,
+            color: PALETTE[i % PALETTE.len()],
+            dashed: false,
+            markers: true,
+        });
+    }
+    if c.curves.is_empty() {
+        return None;
+    }
+    for r in rules.iter().flat_map(|r| &r.rules) {
+        if let Limit::InsertionLoss {
+            quantity: q,
+            min_db,
+            from_hz,
+            to_hz,
+        } = r.limit
+            && q == quantity
+        {
+            let edge = 10f64.powf(0.05);
+            let lo = insertion::exact_centre_hz(from_hz).expect("validated band") / edge;
+            let hi = insertion::exact_centre_hz(to_hz).expect("validated band") * edge;
+            c.limits.push(LimitLine {
+                label: format!(
+                    "required {} (rule {})",
+                    crate::report::il_requirement(r).expect("an insertion-loss rule"),
+                    r.id
+                ),
+                y: min_db,
+                color: "#B00000",
+                x_range: Some((lo, hi)),
+            });
+        }
+    }
+    Some(Figure {
+        id: c.id.clone(),
+        caption: format!(
+            "Per one-third-octave band, the baseline's ({base_name}) {} level minus the design's: \
+             positive means the design transmits less in that band. Points at the bands' exact \
+             centres 10^(n/10) Hz; a required insertion loss is drawn over its rule's bands.",
+            quantity.title()
+        ),
+        chart: c,
+    })
+}
+
+/// One-third-octave levels of both bearing forces.
+fn band_figures(items: &[Item]) -> Vec<Figure> {
     type Pick = fn(&Solution) -> Option<&Signal>;
     let sides: [(&str, Pick, bool); 2] = [
         ("left", |s| s.passage.bearing_left.as_ref(), false),
@@ -434,8 +549,8 @@ fn band_figures(items: &[Item], baseline: Option<usize>) -> Vec<Figure> {
         ),
         curves: Vec::new(),
         limits: Vec::new(),
-        categories: Some(categories.clone()),
-        include_zero: false,
+        categories: Some(categories),
+        ..Chart::default()
     };
     for (it, lv) in items.iter().zip(&all) {
         for (k, (side, _, dashed)) in sides.iter().enumerate() {
@@ -457,7 +572,7 @@ fn band_figures(items: &[Item], baseline: Option<usize>) -> Vec<Figure> {
             });
         }
     }
-    let mut out = vec![Figure {
+    let out = vec![Figure {
         id: c.id.clone(),
         caption: "Band levels of the train-induced bearing force over the passage window (mean square carried by \
                   each base-10 one-third-octave band), up to the solver's frequency limit."
@@ -465,54 +580,6 @@ fn band_figures(items: &[Item], baseline: Option<usize>) -> Vec<Figure> {
         chart: c,
     }];
 
-    if let Some(b) = baseline.filter(|_| items.len() > 1) {
-        let base = &all[b][0];
-        let mut c = Chart {
-            id: "fig-insertion-loss".into(),
-            title: format!(
-                "Insertion loss of the left bearing force against {}",
-                items[b].design.name
-            ),
-            x_label: "one-third-octave band centre frequency (Hz)".into(),
-            y_label: "insertion loss = baseline level − design level (dB)".into(),
-            curves: Vec::new(),
-            limits: vec![LimitLine {
-                label: format!("0 dB: same as {}", items[b].design.name),
-                y: 0.0,
-                color: "#555555",
-            }],
-            categories: Some(categories),
-            include_zero: true,
-        };
-        for (i, (it, lv)) in items.iter().zip(&all).enumerate() {
-            if i == b {
-                continue;
-            }
-            let pts = lv[0]
-                .iter()
-                .zip(base)
-                .enumerate()
-                .filter(|(_, (d, r))| d.level_db.is_finite() && r.level_db.is_finite())
-                .map(|(k, (d, r))| (k as f64, r.level_db - d.level_db))
-                .collect();
-            c.curves.push(Curve {
-                label: format!("{} vs {}", it.design.name, items[b].design.name),
-                points: pts,
-                color: it.color,
-                dashed: false,
-                markers: true,
-            });
-        }
-        out.push(Figure {
-            id: c.id.clone(),
-            caption: format!(
-                "Per band, the baseline's ({}) left bearing force level minus the design's: positive means the \
-                 design transmits less force to the bearing in that band.",
-                items[b].design.name
-            ),
-            chart: c,
-        });
-    }
     out
 }
 

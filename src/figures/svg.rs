@@ -14,7 +14,7 @@ pub const PALETTE: [&str; 8] = [
 ];
 
 /// One curve of a chart.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Curve {
     /// Legend text (input text: escaped when written).
     pub label: String,
@@ -29,7 +29,7 @@ pub struct Curve {
 }
 
 /// A horizontal limit line.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct LimitLine {
     /// Name shown next to the line and in the legend (`limit 4 mm`).
     pub label: String,
@@ -37,10 +37,26 @@ pub struct LimitLine {
     pub y: f64,
     /// Stroke colour.
     pub color: &'static str,
+    /// Abscissa range the line covers, in the axis unit (`None`: the whole width). A band
+    /// requirement is drawn over its bands only.
+    pub x_range: Option<(f64, f64)>,
+}
+
+/// A shaded vertical strip: an abscissa interval (a passing range).
+#[derive(Debug, Clone, Default)]
+pub struct Shade {
+    /// Name in the legend and the element's `<title>`.
+    pub label: String,
+    /// Abscissa interval in the axis unit.
+    pub from: f64,
+    /// End of the interval.
+    pub to: f64,
+    /// Fill colour (drawn translucent).
+    pub color: &'static str,
 }
 
 /// A chart.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Chart {
     /// Element id of the `<svg>` (`fig-rail-displacement`).
     pub id: String,
@@ -58,6 +74,10 @@ pub struct Chart {
     pub categories: Option<Vec<String>>,
     /// Include y = 0 in the range.
     pub include_zero: bool,
+    /// Logarithmic abscissa (positive values only; ticks at 1, 2, 5 × 10ⁿ).
+    pub log_x: bool,
+    /// Shaded abscissa intervals, drawn under the curves.
+    pub shades: Vec<Shade>,
 }
 
 const W: f64 = 760.0;
@@ -127,16 +147,31 @@ pub fn slug(s: &str) -> String {
 impl Chart {
     /// The chart as a standalone SVG document (no XML declaration, so it can be inlined).
     pub fn to_svg(&self) -> String {
-        let n_legend = self.curves.len() + self.limits.len();
+        let n_legend = self.curves.len() + self.limits.len() + self.shades.len();
         let legend_rows = n_legend.div_ceil(2);
         let legend_h = 18.0 * legend_rows as f64 + 8.0;
         let height = H + legend_h;
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
 
+        // On a logarithmic axis every abscissa is placed by its log10.
+        let tx = |x: f64| {
+            if self.log_x {
+                if x > 0.0 { x.log10() } else { f64::NAN }
+            } else {
+                x
+            }
+        };
         let mut xs: Vec<f64> = self
             .curves
             .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.0))
+            .flat_map(|c| c.points.iter().map(|p| tx(p.0)))
+            .chain(
+                self.limits
+                    .iter()
+                    .filter_map(|l| l.x_range)
+                    .flat_map(|(a, b)| [tx(a), tx(b)]),
+            )
+            .chain(self.shades.iter().flat_map(|s| [tx(s.from), tx(s.to)]))
             .collect();
         let mut ys: Vec<f64> = self
             .curves
@@ -157,6 +192,17 @@ impl Chart {
         };
         let (x0, x1, xstep) = match &self.categories {
             Some(c) => (-0.5, c.len().max(1) as f64 - 0.5, 1.0),
+            None if self.log_x => {
+                let (a, b) = ext(&xs);
+                if a.is_finite() && b > a {
+                    // Half a one-third octave of room at each end.
+                    (a - 0.05, b + 0.05, 1.0)
+                } else if a.is_finite() {
+                    (a - 0.5, a + 0.5, 1.0)
+                } else {
+                    (0.0, 1.0, 1.0)
+                }
+            }
             None => {
                 let (a, b) = ext(&xs);
                 // Time and position axes start where the data start: no padding.
@@ -170,7 +216,9 @@ impl Chart {
         };
         let (ylo, yhi) = ext(&ys);
         let (y0, y1, ystep) = axis(ylo, yhi);
+        // `sx` takes axis coordinates (log10 already applied); `px` takes data values.
         let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
+        let px = |x: f64| sx(tx(x));
         let sy = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * ph;
         let c = fmt::coord;
 
@@ -216,6 +264,19 @@ impl Chart {
                     .filter(|(i, _)| i % every == 0)
                     .map(|(i, l)| (i as f64, l.clone()))
                     .collect()
+            }
+            None if self.log_x => {
+                let mut t = Vec::new();
+                for k in (x0.floor() as i32)..=(x1.ceil() as i32) {
+                    for m in [1.0, 2.0, 5.0] {
+                        let v = m * 10f64.powi(k);
+                        let lv = v.log10();
+                        if lv >= x0 - 1e-12 && lv <= x1 + 1e-12 {
+                            t.push((lv, fmt::log_tick(v)));
+                        }
+                    }
+                }
+                t
             }
             None => {
                 let first = (x0 / xstep).ceil() * xstep;
@@ -282,6 +343,19 @@ impl Chart {
             c(pw),
             c(ph)
         ));
+        for (i, sh) in self.shades.iter().enumerate() {
+            let (a, b) = (px(sh.from).max(LEFT), px(sh.to).min(LEFT + pw));
+            s.push_str(&format!(
+                "<g class=\"shade\" id=\"{}-h{i}\"><title>{}</title>\n<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"0.15\"/>\n</g>\n",
+                escape(&self.id),
+                escape(&sh.label),
+                c(a),
+                c(TOP),
+                c((b - a).max(0.0)),
+                c(ph),
+                sh.color
+            ));
+        }
         for (i, cv) in self.curves.iter().enumerate() {
             s.push_str(&format!(
                 "<g class=\"series\" id=\"{}-s{i}\" clip-path=\"url(#{}-clip)\"><title>{}</title>\n",
@@ -293,7 +367,9 @@ impl Chart {
                 .points
                 .iter()
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .map(|&(x, y)| format!("{},{}", c(sx(x)), c(sy(y))))
+                .map(|&(x, y)| (px(x), sy(y)))
+                .filter(|p| p.0.is_finite())
+                .map(|(x, y)| format!("{},{}", c(x), c(y)))
                 .collect();
             let dash = if cv.dashed {
                 " stroke-dasharray=\"6 3\""
@@ -318,20 +394,24 @@ impl Chart {
         }
         for (i, l) in self.limits.iter().enumerate() {
             let y = sy(l.y);
+            let (xa, xb) = match l.x_range {
+                Some((a, b)) => (px(a).max(LEFT), px(b).min(LEFT + pw)),
+                None => (LEFT, LEFT + pw),
+            };
             // Labels of several limits alternate above/below and right/left so they do not overlap.
             let (anchor, lx) = if i % 4 < 2 {
-                ("end", LEFT + pw - 4.0)
+                ("end", xb - 4.0)
             } else {
-                ("start", LEFT + 4.0)
+                ("start", xa + 4.0)
             };
             let ly = if i % 2 == 0 { y - 4.0 } else { y + 13.0 };
             s.push_str(&format!(
                 "<g class=\"limit\" id=\"{}-l{i}\"><title>{}</title>\n<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"1.5\" stroke-dasharray=\"2 3\"/>\n<text x=\"{}\" y=\"{}\" text-anchor=\"{anchor}\" fill=\"{}\">{}</text>\n</g>\n",
                 escape(&self.id),
                 escape(&l.label),
-                c(LEFT),
+                c(xa),
                 c(y),
-                c(LEFT + pw),
+                c(xb),
                 c(y),
                 l.color,
                 c(lx),
@@ -357,10 +437,26 @@ impl Chart {
                 self.limits
                     .iter()
                     .map(|l| (l.label.as_str(), l.color, "2 3")),
+            )
+            .chain(
+                self.shades
+                    .iter()
+                    .map(|h| (h.label.as_str(), h.color, "shade")),
             );
         for (i, (label, color, dash)) in entries.enumerate() {
             let x = LEFT + (i % 2) as f64 * (pw / 2.0);
             let y = H + 12.0 + 18.0 * (i / 2) as f64;
+            if dash == "shade" {
+                s.push_str(&format!(
+                    "<rect x=\"{}\" y=\"{}\" width=\"24\" height=\"10\" fill=\"{color}\" fill-opacity=\"0.15\"/><text x=\"{}\" y=\"{}\">{}</text>\n",
+                    c(x),
+                    c(y - 9.0),
+                    c(x + 30.0),
+                    c(y),
+                    escape(label)
+                ));
+                continue;
+            }
             let dash = if dash.is_empty() {
                 String::new()
             } else {

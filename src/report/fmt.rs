@@ -138,6 +138,14 @@ pub fn tick(v: f64, step: f64) -> String {
     fixed(v, decimals)
 }
 
+/// A tick label of a logarithmic axis: the value with up to six decimals, trailing zeros
+/// removed (`0.5`, `2`, `31.5`, `200`).
+pub fn log_tick(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
 /// An SVG coordinate in user units: two decimals.
 pub fn coord(v: f64) -> String {
     fixed(v, 2)

@@ -381,6 +381,30 @@ pub fn band_range(from_hz: f64, to_hz: f64) -> String {
     }
 }
 
+/// An insertion-loss rule's requirement without its quantity: `IL ≥ 10.0 dB in every band
+/// 31.5–80 Hz`.
+pub fn il_requirement(rule: &Rule) -> Option<String> {
+    let Limit::InsertionLoss {
+        min_db,
+        from_hz,
+        to_hz,
+        ..
+    } = rule.limit
+    else {
+        return None;
+    };
+    Some(format!(
+        "IL {} {} {}",
+        rule.comparison.pretty(),
+        fmt::quantity(min_db, Unit::Decibel),
+        if from_hz == to_hz {
+            format!("in {}", band_range(from_hz, to_hz))
+        } else {
+            format!("in every band {}", band_range(from_hz, to_hz))
+        }
+    ))
+}
+
 /// The rule's requirement in words and numbers (`≤ 4.00 mm`; for an insertion-loss rule
 /// `IL ≥ 10.0 dB in every band 31.5–80 Hz (left bearing force vs the baseline)`).
 pub fn requirement(rule: &Rule) -> String {
@@ -406,20 +430,9 @@ pub fn requirement(rule: &Rule) -> String {
             rule.comparison.pretty(),
             fmt::percent(fraction)
         ),
-        Limit::InsertionLoss {
-            quantity,
-            min_db,
-            from_hz,
-            to_hz,
-        } => format!(
-            "IL {} {} {} ({} vs the baseline)",
-            rule.comparison.pretty(),
-            fmt::quantity(min_db, Unit::Decibel),
-            if from_hz == to_hz {
-                format!("in {}", band_range(from_hz, to_hz))
-            } else {
-                format!("in every band {}", band_range(from_hz, to_hz))
-            },
+        Limit::InsertionLoss { quantity, .. } => format!(
+            "{} ({} vs the baseline)",
+            il_requirement(rule).expect("an insertion-loss rule"),
             quantity.title()
         ),
     }
@@ -489,7 +502,10 @@ fn message(rule: &Rule, f: &Finding, design: &Design, baseline: Option<&str>) ->
                 fmt::frequency(il.worst_band_hz),
                 q(il.worst_db)
             );
-            let required = format!("required {}", requirement(rule));
+            let required = format!(
+                "required {}",
+                il_requirement(rule).expect("an insertion-loss rule")
+            );
             if il.is_baseline {
                 format!(
                     "{}: {} is the baseline, IL against itself {} by definition ({worst}); {required}",
@@ -779,13 +795,29 @@ pub fn build(input: BuildInput<'_>) -> Report {
         .filter(|r| r.is_relative())
         .map(|r| format!("`{}`", r.id))
         .collect();
+    let il_rules: Vec<_> = rules
+        .rules
+        .iter()
+        .filter(|r| r.insertion_loss().is_some())
+        .map(|r| format!("`{}`", r.id))
+        .collect();
     if !relative.is_empty() {
         match &baseline_name {
-            Some(b) => notes.push(format!(
+            Some(b) if il_rules.is_empty() => notes.push(format!(
                 "Baseline: {b}. Relative rules ({}) are evaluated for every design, the \
                  baseline included: its reduction is 0 % by definition, so it fails a \
                  reduction target, which is a requirement on the design to be built.",
                 relative.join(", ")
+            )),
+            Some(b) => notes.push(format!(
+                "Baseline: {b}. Relative rules ({}) are evaluated for every design, the \
+                 baseline included: its reduction is 0 % and its insertion loss 0 dB by \
+                 definition, so it fails a positive target, which is a requirement on the \
+                 design to be built. Insertion-loss rules ({}) judge the worst one-third-octave \
+                 band of their range; their utilisation is 10^((required − IL)/20), the \
+                 design's band amplitude over the allowed one.",
+                relative.join(", "),
+                il_rules.join(", ")
             )),
             None => notes.push(format!(
                 "Relative rules ({}) were skipped: they need a baseline design (use `trackcheck \

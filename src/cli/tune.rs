@@ -28,14 +28,18 @@ every passing value solved, refined by a golden-section search around the best o
 Parameters (design-file keys, docs/input-reference.md): support.stiffness (alias \
 slab-support.stiffness), support.loss-factor, fastener.stiffness, fastener.loss-factor, \
 slab.mass-per-length, girder.bearing.stiffness, train.speed. Values take units: \
-`support.stiffness=5 MN/m:100 MN/m`. Relative rules are skipped (no baseline).",
+`support.stiffness=5 MN/m:100 MN/m`. Relative rules (reductions and insertion losses against a \
+baseline) are skipped: a tune has no baseline.\n\n\
+--figure draws each rule's utilisation against the parameter, with the line utilisation = 1 and \
+the passing range shaded.",
     after_help = concat!(
         "Exit codes:\n",
         "  0  a passing range was found\n",
         "  1  no value in the range passes every deny rule\n",
         "  2  input or tool error\n\n",
         "Example:\n",
-        "  trackcheck tune presets/ssfs.yaml --vary support.stiffness=2e6:3e7 --objective bearing.reaction.max"
+        "  trackcheck tune presets/ssfs.yaml --vary support.stiffness=2e6:3e7 --objective bearing.reaction.max\n",
+        "  trackcheck tune presets/ssfs.yaml --vary support.stiffness=2e6:3e7 --figure utilisation.svg"
     )
 )]
 pub struct TuneArgs {
@@ -74,6 +78,11 @@ pub struct TuneArgs {
     /// Write the output to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
+
+    /// Also write an SVG figure of each rule's utilisation against the parameter (every value
+    /// solved), with the line utilisation = 1 and the passing range shaded.
+    #[arg(long, value_name = "FILE.svg")]
+    pub figure: Option<PathBuf>,
 }
 
 /// A parameter value for reports: stiffness in MN/m, speed in km/h, others in SI.
@@ -308,6 +317,12 @@ pub fn run(args: &TuneArgs, ui: &Ui) -> ExitCode {
     };
     if !write(&text, args.output.as_deref()) {
         return ExitCode::from(EXIT_INPUT);
+    }
+    if let Some(path) = &args.figure {
+        let fig = crate::sweep::figure::tune_utilisation(&t);
+        if !write(&fig.svg(), Some(path)) {
+            return ExitCode::from(EXIT_INPUT);
+        }
     }
     ExitCode::from(if t.range.is_some() {
         EXIT_PASS

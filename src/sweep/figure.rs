@@ -1,11 +1,18 @@
-//! A minimal SVG figure of one metric against speed (plotters, SVG backend), with the absolute
-//! limits of the rules on that metric drawn as horizontal lines and the failing speeds marked.
+//! Figures of parameter studies.
 //!
-//! Kept separate from the report figures (another branch) so they can be unified later.
+//! [`metric_vs_speed`]: a minimal SVG figure of one metric against speed (plotters, SVG
+//! backend), with the absolute limits of the rules on that metric drawn as horizontal lines and
+//! the failing speeds marked; kept separate from the report figures so they can be unified
+//! later. [`tune_utilisation`]: each rule's utilisation against the tuned parameter, with the
+//! utilisation = 1 line and the passing range shaded ([`crate::figures::svg::Chart`], like the
+//! report figures).
 
 use plotters::prelude::*;
 
 use super::Sweep;
+use super::tune::Tune;
+use crate::figures::Figure;
+use crate::figures::svg::{Chart, Curve, LimitLine, PALETTE, Shade};
 use crate::metrics;
 use crate::rules::{Limit, RuleSet};
 
@@ -128,4 +135,89 @@ pub fn metric_vs_speed(sweep: &Sweep, rules: &RuleSet, metric: &str) -> Option<S
         root.present().ok()?;
     }
     Some(svg)
+}
+
+/// The scale and unit a tuned parameter is drawn in: stiffness in MN/m, speed in km/h, others
+/// in SI.
+pub fn parameter_display(unit: &'static str) -> (f64, &'static str) {
+    match unit {
+        "N/m" => (1e-6, "MN/m"),
+        "m/s" => (3.6, "km/h"),
+        u => (1.0, u),
+    }
+}
+
+/// Each rule's utilisation (demand/capacity, > 1 fails) against the tuned parameter, at every
+/// value solved (samples, bisection and golden-section points, in order of value), with the
+/// line utilisation = 1 and the passing range (every deny rule passes) shaded. The abscissa is
+/// logarithmic when every value is positive (the samples are then spread geometrically).
+/// Rules without a utilisation at any value (skipped, or a lower limit of 0) have no series.
+pub fn tune_utilisation(t: &Tune) -> Figure {
+    let (scale, unit) = parameter_display(t.unit);
+    let x_label = if unit.is_empty() {
+        format!("{} (1)", t.key)
+    } else {
+        format!("{} ({unit})", t.key)
+    };
+    let mut c = Chart {
+        id: "fig-tune-utilisation".into(),
+        title: format!("Utilisation of each rule against {}", t.key),
+        x_label,
+        y_label: "utilisation = demand/capacity (1)".into(),
+        include_zero: true,
+        log_x: t.samples.iter().all(|s| s.value > 0.0),
+        limits: vec![LimitLine {
+            label: "utilisation = 1: the limit (above fails)".into(),
+            y: 1.0,
+            color: "#B00000",
+            x_range: None,
+        }],
+        ..Chart::default()
+    };
+    for (ri, id) in t.rules.iter().enumerate() {
+        let points: Vec<(f64, f64)> = t
+            .samples
+            .iter()
+            .filter_map(|s| s.utilisation[ri].map(|u| (s.value * scale, u)))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        c.curves.push(Curve {
+            label: id.clone(),
+            points,
+            color: PALETTE[c.curves.len() % PALETTE.len()],
+            dashed: false,
+            markers: true,
+        });
+    }
+    if let Some((lo, hi)) = &t.range {
+        let text = |v: f64| {
+            if unit.is_empty() {
+                crate::report::fmt::number(v * scale)
+            } else {
+                format!("{} {unit}", crate::report::fmt::number(v * scale))
+            }
+        };
+        c.shades.push(Shade {
+            label: format!(
+                "every deny rule passes: {} to {}",
+                text(lo.passing),
+                text(hi.passing)
+            ),
+            from: lo.passing * scale,
+            to: hi.passing * scale,
+            color: "#009E73",
+        });
+    } else {
+        c.title.push_str(" (no value passes)");
+    }
+    Figure {
+        id: c.id.clone(),
+        caption: format!(
+            "Utilisation of each rule at every value of {} solved by `trackcheck tune`; the shaded range is where every deny rule passes.",
+            t.key
+        ),
+        chart: c,
+    }
 }

@@ -748,6 +748,83 @@ mod tests {
         assert_eq!(e.get(0, 0).unwrap().status, Status::Skipped);
     }
 
+    /// Insertion loss against the baseline, closed form: scaling the girder acceleration by
+    /// `g` lowers every band level by `−20·log10 g`, so a design at 0.1× the baseline has
+    /// IL = 20 dB in every band with energy and passes `IL ≥ 10 dB` with utilisation
+    /// `10^((10 − 20)/20)`; at 0.5× it has 6.02 dB and fails with `10^(10/20)/2`. The baseline
+    /// against itself has exactly 0 dB and fails, with the reason; without a baseline (`check`)
+    /// and for a band range above the solver's frequency limit the rule is skipped.
+    #[test]
+    fn insertion_loss_rule() {
+        let il_rule = |from_hz, to_hz| {
+            rule(
+                "girder-acceleration-insertion-loss",
+                "insertion-loss.girder-acceleration",
+                Comparison::AtLeast,
+                Limit::InsertionLoss {
+                    quantity: crate::metrics::insertion::IlQuantity::GirderAcceleration,
+                    min_db: 10.0,
+                    from_hz,
+                    to_hz,
+                },
+                None,
+            )
+        };
+        let rs = set(vec![il_rule(1.0, 160.0), il_rule(200.0, 200.0)]);
+        let d = rpfs_design("a");
+        assert!(d.solver.max_frequency < 200.0 * 10f64.powf(0.05));
+        let tones = |g: f64| {
+            solution(
+                &d,
+                &Knobs {
+                    accel_tones: (g * 0.3, g * 0.2),
+                    ..Knobs::default()
+                },
+            )
+        };
+        let (sb, s1, s2) = (tones(1.0), tones(0.1), tones(0.5));
+        let cases = [
+            Case {
+                design: &d,
+                solution: &sb,
+            },
+            Case {
+                design: &d,
+                solution: &s1,
+            },
+            Case {
+                design: &d,
+                solution: &s2,
+            },
+        ];
+        let e = evaluate(&rs, &cases, Some(0), false);
+        let b = e.get(0, 0).unwrap();
+        assert_eq!(b.status, Status::Fail);
+        assert_eq!(b.measured.as_ref().unwrap().value, 0.0);
+        assert!(b.insertion_loss.unwrap().is_baseline);
+        assert!(b.reason.as_ref().unwrap().contains("baseline"));
+        assert!((b.utilisation.unwrap() - 10f64.sqrt()).abs() < 1e-12);
+        let f1 = e.get(1, 0).unwrap();
+        assert_eq!(f1.status, Status::Pass);
+        assert!((f1.measured.as_ref().unwrap().value - 20.0).abs() < 1e-9);
+        assert!((f1.utilisation.unwrap() - 10f64.powf(-0.5)).abs() < 1e-9);
+        assert!((f1.margin.unwrap() - 10.0).abs() < 1e-9);
+        assert!(f1.insertion_loss.unwrap().bands >= 2, "both tones' bands");
+        let f2 = e.get(2, 0).unwrap();
+        assert_eq!(f2.status, Status::Fail);
+        assert!((f2.measured.as_ref().unwrap().value - 20.0 * 2f64.log10()).abs() < 1e-9);
+        assert!((f2.utilisation.unwrap() - 10f64.sqrt() / 2.0).abs() < 1e-9);
+        // The 200 Hz band reaches 224 Hz, above this design's frequency limit.
+        let above = e.get(1, 1).unwrap();
+        assert_eq!(above.status, Status::Skipped);
+        assert!(above.reason.as_ref().unwrap().contains("solver.max-frequency"));
+        // Without a baseline (check) the rule is skipped, not failed.
+        let e = evaluate(&rs, &cases[1..2], None, false);
+        let f = e.get(0, 0).unwrap();
+        assert_eq!(f.status, Status::Skipped);
+        assert!(f.reason.as_ref().unwrap().contains("no baseline"));
+    }
+
     /// A lower limit of 0 (no bearing uplift) has no utilisation but a margin.
     #[test]
     fn lower_limit_zero() {

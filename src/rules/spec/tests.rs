@@ -186,3 +186,108 @@ fn reference_documents_registry() {
         );
     }
 }
+
+const IL_GOOD: &str = r#"
+rules:
+  - id: bearing-force-insertion-loss
+    title: t
+    document: d
+    comparison: ">="
+    limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}
+    severity: deny
+    warn-at: 0.9
+    confidence: project
+    help: h
+"#;
+
+/// An insertion-loss limit parses to its quantity, requirement and band range, names the
+/// insertion loss as its measure, and is relative (it needs a baseline).
+#[test]
+fn insertion_loss_rule() {
+    let rules = parse_file("r.yaml", IL_GOOD, &[]).unwrap();
+    let r = &rules[0];
+    assert!(matches!(
+        r.limit,
+        Limit::InsertionLoss {
+            quantity: crate::metrics::insertion::IlQuantity::BearingForce,
+            min_db,
+            from_hz,
+            to_hz,
+        } if min_db == 10.0 && from_hz == 31.5 && to_hz == 80.0
+    ));
+    assert_eq!(r.metric, "insertion-loss.bearing-force");
+    assert!(r.metric().is_none());
+    assert!(r.is_relative());
+    assert_eq!(r.unit(), Unit::Decibel);
+    assert_eq!(r.warn_at, Some(0.9));
+    // One band: the same centre twice; numbers are Hz.
+    let one = IL_GOOD.replace("{from: 31.5 Hz, to: 80 Hz}", "{from: 63, to: 63 Hz}");
+    let r = &parse_file("r.yaml", &one, &[]).unwrap()[0];
+    assert!(matches!(r.limit, Limit::InsertionLoss { from_hz, to_hz, .. } if from_hz == 63.0 && to_hz == 63.0));
+}
+
+/// Every bad insertion-loss form is reported in one pass, pointing into the file: an unknown
+/// quantity, a band outside 1–200 Hz, a frequency that is not a band centre, a reversed range,
+/// a limit not in dB, an upper-bound comparison, a `metric:` beside the limit, missing
+/// `quantity:`/`bands:`/`to:`, and a limit mixing forms.
+#[test]
+fn insertion_loss_diagnostics() {
+    let rule = |id: &str, comparison: &str, limit: &str, extra: &str| {
+        format!(
+            "  - id: {id}\n    title: t\n    document: d\n{extra}    comparison: \"{comparison}\"\n    limit: {limit}\n    severity: deny\n    confidence: project\n    help: h\n"
+        )
+    };
+    let text = [
+        rule("unknown-quantity", ">=", "{insertion-loss: 10 dB, quantity: bearing-forces, bands: {from: 31.5 Hz, to: 80 Hz}}", ""),
+        rule("outside", ">=", "{insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 0.5 Hz, to: 250 Hz}}", ""),
+        rule("not-a-centre", ">=", "{insertion-loss: 10 dB, quantity: girder-acceleration, bands: {from: 30 Hz, to: 80 Hz}}", ""),
+        rule("reversed", ">=", "{insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 80 Hz, to: 31.5 Hz}}", ""),
+        rule("not-db", ">=", "{insertion-loss: 10 %, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}", ""),
+        rule("upper", "<=", "{insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}", ""),
+        rule("with-metric", ">=", "{insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}", "    metric: bearing.force.band-level.max\n"),
+        rule("incomplete", ">=", "{insertion-loss: 10 dB}", ""),
+        rule("no-to", ">=", "{insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz}}", ""),
+        rule("mixed", ">=", "{insertion-loss: 10 dB, reduction: 10 %, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}", ""),
+        rule("quantity-without-il", ">=", "{reduction: 10 %, quantity: bearing-force}", "    metric: bearing.reaction.max\n"),
+    ]
+    .concat();
+    let text = format!("rules:\n{text}");
+    let e = parse_file("il.yaml", &text, &[]).unwrap_err();
+    let codes: Vec<_> = e
+        .problems
+        .iter()
+        .map(|p| p.code.trim_start_matches("trackcheck::rules::"))
+        .collect();
+    assert_eq!(
+        codes,
+        [
+            "unknown_quantity",
+            "bad_bands",
+            "bad_bands",
+            "bad_bands",
+            "bad_bands",
+            "limit_unit",
+            "impossible_comparison",
+            "insertion_loss_metric",
+            "missing",
+            "missing",
+            "missing",
+            "bad_limit",
+            "bad_limit",
+        ],
+        "{:#?}",
+        e.problems
+    );
+    let at = |i: usize| {
+        let l = &e.problems[i].labels[0];
+        &text[l.offset()..l.offset() + l.len()]
+    };
+    assert_eq!(at(0), "bearing-forces");
+    assert_eq!(at(1), "0.5 Hz");
+    assert_eq!(at(2), "250 Hz");
+    assert_eq!(at(3), "30 Hz");
+    assert_eq!(at(5), "10 %");
+    assert_eq!(at(6), "\"<=\"");
+    assert_eq!(at(7), "bearing.force.band-level.max");
+    insta::assert_snapshot!("insertion_loss_diagnostics", render(&e));
+}

@@ -102,3 +102,156 @@ fn tune_support_stiffness_bound_agrees_with_solves() {
     assert!(inside <= limit, "inside the bound: {inside} m");
     assert!(outside > limit, "outside the bound: {outside} m");
 }
+
+fn tc() -> assert_cmd::Command {
+    let mut c = assert_cmd::Command::cargo_bin("trackcheck").unwrap();
+    c.current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .env("COLUMNS", "100");
+    c
+}
+
+/// `trackcheck sweep` stdout (table) for the cheap Sheng track at three speeds with a strict
+/// unloading-rate rule: the rate grows with speed, 144 km/h fails (marked ✗, rule named) and
+/// the exit code is 1. See: issue 7.
+#[test]
+fn sweep_cli_table() {
+    let o = tc()
+        .args([
+            "sweep",
+            "presets/sheng2007-ballasted.yaml",
+            "--speed",
+            "36,72,144",
+            "--rules",
+            "tests/fixtures/sweep/sheng-unloading-strict.yaml",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let fails: Vec<&str> = out.lines().filter(|l| l.contains("FAIL")).collect();
+    assert_eq!(fails.len(), 1, "{out}");
+    assert!(fails[0].contains("144 km/h") && fails[0].contains("wheel-unloading"));
+    insta::assert_snapshot!("sweep_cli_table", out);
+}
+
+/// Reads `(coordinate, value)` pairs of the x (`text-anchor="middle"`) or y tick labels.
+fn ticks(doc: &roxmltree::Document, x: bool) -> Vec<(f64, f64)> {
+    let labels = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("tick-labels"))
+        .unwrap();
+    labels
+        .children()
+        .filter(|n| n.has_tag_name("text"))
+        .filter(|t| (t.attribute("text-anchor") == Some("middle")) == x)
+        .map(|t| {
+            let pos: f64 = t.attribute(if x { "x" } else { "y" }).unwrap().parse().unwrap();
+            let v: f64 = t.text().unwrap().replace('−', "-").parse().unwrap();
+            // y labels sit 4 px below their grid line.
+            (if x { pos } else { pos - 4.0 }, v)
+        })
+        .collect()
+}
+
+/// `trackcheck tune` stdout (table) on the one-wheel SSFS fixture (3 samples, 5 % tolerance:
+/// eight cheap solves), and its `--figure`: the rule's utilisation series has one point per
+/// value solved, in order of value; the utilisation = 1 line reads back as 1 through the y axis;
+/// the shaded passing range reads back, through the logarithmic x axis, as the bounds the
+/// table reports. See: issue 7.
+#[test]
+fn tune_cli_table_and_figure() {
+    let dir = std::env::temp_dir().join(format!("trackcheck-tune-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("u.svg");
+    let o = tc()
+        .args([
+            "tune",
+            "tests/fixtures/sweep/ssfs-one-wheel.yaml",
+            "--vary",
+            "support.stiffness=2e6:3e7",
+            "--rules",
+            "tests/fixtures/sweep/rail-displacement-4mm.yaml",
+            "--samples",
+            "3",
+            "--tolerance",
+            "0.05",
+            "--no-refine",
+        ])
+        .arg("--figure")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8(o.stdout).unwrap();
+    insta::assert_snapshot!("tune_cli_table", out);
+
+    // The bounds as the table states them, in MN/m.
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("Every deny rule passes"))
+        .unwrap();
+    let bounds: Vec<f64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert_eq!(bounds.len(), 2, "{line}");
+    let solved = out.lines().filter(|l| l.contains(" MN/m ┆")).count();
+
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let title = |n: &roxmltree::Node| {
+        n.children()
+            .find(|c| c.has_tag_name("title"))
+            .and_then(|t| t.text())
+            .unwrap_or_default()
+            .to_string()
+    };
+    let num = |n: &roxmltree::Node, a: &str| -> f64 { n.attribute(a).unwrap().parse().unwrap() };
+    let map = |t: &[(f64, f64)], log: bool| {
+        let f = |v: f64| if log { v.log10() } else { v };
+        let ((p0, v0), (p1, v1)) = (t[0], t[t.len() - 1]);
+        let b = (f(v1) - f(v0)) / (p1 - p0);
+        let a = f(v0) - b * p0;
+        move |p: f64| {
+            let v = a + b * p;
+            if log { 10f64.powf(v) } else { v }
+        }
+    };
+    let fx = map(&ticks(&doc, true), true);
+    let fy = map(&ticks(&doc, false), false);
+
+    let series: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("series"))
+        .collect();
+    assert_eq!(series.len(), 1);
+    assert_eq!(title(&series[0]), "rail-displacement");
+    let xs: Vec<f64> = series[0]
+        .descendants()
+        .filter(|n| n.has_tag_name("circle"))
+        .map(|c| fx(num(&c, "cx")))
+        .collect();
+    assert_eq!(xs.len(), solved, "one point per value solved");
+    assert!(xs.windows(2).all(|w| w[0] < w[1]));
+    assert!((xs[0] / 2.0 - 1.0).abs() < 0.01 && (xs[xs.len() - 1] / 30.0 - 1.0).abs() < 0.01);
+
+    let limit = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("limit"))
+        .unwrap();
+    assert!(title(&limit).contains("utilisation = 1"));
+    let l = limit.children().find(|c| c.has_tag_name("line")).unwrap();
+    assert!((fy(num(&l, "y1")) - 1.0).abs() < 0.005);
+
+    let shade = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("shade"))
+        .expect("the passing range is shaded");
+    let r = shade.children().find(|c| c.has_tag_name("rect")).unwrap();
+    let (a, b) = (fx(num(&r, "x")), fx(num(&r, "x") + num(&r, "width")));
+    // The table's bounds have three significant figures.
+    assert!((a / bounds[0] - 1.0).abs() < 0.005, "{a} vs {}", bounds[0]);
+    assert!((b / bounds[1] - 1.0).abs() < 0.005, "{b} vs {}", bounds[1]);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -15,8 +15,9 @@ measured value, the limit, the utilisation (measured/limit for an upper limit, l
 for a lower one), the margin and where it occurs, and the verdict: pass, pass with warnings, \
 or fail.\n\n\
 A rule warns when its utilisation reaches its `warn-at` threshold (0.9 for most shipped \
-rules), or when a `severity: warn` rule fails. Relative rules need a baseline and are \
-skipped here; use `trackcheck compare`.\n\n\
+rules), or when a `severity: warn` rule fails. Relative rules (a reduction or an insertion \
+loss against a baseline design) need a baseline and are skipped here, with the reason; use \
+`trackcheck compare`.\n\n\
 Without --rules the built-in rules/metro-elevated.yaml is used. Fastener forces are \
 reported per rail seat: half the merged two-rail model force.";
 

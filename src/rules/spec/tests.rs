@@ -291,3 +291,22 @@ fn insertion_loss_diagnostics() {
     assert_eq!(at(7), "bearing.force.band-level.max");
     insta::assert_snapshot!("insertion_loss_diagnostics", render(&e));
 }
+
+/// Every example rule file (examples/rules/) loads with zero diagnostics.
+#[test]
+fn example_rule_files_load() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/rules");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "yaml") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let name = p.display().to_string();
+            if let Err(e) = parse_file(&name, &text, &[]) {
+                panic!("{}", render(&e));
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 1);
+}

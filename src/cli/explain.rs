@@ -66,11 +66,15 @@ fn rule_text(r: &Rule) -> String {
     let mut lines = vec![
         format!("{} — {}", r.id, r.title),
         String::new(),
-        format!(
-            "Requirement: {} {}",
-            r.measure_title(),
-            report::requirement(r)
-        ),
+        if r.insertion_loss().is_some() {
+            format!("Requirement: {}", report::requirement(r))
+        } else {
+            format!(
+                "Requirement: {} {}",
+                r.measure_title(),
+                report::requirement(r)
+            )
+        },
         format!("Document:    {}", r.document),
     ];
     if let Some(c) = &r.clause {
@@ -138,6 +142,16 @@ pub fn run(args: &ExplainArgs, ui: &Ui) -> ExitCode {
         rule_text(r)
     } else if let Some(m) = metrics::find(&args.id) {
         metric_text(m)
+    } else if let Some(q) = crate::metrics::insertion::IlQuantity::ALL
+        .into_iter()
+        .find(|q| q.measure_id() == args.id)
+    {
+        let mut s = format!("Measured `{}`: {}\n\n", q.measure_id(), q.measure_title());
+        for para in q.measure_doc().split('\n') {
+            s.push_str(&wrap(para, 96, "  "));
+            s.push('\n');
+        }
+        s
     } else {
         let candidates = set
             .rules

@@ -29,7 +29,7 @@ fn rules() -> RuleSet {
     spec::load(&[(RULES.to_string(), text)]).unwrap()
 }
 
-fn il_table<'a>(j: &'a Value, q: IlQuantity) -> &'a Value {
+fn il_table(j: &Value, q: IlQuantity) -> &Value {
     j["insertion_loss"]
         .as_array()
         .unwrap()
@@ -79,7 +79,8 @@ fn finding<'a>(j: &'a Value, rule: &str, design: &str) -> &'a Value {
 /// the rule passes exactly when it reaches 10 dB (the fixture's ranges give one pass and one
 /// fail). DBB against itself has 0 dB in every band and fails the 10 dB requirement, saying
 /// why; a range above the solver's frequency limit is skipped with the reason; `check` (no
-/// baseline) skips every insertion-loss rule. Every report format states the requirement.
+/// baseline) skips every insertion-loss rule. Every report format states the requirement
+/// (the Markdown report is also a snapshot).
 #[test]
 fn insertion_loss_rules_follow_the_reported_tables() {
     let dir = std::env::temp_dir().join(format!("trackcheck-il-{}", std::process::id()));
@@ -135,7 +136,11 @@ fn insertion_loss_rules_follow_the_reported_tables() {
         let table = il_table(&j, quantity);
         let (min, band) = table_min(table, ssfs, from_hz, to_hz);
         let measured = f["measured"]["value"].as_f64().unwrap();
-        assert!((measured - min).abs() < 1e-4, "{}: {measured} vs {min}", r.id);
+        assert!(
+            (measured - min).abs() < 1e-4,
+            "{}: {measured} vs {min}",
+            r.id
+        );
         assert_eq!(f["insertion_loss"]["worst_band_hz"].as_f64(), Some(band));
         let passes = min >= min_db;
         assert_eq!(f["status"] == "fail", !passes, "{}: {f}", r.id);
@@ -191,7 +196,12 @@ fn insertion_loss_rules_follow_the_reported_tables() {
     });
     let required = "IL ≥ 10.0 dB in every band 31.5–80 Hz";
     let worst = rep.finding("bearing-il-31-80", ssfs).unwrap();
-    let band = worst.insertion_loss.as_ref().unwrap().worst_band_text.clone();
+    let band = worst
+        .insertion_loss
+        .as_ref()
+        .unwrap()
+        .worst_band_text
+        .clone();
     for format in [
         Format::Table,
         Format::Markdown,
@@ -217,6 +227,10 @@ fn insertion_loss_rules_follow_the_reported_tables() {
             flat.contains(&format!("worst band {want_band}")),
             "{format:?}: no worst band {want_band}"
         );
+        if format == Format::Markdown {
+            // The user-visible text of insertion-loss findings, for review.
+            insta::assert_snapshot!("insertion_loss_compare_markdown", text);
+        }
     }
 
     // `check` has no baseline: insertion-loss rules are skipped with the reason.
@@ -231,7 +245,12 @@ fn insertion_loss_rules_follow_the_reported_tables() {
         assert!(f["reason"].as_str().unwrap().contains("no baseline"), "{f}");
     }
 
-    check_figure(&std::fs::read_to_string(&svg_path).unwrap(), &rep, ssfs, dbb);
+    check_figure(
+        &std::fs::read_to_string(&svg_path).unwrap(),
+        &rep,
+        ssfs,
+        dbb,
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -298,7 +317,11 @@ fn check_figure(svg: &str, rep: &report::Report, design: &str, baseline: &str) {
         .descendants()
         .filter(|n| n.attribute("class") == Some("series"))
         .collect();
-    assert_eq!(series.len(), 1, "one series per design other than the baseline");
+    assert_eq!(
+        series.len(),
+        1,
+        "one series per design other than the baseline"
+    );
     assert_eq!(title(&series[0]), format!("{design} vs {baseline}"));
     let points: Vec<(f64, f64)> = series[0]
         .descendants()
@@ -342,7 +365,10 @@ fn check_figure(svg: &str, rep: &report::Report, design: &str, baseline: &str) {
         ("bearing-il-50-80", 50.0, 80.0),
     ] {
         let l = line(&format!("(rule {rule})"));
-        assert!(title(limits.iter().find(|g| title(g).contains(rule)).unwrap()).contains("required IL ≥ 10.0 dB"));
+        assert!(
+            title(limits.iter().find(|g| title(g).contains(rule)).unwrap())
+                .contains("required IL ≥ 10.0 dB")
+        );
         assert!((fy(num(&l, "y1")) - 10.0).abs() < 0.02, "{rule}");
         assert_eq!(num(&l, "y1"), num(&l, "y2"));
         let (a, b) = (fx(num(&l, "x1")), fx(num(&l, "x2")));

@@ -146,7 +146,11 @@ fn ticks(doc: &roxmltree::Document, x: bool) -> Vec<(f64, f64)> {
         .filter(|n| n.has_tag_name("text"))
         .filter(|t| (t.attribute("text-anchor") == Some("middle")) == x)
         .map(|t| {
-            let pos: f64 = t.attribute(if x { "x" } else { "y" }).unwrap().parse().unwrap();
+            let pos: f64 = t
+                .attribute(if x { "x" } else { "y" })
+                .unwrap()
+                .parse()
+                .unwrap();
             let v: f64 = t.text().unwrap().replace('−', "-").parse().unwrap();
             // y labels sit 4 px below their grid line.
             (if x { pos } else { pos - 4.0 }, v)

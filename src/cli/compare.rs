@@ -330,13 +330,9 @@ fn write_il_figure(
     solutions: &[Solution],
     baseline: usize,
 ) -> bool {
-    let Some(fig) = crate::figures::insertion_loss_figure(
-        designs,
-        solutions,
-        baseline,
-        quantity,
-        Some(rules),
-    ) else {
+    let Some(fig) =
+        crate::figures::insertion_loss_figure(designs, solutions, baseline, quantity, Some(rules))
+    else {
         eprintln!(
             "note: no design other than the baseline has a {}; no figure written",
             quantity.title()

@@ -123,7 +123,11 @@ fn rule_text(r: &Rule) -> String {
     match r.metric() {
         Some(m) => s.push_str(&metric_text(m)),
         None => {
-            s.push_str(&format!("Measured `{}`: {}\n\n", r.metric, r.measure_title()));
+            s.push_str(&format!(
+                "Measured `{}`: {}\n\n",
+                r.metric,
+                r.measure_title()
+            ));
             for para in r.measure_doc().split('\n') {
                 s.push_str(&wrap(para, 96, "  "));
                 s.push('\n');

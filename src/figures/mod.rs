@@ -438,11 +438,9 @@ pub fn insertion_loss_figure(
         if i == baseline {
             continue;
         }
-        let Some(il) = insertion::of_designs(
-            quantity,
-            (&designs[baseline], &solutions[baseline]),
-            (d, s),
-        ) else {
+        let Some(il) =
+            insertion::of_designs(quantity, (&designs[baseline], &solutions[baseline]), (d, s))
+        else {
             continue;
         };
         let points = il

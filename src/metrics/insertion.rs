@@ -208,10 +208,7 @@ pub fn bands_in_range(from_hz: f64, to_hz: f64) -> Vec<f64> {
 pub fn missing_bands(il: &[IlBand], from_hz: f64, to_hz: f64) -> Vec<f64> {
     bands_in_range(from_hz, to_hz)
         .into_iter()
-        .filter(|&c| {
-            !il.iter()
-                .any(|b| (b.band.nominal_hz - c).abs() <= 1e-9 * c)
-        })
+        .filter(|&c| !il.iter().any(|b| (b.band.nominal_hz - c).abs() <= 1e-9 * c))
         .collect()
 }
 

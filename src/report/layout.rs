@@ -36,6 +36,9 @@ fn cell_for(report: &Report, rule: &str, design: &str) -> String {
     };
     let base = match (&f.reduction, &f.measured) {
         (Some(r), _) if r.is_baseline => "0 % (baseline)".to_string(),
+        (None, Some(m)) if f.insertion_loss.as_ref().is_some_and(|il| il.is_baseline) => {
+            format!("{} (baseline)", m.text)
+        }
         (Some(r), _) => r.achieved_text.clone(),
         (None, Some(m)) => m.text.clone(),
         (None, None) => "n/a".into(),
@@ -105,7 +108,11 @@ pub fn sections(report: &Report) -> Vec<Section> {
     out.push(Section {
         title: if report.kind == Kind::Compare { "Ranking".into() } else { "Verdict".into() },
         level: 2,
-        paragraphs: vec!["Per rule: the measured value (relative rules: the reduction against the baseline); ✗ fails, ! warns.".into()],
+        paragraphs: vec![if report.findings.iter().any(|f| f.insertion_loss.is_some()) {
+            "Per rule: the measured value (relative rules: the reduction against the baseline; insertion-loss rules: the insertion loss of the worst band of the rule's range); ✗ fails, ! warns.".into()
+        } else {
+            "Per rule: the measured value (relative rules: the reduction against the baseline); ✗ fails, ! warns.".into()
+        }],
         grid: Some(Grid { header, rows, numeric }),
         bullets: report
             .findings

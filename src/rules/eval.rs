@@ -817,7 +817,13 @@ mod tests {
         // The 200 Hz band reaches 224 Hz, above this design's frequency limit.
         let above = e.get(1, 1).unwrap();
         assert_eq!(above.status, Status::Skipped);
-        assert!(above.reason.as_ref().unwrap().contains("solver.max-frequency"));
+        assert!(
+            above
+                .reason
+                .as_ref()
+                .unwrap()
+                .contains("solver.max-frequency")
+        );
         // Without a baseline (check) the rule is skipped, not failed.
         let e = evaluate(&rs, &cases[1..2], None, false);
         let f = e.get(0, 0).unwrap();

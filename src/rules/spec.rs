@@ -678,7 +678,7 @@ fn band_centre(cx: &mut Ctx<'_>, q: &Spanned<Quantity<dim::Frequency>>) -> Optio
     use crate::metrics::insertion::{IL_MAX_BAND_HZ, NOMINAL_BANDS_HZ};
     let f = q.value.si;
     let range_help = "insertion losses are given in the one-third-octave bands 1–200 Hz (ISO 266 nominal centres: 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, … 160, 200 Hz)";
-    if !(f >= NOMINAL_BANDS_HZ[0] * (1.0 - 1e-9) && f <= IL_MAX_BAND_HZ * (1.0 + 1e-9)) {
+    if !(NOMINAL_BANDS_HZ[0] * (1.0 - 1e-9)..=IL_MAX_BAND_HZ * (1.0 + 1e-9)).contains(&f) {
         cx.err(
             "bad_bands",
             format!(
@@ -691,7 +691,10 @@ fn band_centre(cx: &mut Ctx<'_>, q: &Spanned<Quantity<dim::Frequency>>) -> Optio
         );
         return None;
     }
-    if let Some(&c) = NOMINAL_BANDS_HZ.iter().find(|&&c| (c - f).abs() <= 1e-6 * c) {
+    if let Some(&c) = NOMINAL_BANDS_HZ
+        .iter()
+        .find(|&&c| (c - f).abs() <= 1e-6 * c)
+    {
         return Some(c);
     }
     let above = NOMINAL_BANDS_HZ.iter().position(|&c| c > f).unwrap_or(0);
@@ -722,7 +725,11 @@ fn insertion_loss_limit(
     removed: &[String],
 ) -> Option<Limit> {
     use crate::metrics::insertion::IlQuantity;
-    let was_removed = |key: &str| removed.iter().any(|p| p == &format!("{prefix}.limit.{key}"));
+    let was_removed = |key: &str| {
+        removed
+            .iter()
+            .any(|p| p == &format!("{prefix}.limit.{key}"))
+    };
     let form = "write `limit: {insertion-loss: 10 dB, quantity: bearing-force, bands: {from: 31.5 Hz, to: 80 Hz}}`";
     let quantities: Vec<String> = IlQuantity::ALL
         .iter()
@@ -816,7 +823,9 @@ fn insertion_loss_limit(
                     "an insertion-loss limit needs `bands:`",
                     at,
                     "no `bands:`",
-                    Some(format!("{form}; `from` and `to` are nominal one-third-octave band centres")),
+                    Some(format!(
+                        "{form}; `from` and `to` are nominal one-third-octave band centres"
+                    )),
                 );
             }
         }

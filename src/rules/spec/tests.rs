@@ -223,7 +223,9 @@ fn insertion_loss_rule() {
     // One band: the same centre twice; numbers are Hz.
     let one = IL_GOOD.replace("{from: 31.5 Hz, to: 80 Hz}", "{from: 63, to: 63 Hz}");
     let r = &parse_file("r.yaml", &one, &[]).unwrap()[0];
-    assert!(matches!(r.limit, Limit::InsertionLoss { from_hz, to_hz, .. } if from_hz == 63.0 && to_hz == 63.0));
+    assert!(
+        matches!(r.limit, Limit::InsertionLoss { from_hz, to_hz, .. } if from_hz == 63.0 && to_hz == 63.0)
+    );
 }
 
 /// Every bad insertion-loss form is reported in one pass, pointing into the file: an unknown

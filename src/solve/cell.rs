@@ -74,6 +74,8 @@ pub(crate) struct Point {
     pub(crate) m_hi: i64,
     /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi`, evaluated once here for every product.
     g_band: Vec<c64>,
+    /// `e^{iβ*·s_l}` for every wheel `l` (`β* = ω/c`): the ω-dependent part of the load phases.
+    travel: Vec<c64>,
 }
 
 /// Per-design constant tables shared by all products.
@@ -180,48 +182,20 @@ pub(crate) fn setup_point(
         what: "lower-structure",
         freq_hz,
     })?;
-    // R̂ = (1/N)·W^H (E^H R E) W.
-    let x: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * grid.d).collect();
-    let ph: Vec<c64> = x
-        .iter()
-        .map(|&xi| c64::from_polar(1.0, beta_star * xi))
-        .collect();
-    let mut a = Mat::<c64>::zeros(n, n);
-    let mut row = vec![ZERO; n];
-    for i in 0..n {
-        for j in 0..n {
-            row[j] = ph[i] * resp.r[(i, j)] * ph[j].conj();
-        }
-        tables.fft_inv.process(&mut row);
-        for j in 0..n {
-            a[(i, j)] = row[j];
-        }
-    }
-    let mut col = vec![ZERO; n];
-    let inv_n = 1.0 / n as f64;
-    for j in 0..n {
-        for i in 0..n {
-            col[i] = a[(i, j)];
-        }
-        tables.fft_fwd.process(&mut col);
-        for i in 0..n {
-            a[(i, j)] = col[i] * inv_n;
-        }
-    }
+    let mut a = dft_basis(&resp.r, beta_star, grid, tables);
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
     let mut a_tilde = a.partial_piv_lu().inverse();
     for j in 0..n {
-        for i in 0..n {
-            let v = a_tilde[(i, j)] * n as f64;
+        for v in a_tilde.col_as_slice_mut(j) {
+            *v *= n as f64;
             if !v.is_finite() {
                 return Err(SolveError::Singular {
                     what: "cell",
                     freq_hz,
                 });
             }
-            a_tilde[(i, j)] = v;
         }
     }
     let k = grid.k_max as i64;
@@ -231,9 +205,15 @@ pub(crate) fn setup_point(
     let g_band = (m_lo..=m_hi)
         .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
         .collect();
+    let travel = tables
+        .offsets
+        .iter()
+        .map(|&s| c64::from_polar(1.0, beta_star * s))
+        .collect();
     Ok(Point {
         omega,
         g_band,
+        travel,
         a_tilde,
         lambda,
         kf_inv: 1.0 / kf,
@@ -243,50 +223,80 @@ pub(crate) fn setup_point(
     })
 }
 
+/// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch
+/// of row transforms and one batch of column transforms.
+fn dft_basis(r: &Mat<c64>, beta_star: f64, grid: &Grid, tables: &Tables) -> Mat<c64> {
+    let n = grid.n;
+    let ph: Vec<c64> = (0..n)
+        .map(|i| c64::from_polar(1.0, beta_star * (i as f64 + 0.5) * grid.d))
+        .collect();
+    // Column-major R scaled by the phases: column j holds ph_i·R_ij·conj(ph_j); transposed so
+    // that each row of E^H R E is contiguous for the batched inverse transform.
+    let mut rows = vec![ZERO; n * n];
+    for j in 0..n {
+        let pj = ph[j].conj();
+        for (i, v) in r.col_as_slice(j).iter().enumerate() {
+            rows[i * n + j] = ph[i] * v * pj;
+        }
+    }
+    tables.fft_inv.process(&mut rows);
+    let mut cols = vec![ZERO; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            cols[j * n + i] = rows[i * n + j];
+        }
+    }
+    tables.fft_fwd.process(&mut cols);
+    let inv_n = 1.0 / n as f64;
+    Mat::from_fn(n, n, |i, j| cols[j * n + i] * inv_n)
+}
+
 /// Scratch buffers of one worker.
 pub(crate) struct Scratch {
-    s: Vec<c64>,
-    g: Vec<c64>,
     b: Vec<c64>,
     d: Vec<c64>,
-    a: Vec<c64>,
+    /// Group buffers of [`apply_group`]: travel phases `J × G`, folded sums `S` and brackets,
+    /// both `(2K+1) × G` (one contiguous column per grid point).
+    group_a: Vec<c64>,
+    group_s: Vec<c64>,
+    group_bracket: Vec<c64>,
 }
 
 impl Scratch {
-    pub(crate) fn new(grid: &Grid, wheels: usize) -> Self {
+    /// Buffers for products over groups of at most `group` grid points.
+    pub(crate) fn new(grid: &Grid, wheels: usize, group: usize) -> Self {
         Scratch {
-            s: vec![ZERO; grid.slots()],
-            g: vec![ZERO; grid.slots()],
             b: vec![ZERO; grid.n],
             d: vec![ZERO; grid.n],
-            a: vec![ZERO; wheels],
+            group_a: vec![ZERO; wheels * group],
+            group_s: vec![ZERO; group * grid.slots()],
+            group_bracket: vec![ZERO; group * grid.slots()],
         }
     }
 }
 
-/// Folds the moving loads at one ω into `B` and solves the cell: leaves `S_m`, `Ĝ(β_m)` in
-/// `sc.s`, `sc.g` and `D = (1/c)·Ã·B` in `sc.d`.
+/// Folds the moving loads at one ω into `B` (left in `sc.b`) and solves the cell:
+/// `D = (1/c)·Ã·B` in `sc.d`.
 ///
 /// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
 /// of each load's phase, applied once per product by [`Tables::premultiply`].
 fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
     let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
-    let beta_star = pt.omega / grid.c;
-    for (l, a) in sc.a.iter_mut().enumerate() {
-        *a = c64::from_polar(1.0, beta_star * tables.offsets[l]);
-    }
-    sc.b.iter_mut().for_each(|v| *v = ZERO);
+    sc.b.fill(ZERO);
+    let mut r = pt.m_lo.rem_euclid(n as i64) as usize;
     for m in pt.m_lo..=pt.m_hi {
         let slot = (m + kk) as usize;
         let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
             .iter()
-            .zip(&sc.a)
+            .zip(&pt.travel)
             .map(|(p, a)| p * a)
             .sum();
         let g = pt.g_band[(m - pt.m_lo) as usize];
-        sc.s[slot] = s;
-        sc.g[slot] = g;
-        sc.b[m.rem_euclid(n as i64) as usize] += g * s * tables.half_phase[slot];
+        sc.b[r] += g * s * tables.half_phase[slot];
+        r += 1;
+        if r == n {
+            r = 0;
+        }
     }
     let inv_c = 1.0 / grid.c;
     let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
@@ -301,40 +311,111 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
     );
 }
 
-/// Adds this ω's contribution to the rail displacement under every wheel, harmonic `k` (slot
-/// `k + K`), before the `ω ↔ −ω` symmetrisation and without the ω-independent output phase
-/// `e^{i2πk·s_j/L}` (applied once by [`Tables::postmultiply`]).
-pub(crate) fn apply_point(
+/// Adds the contributions of the grid points `pts` (consecutive ω) to the rail displacement
+/// under every wheel, harmonic `k` (harmonic-major `(2K+1) × J`, slot `k + K`), before the
+/// `ω ↔ −ω` symmetrisation and without the ω-independent output phase `e^{i2πk·s_j/L}` (applied
+/// once by [`Tables::postmultiply`]).
+///
+/// Per point the work is the fold of the loads into `B`, `D = (1/c)·Ã·B` and the bracket
+/// `Ĝ_k·(S_k/c − e^{−iπk/N}·D_{k mod N}/L)·Δω/2π` of every harmonic in its band. The two
+/// products with the wheel phases, `S_k(ω) = Σ_l P̃_{l,k}·e^{iβ*s_l}` and
+/// `u_{j,k} += Σ_ω bracket_k(ω)·e^{−iβ*s_j}`, are done for the whole group as two matrix
+/// products over the union of the points' bands (a point contributes zero outside its band).
+pub(crate) fn apply_group(
     grid: &Grid,
     tables: &Tables,
-    pt: &Point,
+    pts: &[Point],
     pt_in: &[c64],
     out: &mut [c64],
     sc: &mut Scratch,
 ) {
-    if pt.m_lo > pt.m_hi {
+    let active = || pts.iter().filter(|p| p.m_lo <= p.m_hi);
+    let (Some(lo), Some(hi)) = (
+        active().map(|p| p.m_lo).min(),
+        active().map(|p| p.m_hi).max(),
+    ) else {
         return;
-    }
-    load_and_solve(grid, tables, pt, pt_in, sc);
-    let (kk, n, wheels) = (grid.k_max as i64, grid.n as i64, tables.wheels());
+    };
+    let (kk, n, wheels, g_n) = (grid.k_max as i64, grid.n, tables.wheels(), pts.len());
+    let width = (hi - lo + 1) as usize;
+    let slot_lo = (lo + kk) as usize;
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
-    for a in sc.a.iter_mut() {
-        *a = a.conj();
+    for (g, pt) in pts.iter().enumerate() {
+        sc.group_a[g * wheels..(g + 1) * wheels].copy_from_slice(&pt.travel);
     }
-    for k in pt.m_lo..=pt.m_hi {
-        let slot = (k + kk) as usize;
-        let bracket = sc.g[slot]
-            * (sc.s[slot] * inv_c
-                - inv_l * tables.half_phase[slot].conj() * sc.d[k.rem_euclid(n) as usize])
-            * w;
-        for (o, a) in out[slot * wheels..(slot + 1) * wheels]
-            .iter_mut()
-            .zip(&sc.a)
-        {
-            *o += bracket * a;
+    let a = faer::MatRef::from_column_major_slice(&sc.group_a[..wheels * g_n], wheels, g_n);
+    let loads = faer::MatRef::from_column_major_slice(
+        &pt_in[slot_lo * wheels..(slot_lo + width) * wheels],
+        wheels,
+        width,
+    );
+    // Sᵀ (width × G, one contiguous column per point) = loadsᵀ·A.
+    let s_t = faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..width * g_n], width, g_n);
+    faer::linalg::matmul::matmul(
+        s_t,
+        faer::Accum::Replace,
+        loads.transpose(),
+        a,
+        c64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
+    let half = &tables.half_phase[slot_lo..slot_lo + width];
+    for (g, pt) in pts.iter().enumerate() {
+        let bracket = &mut sc.group_bracket[g * width..(g + 1) * width];
+        if pt.m_lo > pt.m_hi {
+            bracket.fill(ZERO);
+            continue;
+        }
+        let (c0, c1) = ((pt.m_lo - lo) as usize, (pt.m_hi - lo) as usize + 1);
+        bracket[..c0].fill(ZERO);
+        bracket[c1..].fill(ZERO);
+        let s = &sc.group_s[g * width + c0..g * width + c1];
+        let half = &half[c0..c1];
+        let r0 = pt.m_lo.rem_euclid(n as i64) as usize;
+        sc.b.fill(ZERO);
+        let mut r = r0;
+        for ((gm, s), h) in pt.g_band.iter().zip(s).zip(half) {
+            sc.b[r] += gm * s * h;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
+        }
+        let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
+        let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
+        faer::linalg::matmul::matmul(
+            d,
+            faer::Accum::Replace,
+            pt.a_tilde.as_ref(),
+            b,
+            c64::new(inv_c, 0.0),
+            faer::Par::Seq,
+        );
+        let mut r = r0;
+        for (((o, gm), s), h) in bracket[c0..c1].iter_mut().zip(&pt.g_band).zip(s).zip(half) {
+            *o = gm * (s * inv_c - inv_l * h.conj() * sc.d[r]) * w;
+            r += 1;
+            if r == n {
+                r = 0;
+            }
         }
     }
+    let bracket_t =
+        faer::MatRef::from_column_major_slice(&sc.group_bracket[..width * g_n], width, g_n);
+    let o = faer::MatMut::from_column_major_slice_mut(
+        &mut out[slot_lo * wheels..(slot_lo + width) * wheels],
+        wheels,
+        width,
+    );
+    faer::linalg::matmul::matmul(
+        o,
+        faer::Accum::Add,
+        a.conjugate(),
+        bracket_t.transpose(),
+        c64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
 }
 
 /// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every

@@ -66,7 +66,7 @@ pub struct CompareArgs {
     /// The quantity of --figure: `bearing-force` (left bearing force) or `girder-acceleration`
     /// (girder mid-span acceleration). Default: the quantity of the first insertion-loss rule,
     /// else `bearing-force`.
-    #[arg(long, value_name = "QUANTITY")]
+    #[arg(long, value_name = "QUANTITY", requires = "figure")]
     pub figure_quantity: Option<String>,
 
     /// Common report options.

@@ -468,8 +468,9 @@ pub fn insertion_loss_figure(
             && q == quantity
         {
             let edge = 10f64.powf(0.05);
-            let lo = insertion::exact_centre_hz(from_hz).expect("validated band") / edge;
-            let hi = insertion::exact_centre_hz(to_hz).expect("validated band") * edge;
+            // Validated rules name nominal centres; a rule built in code may not.
+            let lo = insertion::exact_centre_hz(from_hz).unwrap_or(from_hz) / edge;
+            let hi = insertion::exact_centre_hz(to_hz).unwrap_or(to_hz) * edge;
             c.limits.push(LimitLine {
                 label: format!(
                     "required {} (rule {})",

@@ -1,5 +1,7 @@
-//! A small, deterministic SVG line-chart writer: linear axes with "nice" ticks, polylines,
-//! horizontal limit lines with their names, a categorical axis for band plots, and a legend.
+//! A small, deterministic SVG line-chart writer: linear or logarithmic axes with "nice" ticks,
+//! polylines, horizontal limit lines (over the whole width or an abscissa range) with their
+//! names, shaded abscissa intervals, a categorical axis for band plots, and a legend (one
+//! column when a label is too long for two).
 //!
 //! Written by hand rather than with a plotting crate so that the output needs no font files,
 //! every element carries an `id`/`class`/`<title>` that tests and readers can find, and the same
@@ -148,7 +150,22 @@ impl Chart {
     /// The chart as a standalone SVG document (no XML declaration, so it can be inlined).
     pub fn to_svg(&self) -> String {
         let n_legend = self.curves.len() + self.limits.len() + self.shades.len();
-        let legend_rows = n_legend.div_ceil(2);
+        // Two legend columns, or one when a label would not fit in half the width (about 6.5
+        // px per character at 12 px).
+        let longest = self
+            .curves
+            .iter()
+            .map(|c| c.label.chars().count())
+            .chain(self.limits.iter().map(|l| l.label.chars().count()))
+            .chain(self.shades.iter().map(|h| h.label.chars().count()))
+            .max()
+            .unwrap_or(0);
+        let columns = if (longest as f64) * 6.5 + 30.0 > (W - LEFT - RIGHT) / 2.0 {
+            1
+        } else {
+            2
+        };
+        let legend_rows = n_legend.div_ceil(columns);
         let legend_h = 18.0 * legend_rows as f64 + 8.0;
         let height = H + legend_h;
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
@@ -444,8 +461,8 @@ impl Chart {
                     .map(|h| (h.label.as_str(), h.color, "shade")),
             );
         for (i, (label, color, dash)) in entries.enumerate() {
-            let x = LEFT + (i % 2) as f64 * (pw / 2.0);
-            let y = H + 12.0 + 18.0 * (i / 2) as f64;
+            let x = LEFT + (i % columns) as f64 * (pw / 2.0);
+            let y = H + 12.0 + 18.0 * (i / columns) as f64;
             if dash == "shade" {
                 s.push_str(&format!(
                     "<rect x=\"{}\" y=\"{}\" width=\"24\" height=\"10\" fill=\"{color}\" fill-opacity=\"0.15\"/><text x=\"{}\" y=\"{}\">{}</text>\n",

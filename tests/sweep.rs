@@ -259,3 +259,15 @@ fn tune_cli_table_and_figure() {
     assert!((b / bounds[1] - 1.0).abs() < 0.005, "{b} vs {}", bounds[1]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `sweep --help` and `tune --help` (user-visible text, for review: the `--figure` options).
+#[test]
+fn sweep_and_tune_help() {
+    for cmd in ["sweep", "tune"] {
+        let o = tc().args([cmd, "--help"]).output().unwrap();
+        assert_eq!(o.status.code(), Some(0));
+        let out = String::from_utf8(o.stdout).unwrap();
+        assert!(out.contains("--figure <FILE.svg>"), "{out}");
+        insta::assert_snapshot!(format!("help_{cmd}"), out);
+    }
+}

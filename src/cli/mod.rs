@@ -97,8 +97,10 @@ pub enum Command {
     #[command(long_about = compare::LONG_ABOUT, after_help = compare::AFTER_HELP)]
     Compare(compare::CompareArgs),
     /// Solve designs over a range of train speeds: every metric against speed.
+    #[command(long_about = sweep::LONG_ABOUT)]
     Sweep(sweep::SweepArgs),
     /// Find the range of one design parameter over which every rule passes.
+    #[command(long_about = tune::LONG_ABOUT)]
     Tune(tune::TuneArgs),
     /// List the rules of rule files (default: the built-in rules), or the metrics.
     #[command(long_about = rules::LONG_ABOUT, after_help = rules::AFTER_HELP)]

@@ -23,15 +23,17 @@ pub enum StudyFormat {
     Json,
 }
 
-/// Arguments of `trackcheck sweep`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Solve each design at each train speed and print every metric against speed, \
+/// Long description shown by `trackcheck sweep --help`.
+pub const LONG_ABOUT: &str = "Solve each design at each train speed and print every metric against speed, \
 one table per design, with the speeds where a deny rule fails marked ✗ and the failing rules \
 named. The speed in the design file is replaced; everything else is kept.\n\n\
 Designs and speeds are solved one after another (each solve already uses every core for its \
 frequency sweep); results are listed in input order. Relative rules are skipped: a sweep has \
-no baseline (use `trackcheck compare`).",
+no baseline (use `trackcheck compare`).";
+
+/// Arguments of `trackcheck sweep`.
+#[derive(Debug, Args)]
+#[command(
     after_help = concat!(
         "Exit codes:\n",
         "  0  every design passes its deny rules at every speed\n",

@@ -12,10 +12,8 @@ use crate::report::fmt;
 use crate::report::layout::{Grid, Section};
 use crate::sweep::tune::{self, Settings, Tune};
 
-/// Arguments of `trackcheck tune`.
-#[derive(Debug, Args)]
-#[command(
-    long_about = "Vary one design parameter between MIN and MAX and find the range over which \
+/// Long description shown by `trackcheck tune --help`.
+pub const LONG_ABOUT: &str = "Vary one design parameter between MIN and MAX and find the range over which \
 every deny rule passes, and the value within it that minimises an objective metric.\n\n\
 Method: the design is solved at --samples values spread over the range (geometrically when MIN \
 > 0), every rule is evaluated at each, and each end of the passing samples is refined by \
@@ -31,13 +29,17 @@ slab.mass-per-length, girder.bearing.stiffness, train.speed. Values take units: 
 `support.stiffness=5 MN/m:100 MN/m`. Relative rules (reductions and insertion losses against a \
 baseline) are skipped: a tune has no baseline.\n\n\
 --figure draws each rule's utilisation against the parameter, with the line utilisation = 1 and \
-the passing range shaded.",
+the passing range shaded.";
+
+/// Arguments of `trackcheck tune`.
+#[derive(Debug, Args)]
+#[command(
     after_help = concat!(
         "Exit codes:\n",
         "  0  a passing range was found\n",
         "  1  no value in the range passes every deny rule\n",
         "  2  input or tool error\n\n",
-        "Example:\n",
+        "Examples:\n",
         "  trackcheck tune presets/ssfs.yaml --vary support.stiffness=2e6:3e7 --objective bearing.reaction.max\n",
         "  trackcheck tune presets/ssfs.yaml --vary support.stiffness=2e6:3e7 --figure utilisation.svg"
     )

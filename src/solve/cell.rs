@@ -13,7 +13,6 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use faer::Mat;
-use faer::linalg::solvers::DenseSolveCore;
 use num_complex::Complex64 as c64;
 use rustfft::Fft;
 
@@ -187,7 +186,34 @@ pub(crate) fn setup_point(
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
-    let mut a_tilde = a.partial_piv_lu().inverse();
+    // LU in place and the inverse from its packed factors (no copies of `Â`).
+    let mut a_tilde = {
+        use faer::linalg::lu::partial_pivoting::{factor, inverse};
+        let par = faer::Par::Seq;
+        let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
+        let mut mem = faer::dyn_stack::MemBuffer::new(
+            factor::lu_in_place_scratch::<usize, c64>(n, n, par, Default::default())
+                .or(inverse::inverse_scratch::<usize, c64>(n, par)),
+        );
+        let (_, p) = factor::lu_in_place(
+            a.as_mut(),
+            &mut perm,
+            &mut perm_inv,
+            par,
+            faer::dyn_stack::MemStack::new(&mut mem),
+            Default::default(),
+        );
+        let mut out = Mat::<c64>::zeros(n, n);
+        inverse::inverse(
+            out.as_mut(),
+            a.as_ref(),
+            a.as_ref(),
+            p,
+            par,
+            faer::dyn_stack::MemStack::new(&mut mem),
+        );
+        out
+    };
     for j in 0..n {
         for v in a_tilde.col_as_slice_mut(j) {
             *v *= n as f64;

@@ -83,6 +83,13 @@ pub fn solve(design: &Design) -> Result<Solution, SolveError> {
     let g_k = |k: usize| -> f64 { -1.0 / (m_w * (k as f64 * grid.omega0).powi(2)) };
     let compliance = |k: usize| g_k(k) + 1.0 / k_h;
     let pre = precond::BlockPreconditioner::new(&grid, &tables, &points, &compliance);
+    if timing {
+        eprintln!(
+            "[timing] {}: preconditioner at {:.3} s",
+            design.name,
+            clock.elapsed().as_secs_f64()
+        );
+    }
 
     let full = |x: &[c64], with_static: bool| -> Vec<c64> {
         let mut p = vec![ZERO; j_n * slots];

@@ -12,6 +12,9 @@ use common::*;
 use trackcheck::model::*;
 use trackcheck::solve::{Solution, solve};
 
+/// A change of one solver setting, for the convergence study.
+type Variant = Box<dyn Fn(&mut Design)>;
+
 fn preset(name: &str) -> Design {
     trackcheck::input::load_design(Path::new(&format!("presets/{name}.yaml")))
         .unwrap_or_else(|e| panic!("preset {name} loads: {e:?}"))
@@ -250,7 +253,7 @@ fn convergence_at_defaults() {
         let base = preset(name);
         let b = maxima(solved(name));
         let ring = solved(name).info.ring_spans;
-        let variants: [(&str, Box<dyn Fn(&mut Design)>); 4] = [
+        let variants: [(&str, Variant); 4] = [
             (
                 "2×n_B",
                 Box::new(move |d: &mut Design| d.solver.ring_spans = Some(2 * ring)),

@@ -74,8 +74,9 @@ fn discrete_static(ei: f64, k: f64, d: f64, w: f64, frac: f64) -> f64 {
         for r in c + 1..dof {
             let f = a[r][c] / a[c][c];
             if f != 0.0 {
-                for k2 in c..dof {
-                    a[r][k2] -= f * a[c][k2];
+                let (top, bottom) = a.split_at_mut(r);
+                for (v, p) in bottom[0][c..].iter_mut().zip(&top[c][c..]) {
+                    *v -= f * p;
                 }
                 b[r] -= f * b[c];
             }

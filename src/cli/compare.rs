@@ -184,16 +184,7 @@ pub fn write_report(report: &report::Report, format: Format, output: Option<&Pat
         return false;
     }
     match output {
-        Some(path) => match std::fs::write(path, &buf) {
-            Ok(()) => {
-                eprintln!("wrote {}", path.display());
-                true
-            }
-            Err(e) => {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                false
-            }
-        },
+        Some(path) => super::write_file(path, &buf),
         None => out(&String::from_utf8_lossy(&buf)),
     }
 }
@@ -339,16 +330,7 @@ fn write_il_figure(
         );
         return true;
     };
-    match std::fs::write(path, fig.svg()) {
-        Ok(()) => {
-            eprintln!("wrote {}", path.display());
-            true
-        }
-        Err(e) => {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            false
-        }
-    }
+    super::write_file(path, fig.svg())
 }
 
 /// Runs `trackcheck compare`.

@@ -161,6 +161,21 @@ pub fn run(cli: Cli) -> ExitCode {
     }
 }
 
+/// Writes a report or figure file and says so on stderr; `false` (with the reason on stderr)
+/// if it cannot be written.
+pub(crate) fn write_file(path: &std::path::Path, contents: impl AsRef<[u8]>) -> bool {
+    match std::fs::write(path, contents) {
+        Ok(()) => {
+            eprintln!("wrote {}", path.display());
+            true
+        }
+        Err(e) => {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            false
+        }
+    }
+}
+
 /// Writes to stdout, treating a closed pipe (`trackcheck presets | head`) as success.
 pub(crate) fn out(text: &str) -> bool {
     use std::io::Write;

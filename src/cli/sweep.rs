@@ -78,16 +78,7 @@ pub struct SweepArgs {
 /// Writes `text` to `--output` or stdout.
 pub(crate) fn write(text: &str, output: Option<&std::path::Path>) -> bool {
     match output {
-        Some(p) => match std::fs::write(p, text) {
-            Ok(()) => {
-                eprintln!("wrote {}", p.display());
-                true
-            }
-            Err(e) => {
-                eprintln!("error: cannot write {}: {e}", p.display());
-                false
-            }
-        },
+        Some(p) => super::write_file(p, text),
         None => out(text),
     }
 }

@@ -541,6 +541,17 @@ mod tests {
     use crate::metrics::synthetic::*;
     use crate::rules::*;
 
+    /// One design with several solutions, as cases of an evaluation.
+    fn same_design<'a, const N: usize>(
+        d: &'a Design,
+        solutions: [&'a Solution; N],
+    ) -> [Case<'a>; N] {
+        solutions.map(|solution| Case {
+            design: d,
+            solution,
+        })
+    }
+
     fn rule(
         id: &str,
         metric: &'static str,
@@ -606,20 +617,7 @@ mod tests {
                 ..Knobs::default()
             },
         );
-        let cases = [
-            Case {
-                design: &d,
-                solution: &s1,
-            },
-            Case {
-                design: &d,
-                solution: &s2,
-            },
-            Case {
-                design: &d,
-                solution: &s3,
-            },
-        ];
+        let cases = same_design(&d, [&s1, &s2, &s3]);
         let e = evaluate(&rs, &cases, None, false);
         let f = e.get(0, 0).unwrap();
         assert_eq!(f.status, Status::Fail);
@@ -717,20 +715,7 @@ mod tests {
                 ..Knobs::default()
             },
         );
-        let cases = [
-            Case {
-                design: &d,
-                solution: &sb,
-            },
-            Case {
-                design: &d,
-                solution: &s1,
-            },
-            Case {
-                design: &d,
-                solution: &s2,
-            },
-        ];
+        let cases = same_design(&d, [&sb, &s1, &s2]);
         let e = evaluate(&rs, &cases, Some(0), false);
         let b = e.get(0, 0).unwrap();
         assert_eq!(b.status, Status::Fail);
@@ -783,20 +768,7 @@ mod tests {
             )
         };
         let (sb, s1, s2) = (tones(1.0), tones(0.1), tones(0.5));
-        let cases = [
-            Case {
-                design: &d,
-                solution: &sb,
-            },
-            Case {
-                design: &d,
-                solution: &s1,
-            },
-            Case {
-                design: &d,
-                solution: &s2,
-            },
-        ];
+        let cases = same_design(&d, [&sb, &s1, &s2]);
         let e = evaluate(&rs, &cases, Some(0), false);
         let b = e.get(0, 0).unwrap();
         assert_eq!(b.status, Status::Fail);

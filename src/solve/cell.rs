@@ -306,39 +306,55 @@ impl Scratch {
     }
 }
 
-/// Folds the moving loads at one ω into `B` (left in `sc.b`) and solves the cell:
-/// `D = (1/c)·Ã·B` in `sc.d`.
-///
-/// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
-/// of each load's phase, applied once per product by [`Tables::premultiply`].
-fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
-    let (kk, n, wheels) = (grid.k_max as i64, grid.n, tables.wheels());
-    sc.b.fill(ZERO);
+/// Folds the load sums `S_m` of one ω (`s[m − m_lo]` for its band; `half` the matching
+/// `e^{iπm/N}`) into the DFT bins `B = Σ_m Ĝ_m·S_m·e^{iπm/N}` (bin `m mod N`, left in `b`) and
+/// solves the cell: `D = (1/c)·Ã·B` in `d`.
+fn fold_and_solve(grid: &Grid, pt: &Point, s: &[c64], half: &[c64], b: &mut [c64], d: &mut [c64]) {
+    let n = grid.n;
+    b.fill(ZERO);
     let mut r = pt.m_lo.rem_euclid(n as i64) as usize;
-    for m in pt.m_lo..=pt.m_hi {
-        let slot = (m + kk) as usize;
-        let s: c64 = pt_in[slot * wheels..(slot + 1) * wheels]
-            .iter()
-            .zip(&pt.travel)
-            .map(|(p, a)| p * a)
-            .sum();
-        let g = pt.g_band[(m - pt.m_lo) as usize];
-        sc.b[r] += g * s * tables.half_phase[slot];
+    for ((gm, s), h) in pt.g_band.iter().zip(s).zip(half) {
+        b[r] += gm * s * h;
         r += 1;
         if r == n {
             r = 0;
         }
     }
-    let inv_c = 1.0 / grid.c;
-    let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
-    let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
+    let b = faer::MatRef::from_column_major_slice(b, n, 1);
+    let d = faer::MatMut::from_column_major_slice_mut(d, n, 1);
     faer::linalg::matmul::matmul(
         d,
         faer::Accum::Replace,
         pt.a_tilde.as_ref(),
         b,
-        c64::new(inv_c, 0.0),
+        c64::new(1.0 / grid.c, 0.0),
         faer::Par::Seq,
+    );
+}
+
+/// [`fold_and_solve`] for one ω on its own, with `S_m = Σ_l P̃_{l,m}·e^{iβ*s_l}`.
+///
+/// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` (`J × (2K+1)`, slot `m + K`): the ω-independent part
+/// of each load's phase, applied once per product by [`Tables::premultiply`].
+fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &mut Scratch) {
+    let (kk, wheels) = (grid.k_max as i64, tables.wheels());
+    let (lo, hi) = ((pt.m_lo + kk) as usize, (pt.m_hi + kk) as usize + 1);
+    let s: Vec<c64> = (lo..hi)
+        .map(|slot| {
+            pt_in[slot * wheels..(slot + 1) * wheels]
+                .iter()
+                .zip(&pt.travel)
+                .map(|(p, a)| p * a)
+                .sum()
+        })
+        .collect();
+    fold_and_solve(
+        grid,
+        pt,
+        &s,
+        &tables.half_phase[lo..hi],
+        &mut sc.b,
+        &mut sc.d,
     );
 }
 
@@ -403,26 +419,8 @@ pub(crate) fn apply_group(
         bracket[c1..].fill(ZERO);
         let s = &sc.group_s[g * width + c0..g * width + c1];
         let half = &half[c0..c1];
+        fold_and_solve(grid, pt, s, half, &mut sc.b, &mut sc.d);
         let r0 = pt.m_lo.rem_euclid(n as i64) as usize;
-        sc.b.fill(ZERO);
-        let mut r = r0;
-        for ((gm, s), h) in pt.g_band.iter().zip(s).zip(half) {
-            sc.b[r] += gm * s * h;
-            r += 1;
-            if r == n {
-                r = 0;
-            }
-        }
-        let b = faer::MatRef::from_column_major_slice(&sc.b, n, 1);
-        let d = faer::MatMut::from_column_major_slice_mut(&mut sc.d, n, 1);
-        faer::linalg::matmul::matmul(
-            d,
-            faer::Accum::Replace,
-            pt.a_tilde.as_ref(),
-            b,
-            c64::new(inv_c, 0.0),
-            faer::Par::Seq,
-        );
         let mut r = r0;
         for (((o, gm), s), h) in bracket[c0..c1].iter_mut().zip(&pt.g_band).zip(s).zip(half) {
             *o = gm * (s * inv_c - inv_l * h.conj() * sc.d[r]) * w;

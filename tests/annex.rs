@@ -10,7 +10,7 @@ use std::process::Command;
 
 use assert_cmd::cargo::CommandCargoExt as _;
 
-const FIGURES: [&str; 9] = [
+const FIGURES: [&str; 10] = [
     "fig-force-spectrum",
     "fig-force-position",
     "fig-rail-displacement",
@@ -20,7 +20,11 @@ const FIGURES: [&str; 9] = [
     "fig-bearing-reactions",
     "fig-bearing-bands",
     "fig-insertion-loss",
+    "fig-insertion-loss-girder-acceleration",
 ];
+
+/// The figures of the comparison only (insertion loss needs two designs).
+const COMPARISON_ONLY: usize = 2;
 
 fn parse_xml(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
@@ -120,7 +124,10 @@ fn annex_of_the_three_presets() {
         assert!(ids.contains(&f), "{f} not inline in index.html");
     }
     // Per-design figures too (no insertion loss for one design alone), ids unique.
-    assert_eq!(ids.len(), FIGURES.len() + 3 * (FIGURES.len() - 1));
+    assert_eq!(
+        ids.len(),
+        FIGURES.len() + 3 * (FIGURES.len() - COMPARISON_ONLY)
+    );
     let mut unique = ids.clone();
     unique.sort();
     unique.dedup();
@@ -128,7 +135,7 @@ fn annex_of_the_three_presets() {
     let overlay = |id: &str| svgs.iter().find(|s| s.attribute("id") == Some(id)).unwrap();
     for fig in FIGURES {
         let series = group_titles(overlay(fig), "series");
-        let designs: &[&str] = if fig == "fig-insertion-loss" {
+        let designs: &[&str] = if fig.starts_with("fig-insertion-loss") {
             &["rpfs", "ssfs"]
         } else {
             &["dbb", "rpfs", "ssfs"]
@@ -275,7 +282,7 @@ fn chromium_render(index: &Path, tmp: &Path) {
     let entries: Vec<&str> = sizes.split(';').collect();
     assert_eq!(
         entries.len(),
-        FIGURES.len() + 3 * (FIGURES.len() - 1),
+        FIGURES.len() + 3 * (FIGURES.len() - COMPARISON_ONLY),
         "{sizes}"
     );
     for e in entries {

@@ -229,6 +229,13 @@ fn rules_and_explain() {
     for m in trackcheck::metrics::METRICS {
         assert!(out.contains(m.id()), "{} not listed", m.id());
     }
+    for q in trackcheck::metrics::insertion::IlQuantity::ALL {
+        assert!(
+            out.contains(q.measure_id()),
+            "{} not listed",
+            q.measure_id()
+        );
+    }
     let (code, out, _) = run(&["explain", "rail-displacement"]);
     assert_eq!(code, 0);
     insta::assert_snapshot!("explain_rail_displacement", out);

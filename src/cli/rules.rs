@@ -49,6 +49,18 @@ pub fn run(args: &RulesArgs, ui: &Ui) -> ExitCode {
             };
             t.add_row([m.id(), unit, m.title()]);
         }
+        // Insertion-loss limits name a quantity, not a metric; list what they measure too.
+        for q in crate::metrics::insertion::IlQuantity::ALL {
+            t.add_row([
+                q.measure_id().to_string(),
+                "dB".to_string(),
+                format!(
+                    "{} (insertion-loss limits, `quantity: {}`)",
+                    q.measure_title(),
+                    q.id()
+                ),
+            ]);
+        }
         return if out(&format!("{t}\n")) {
             ExitCode::from(EXIT_PASS)
         } else {

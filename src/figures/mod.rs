@@ -381,13 +381,9 @@ pub fn figures(
 
     out.extend(band_figures(&items));
     if let Some(b) = baseline.filter(|_| designs.len() > 1) {
-        out.extend(insertion_loss_figure(
-            designs,
-            solutions,
-            b,
-            IlQuantity::BearingForce,
-            rules,
-        ));
+        for q in IlQuantity::ALL {
+            out.extend(insertion_loss_figure(designs, solutions, b, q, rules));
+        }
     }
     out
 }

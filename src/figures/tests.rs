@@ -59,6 +59,7 @@ fn figures_have_series_and_limits() {
         "fig-bearing-reactions",
         "fig-bearing-bands",
         "fig-insertion-loss",
+        "fig-insertion-loss-girder-acceleration",
     ] {
         assert!(ids.contains(&want), "missing {want} in {ids:?}");
     }
@@ -67,7 +68,7 @@ fn figures_have_series_and_limits() {
         let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", f.id));
         let series = titles(&doc, "series");
         assert!(!series.is_empty(), "{}", f.id);
-        let expect_per_design = if f.id == "fig-insertion-loss" {
+        let expect_per_design = if f.id.starts_with("fig-insertion-loss") {
             vec![ODD_NAME]
         } else {
             vec!["A", ODD_NAME]

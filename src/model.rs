@@ -268,10 +268,19 @@ impl Design {
         }
     }
 
-    /// Fastener positions in the cell, m: `(i + ½)·d_rp`.
+    /// The fastener pitch the solvers use, `L/N`, m. Validation accepts a `fastener.spacing`
+    /// within a relative 1e-6 of it; the cell holds exactly `N` fasteners, and the lattice sums
+    /// on the fastener grid need `N·d = L` exactly (near Floquet resonance the lightly damped rail
+    /// amplifies any mismatch).
+    pub fn fastener_pitch(&self) -> f64 {
+        self.span / self.fasteners_per_cell() as f64
+    }
+
+    /// Fastener positions in the cell, m: `(i + ½)·L/N`.
     pub fn fastener_positions(&self) -> Vec<f64> {
+        let d = self.fastener_pitch();
         (0..self.fasteners_per_cell())
-            .map(|i| (i as f64 + 0.5) * self.fastener.spacing)
+            .map(|i| (i as f64 + 0.5) * d)
             .collect()
     }
 
@@ -343,7 +352,7 @@ impl Design {
             .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
         {
             Some(h) => c * h.order as f64 / self.span,
-            None => c / self.fastener.spacing,
+            None => c / self.fastener_pitch(),
         }
     }
 

@@ -659,22 +659,13 @@ pub(crate) fn design(ctx: &mut Ctx, raw: &RawDesign, name: String) -> Option<Des
     if ctx.problems.iter().any(Problem::is_error) {
         return None;
     }
-    let cell_length = cell?.length;
-    let mut fastener = fastener?;
-    // The tiling check passed within GEOMETRY_TOLERANCE: the cell holds exactly N fasteners, so
-    // the validated spacing is L/N (as the irregularity wavelength is snapped to L/order).
-    let per_cell = match (kind?, &slab) {
-        (TrackKind::DirectFixation, _) | (_, None) => fastener.per_slab,
-        (_, Some(s)) => fastener.per_slab * s.count,
-    };
-    fastener.spacing = cell_length / per_cell as f64;
     Some(Design {
         name,
         description: raw.description.as_ref().map(|d| d.value.clone()),
         kind: kind?,
-        span: cell_length,
+        span: cell?.length,
         rail: rail?,
-        fastener,
+        fastener: fastener?,
         slab,
         support,
         girder,

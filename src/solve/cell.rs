@@ -59,6 +59,8 @@ impl Grid {
 
 /// Everything stored for one ω of the grid.
 pub(crate) struct Point {
+    /// Index `ν` on the grid.
+    pub(crate) nu: usize,
     pub(crate) omega: f64,
     /// `Ã = N·Â⁻¹`.
     a_tilde: Mat<c64>,
@@ -73,8 +75,6 @@ pub(crate) struct Point {
     pub(crate) m_hi: i64,
     /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi`, evaluated once here for every product.
     g_band: Vec<c64>,
-    /// `e^{iβ*·s_l}` for every wheel `l` (`β* = ω/c`): the ω-dependent part of the load phases.
-    travel: Vec<c64>,
 }
 
 /// Per-design constant tables shared by all products.
@@ -85,6 +85,9 @@ pub(crate) struct Tables {
     wheel_phase: Vec<c64>,
     /// `e^{iπm/N}`, slot `m + K`.
     half_phase: Vec<c64>,
+    /// `e^{iβ*_ν·s_l}` (`β*_ν = ω_ν/c`) for every grid point and wheel, `J` per point: the
+    /// ω-dependent part of the load phases, so a run of consecutive points is a `J × G` matrix.
+    travel: Vec<c64>,
     fft_fwd: Arc<dyn Fft<f64>>,
     fft_inv: Arc<dyn Fft<f64>>,
 }
@@ -101,10 +104,16 @@ impl Tables {
         let half_phase = (-k..=k)
             .map(|m| c64::from_polar(1.0, PI * m as f64 / grid.n as f64))
             .collect();
+        let mut travel = Vec::with_capacity(grid.n_omega * offsets.len());
+        for nu in 0..grid.n_omega {
+            let beta_star = grid.omega(nu) / grid.c;
+            travel.extend(offsets.iter().map(|&s| c64::from_polar(1.0, beta_star * s)));
+        }
         let mut planner = rustfft::FftPlanner::new();
         Tables {
             offsets: offsets.to_vec(),
             wheel_phase,
+            travel,
             half_phase,
             fft_fwd: planner.plan_fft_forward(grid.n),
             fft_inv: planner.plan_fft_inverse(grid.n),
@@ -113,6 +122,12 @@ impl Tables {
 
     pub(crate) fn wheels(&self) -> usize {
         self.offsets.len()
+    }
+
+    /// The travel phases of the grid points `nu..nu + count`, `J` per point.
+    fn travel(&self, nu: usize, count: usize) -> &[c64] {
+        let j = self.wheels();
+        &self.travel[nu * j..(nu + count) * j]
     }
 
     /// `P_{l,m}·e^{−i2πm·s_l/L}`: the loads (wheel-major `J × (2K+1)`) with the ω-independent
@@ -182,7 +197,7 @@ pub(crate) fn setup_point(
         what: "lower-structure",
         freq_hz,
     })?;
-    let mut a = dft_basis(&resp.r, beta_star, grid, tables);
+    let mut a = dft_basis(&resp.r, beta_star, step, grid, tables);
     for r in 0..n {
         a[(r, r)] += 1.0 / kf + lambda[r];
     }
@@ -232,15 +247,10 @@ pub(crate) fn setup_point(
     let g_band = (m_lo..=m_hi)
         .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
         .collect();
-    let travel = tables
-        .offsets
-        .iter()
-        .map(|&s| c64::from_polar(1.0, beta_star * s))
-        .collect();
     Ok(Point {
+        nu,
         omega,
         g_band,
-        travel,
         a_tilde,
         lambda,
         kf_inv: 1.0 / kf,
@@ -252,9 +262,10 @@ pub(crate) fn setup_point(
 
 /// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch
 /// of row transforms and one batch of column transforms.
-fn dft_basis(r: &Mat<c64>, beta_star: f64, grid: &Grid, tables: &Tables) -> Mat<c64> {
+///
+/// `step = e^{iβ*·d}` advances the phases `e^{iβ*x_i}` from one fastener to the next.
+fn dft_basis(r: &Mat<c64>, beta_star: f64, step: c64, grid: &Grid, tables: &Tables) -> Mat<c64> {
     let n = grid.n;
-    let step = c64::from_polar(1.0, beta_star * grid.d);
     let mut ph = Vec::with_capacity(n);
     let mut v = c64::from_polar(1.0, 0.5 * beta_star * grid.d);
     for _ in 0..n {
@@ -286,20 +297,18 @@ fn dft_basis(r: &Mat<c64>, beta_star: f64, grid: &Grid, tables: &Tables) -> Mat<
 pub(crate) struct Scratch {
     b: Vec<c64>,
     d: Vec<c64>,
-    /// Group buffers of [`apply_group`]: travel phases `J × G`, folded sums `S` and brackets,
-    /// both `(2K+1) × G` (one contiguous column per grid point).
-    group_a: Vec<c64>,
+    /// Group buffers of [`apply_group`]: folded sums `S` and brackets, both `(2K+1) × G` (one
+    /// contiguous column per grid point).
     group_s: Vec<c64>,
     group_bracket: Vec<c64>,
 }
 
 impl Scratch {
     /// Buffers for products over groups of at most `group` grid points.
-    pub(crate) fn new(grid: &Grid, wheels: usize, group: usize) -> Self {
+    pub(crate) fn new(grid: &Grid, group: usize) -> Self {
         Scratch {
             b: vec![ZERO; grid.n],
             d: vec![ZERO; grid.n],
-            group_a: vec![ZERO; wheels * group],
             group_s: vec![ZERO; group * grid.slots()],
             group_bracket: vec![ZERO; group * grid.slots()],
         }
@@ -343,7 +352,7 @@ fn load_and_solve(grid: &Grid, tables: &Tables, pt: &Point, pt_in: &[c64], sc: &
         .map(|slot| {
             pt_in[slot * wheels..(slot + 1) * wheels]
                 .iter()
-                .zip(&pt.travel)
+                .zip(tables.travel(pt.nu, 1))
                 .map(|(p, a)| p * a)
                 .sum()
         })
@@ -388,10 +397,8 @@ pub(crate) fn apply_group(
     let slot_lo = (lo + kk) as usize;
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
-    for (g, pt) in pts.iter().enumerate() {
-        sc.group_a[g * wheels..(g + 1) * wheels].copy_from_slice(&pt.travel);
-    }
-    let a = faer::MatRef::from_column_major_slice(&sc.group_a[..wheels * g_n], wheels, g_n);
+    debug_assert!(pts.iter().enumerate().all(|(g, p)| p.nu == pts[0].nu + g));
+    let a = faer::MatRef::from_column_major_slice(tables.travel(pts[0].nu, g_n), wheels, g_n);
     let loads = faer::MatRef::from_column_major_slice(
         &pt_in[slot_lo * wheels..(slot_lo + width) * wheels],
         wheels,

@@ -67,7 +67,7 @@ pub(crate) struct LowerResponse {
 impl LowerStructure {
     pub(crate) fn new(design: &Design, law: DampingLaw) -> Self {
         let n_fast = design.fasteners_per_cell();
-        let d = design.span / n_fast as f64;
+        let d = design.fastener_pitch();
         let sub = design.solver.beam_subdivision;
         let mut support_points: Vec<f64> = Vec::new();
         let slab = if design.has_slab_layer() {

@@ -213,7 +213,7 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], p: &[c64]) -> Ve
     let partial: Vec<Vec<c64>> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, j_n, CHUNK),
+            || Scratch::new(grid, CHUNK),
             |sc, chunk| {
                 let mut out = vec![ZERO; j_n * slots];
                 cell::apply_group(grid, tables, chunk, &pt_in, &mut out, sc);
@@ -255,10 +255,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let k_max = ((design.solver.max_frequency / f0).ceil() as usize)
         .max(max_order)
         .max(1);
-    // The cell holds exactly N fasteners: the pitch is L/N (validation snaps the spacing to it;
-    // designs built in code may carry a rounded spacing). The lattice sums on the fastener grid
-    // rely on N·d = L.
-    let d = span / design.fasteners_per_cell() as f64;
+    let d = design.fastener_pitch();
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
     let period = span / c;
     let (ring, reason) = match design.solver.ring_spans {
@@ -471,12 +468,11 @@ fn passage_results(
     p: &[c64],
 ) -> Result<(PassageResult, Option<Vec<Series>>), SolveError> {
     let n = grid.n;
-    let j_n = tables.wheels();
     let pt_in = tables.premultiply(p);
     let responses: Vec<cell::PointResponse> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, j_n, 0),
+            || Scratch::new(grid, 0),
             |sc, chunk| {
                 chunk
                     .iter()

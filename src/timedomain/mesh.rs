@@ -188,7 +188,7 @@ pub fn build(
     spans: usize,
 ) -> RingModel {
     let l = design.span;
-    let d = design.fastener.spacing;
+    let d = design.fastener_pitch();
     let n_f = design.fasteners_per_cell();
     let tol = 1e-7 * l.max(d);
     let per_bay = settings.rail_elements(design);

@@ -86,7 +86,7 @@ impl TimeDomainSettings {
     /// Rail elements per fastener bay for `design` (see [`Self::rail_elements_per_bay`]).
     pub fn rail_elements(&self, design: &Design) -> usize {
         let n = self.rail_elements_per_bay.unwrap_or_else(|| {
-            let d = design.fastener.spacing;
+            let d = design.fastener_pitch();
             let beta =
                 (design.fastener.stiffness / (4.0 * design.rail.bending_stiffness * d)).powf(0.25);
             (d * beta / 0.4).ceil() as usize
@@ -221,7 +221,7 @@ fn layout(design: &Design, s: &TimeDomainSettings) -> Layout {
     let t = l / c;
     let f_hi = design
         .excitation_frequency()
-        .max(c / design.fastener.spacing);
+        .max(c / design.fastener_pitch());
     let n_t = (t * f_hi * s.steps_per_cycle).ceil().max(8.0) as usize;
     let dt = t / n_t as f64;
     let dx = l / n_t as f64;

@@ -11,7 +11,7 @@ use super::html::{escape, write_sections};
 use super::{Format, Report, fmt};
 use crate::figures::Figure;
 use crate::figures::svg::slug;
-use crate::model::{Damping, Design};
+use crate::model::{Beam, Damping, Design};
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;color:#000;background:#fff}\
 table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #999;padding:.2em .5em;vertical-align:top}\
@@ -45,6 +45,20 @@ pub fn parameter_tables(designs: &[Design]) -> Vec<ParamTable> {
             designs.iter().map(|d| f(d).unwrap_or_else(dash)).collect(),
         )
     };
+    // Bending stiffness, mass and loss factor of a beam the design may lack.
+    let beam_rows = |ei: &str, beam: &dyn Fn(&Design) -> Option<Beam>| -> Vec<Row> {
+        vec![
+            row(ei, "MN·m²", &|d| {
+                beam(d).map(|b| num(b.bending_stiffness * 1e-6))
+            }),
+            row("mass per length", "kg/m", &|d| {
+                beam(d).map(|b| num(b.mass_per_length))
+            }),
+            row("loss factor η", "", &|d| {
+                beam(d).map(|b| num(b.loss_factor))
+            }),
+        ]
+    };
     let mut t = Vec::new();
     t.push(ParamTable {
         title: "Design",
@@ -60,15 +74,7 @@ pub fn parameter_tables(designs: &[Design]) -> Vec<ParamTable> {
     });
     t.push(ParamTable {
         title: "Rail (both rails merged)",
-        rows: vec![
-            row("bending stiffness EI", "MN·m²", &|d| {
-                Some(num(d.rail.bending_stiffness * 1e-6))
-            }),
-            row("mass per length", "kg/m", &|d| {
-                Some(num(d.rail.mass_per_length))
-            }),
-            row("loss factor η", "", &|d| Some(num(d.rail.loss_factor))),
-        ],
+        rows: beam_rows("bending stiffness EI", &|d| Some(d.rail)),
     });
     t.push(ParamTable {
         title: "Fasteners (a pair of rail seats per position)",
@@ -89,25 +95,18 @@ pub fn parameter_tables(designs: &[Design]) -> Vec<ParamTable> {
     });
     t.push(ParamTable {
         title: "Slabs or sleepers",
-        rows: vec![
-            row("bending stiffness EI", "MN·m²", &|d| {
-                d.slab
-                    .as_ref()
-                    .map(|s| num(s.beam.bending_stiffness * 1e-6))
-            }),
-            row("mass per length", "kg/m", &|d| {
-                d.slab.as_ref().map(|s| num(s.beam.mass_per_length))
-            }),
-            row("loss factor η", "", &|d| {
-                d.slab.as_ref().map(|s| num(s.beam.loss_factor))
-            }),
-            row("slab length l_s", "m", &|d| {
-                d.slab.as_ref().map(|s| num(s.length))
-            }),
-            row("slabs per span n_s", "", &|d| {
-                d.slab.as_ref().map(|s| s.count.to_string())
-            }),
-        ],
+        rows: [
+            beam_rows("bending stiffness EI", &|d| d.slab.map(|s| s.beam)),
+            vec![
+                row("slab length l_s", "m", &|d| {
+                    d.slab.as_ref().map(|s| num(s.length))
+                }),
+                row("slabs per span n_s", "", &|d| {
+                    d.slab.as_ref().map(|s| s.count.to_string())
+                }),
+            ],
+        ]
+        .concat(),
     });
     t.push(ParamTable {
         title: "Slab supports",
@@ -130,22 +129,17 @@ pub fn parameter_tables(designs: &[Design]) -> Vec<ParamTable> {
     });
     t.push(ParamTable {
         title: "Girder",
-        rows: vec![
-            row("bending stiffness EI (without slab)", "MN·m²", &|d| {
-                d.girder
-                    .as_ref()
-                    .map(|g| num(g.beam.bending_stiffness * 1e-6))
+        rows: [
+            beam_rows("bending stiffness EI (without slab)", &|d| {
+                d.girder.map(|g| g.beam)
             }),
-            row("mass per length", "kg/m", &|d| {
-                d.girder.as_ref().map(|g| num(g.beam.mass_per_length))
-            }),
-            row("loss factor η", "", &|d| {
-                d.girder.as_ref().map(|g| num(g.beam.loss_factor))
-            }),
-            row("first bending mode (with the track's mass)", "Hz", &|d| {
-                d.girder_first_mode().map(num)
-            }),
-        ],
+            vec![row(
+                "first bending mode (with the track's mass)",
+                "Hz",
+                &|d| d.girder_first_mode().map(num),
+            )],
+        ]
+        .concat(),
     });
     t.push(ParamTable {
         title: "Bearings (two per girder)",

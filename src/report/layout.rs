@@ -242,30 +242,32 @@ pub fn sections(report: &Report) -> Vec<Section> {
         bullets: Vec::new(),
     });
 
-    let band_levels = |r: &str| {
-        format!(
-            "Band exposure levels in {r}: each band's share of the integral of the squared signal over the whole passage."
-        )
+    let band_section = |title: String, paragraph: String, b| Section {
+        title,
+        level: 3,
+        paragraphs: vec![paragraph],
+        grid: Some(band_grid(b)),
+        bullets: Vec::new(),
     };
-    let insertion_loss = |r: &str| {
-        format!(
-            "One-third-octave insertion loss in {r}, bands 1–200 Hz up to the solver's frequency limit; —: no energy in the band."
-        )
-    };
-    let band_tables: [(_, _, &dyn Fn(&str) -> String); 2] = [
-        (&report.bands, "One-third-octave band levels", &band_levels),
-        (&report.insertion_loss, "Insertion loss", &insertion_loss),
-    ];
-    for (tables, title, text) in band_tables {
-        for b in tables {
-            out.push(Section {
-                title: format!("{title}: {}", b.quantity),
-                level: 3,
-                paragraphs: vec![text(&b.reference)],
-                grid: Some(band_grid(b)),
-                bullets: Vec::new(),
-            });
-        }
+    for b in &report.bands {
+        out.push(band_section(
+            format!("One-third-octave band levels: {}", b.quantity),
+            format!(
+                "Band exposure levels in {}: each band's share of the integral of the squared signal over the whole passage.",
+                b.reference
+            ),
+            b,
+        ));
+    }
+    for b in &report.insertion_loss {
+        out.push(band_section(
+            format!("Insertion loss: {}", b.quantity),
+            format!(
+                "One-third-octave insertion loss in {}, bands 1–200 Hz up to the solver's frequency limit; —: no energy in the band.",
+                b.reference
+            ),
+            b,
+        ));
     }
 
     if report.kind == Kind::Compare {

@@ -1,281 +1,375 @@
-//! Restarted GMRES with right preconditioning over the **real** vector space of complex vectors.
+//! Minimum-residual Krylov solves over the **real** vector space of complex vectors, with a
+//! Krylov space **shared and recycled** by every right-hand side of an operator.
 //!
 //! The wheel-force operator is only real-linear (it acts on the positive harmonics of a real
 //! signal, whose negative harmonics are their conjugates), so inner products are
-//! `⟨u, v⟩ = Re Σ conj(u_i)·v_i` and all Krylov coefficients are real.
+//! `⟨u, v⟩ = Re Σ conj(u_i)·v_i` and all Krylov coefficients are real: a complex vector of
+//! length `n` is the real vector of its `2n` interleaved parts.
+//!
+//! The method is GCR (generalised conjugate residuals) with right preconditioning: every
+//! search direction `z = M⁻¹r` is applied to the operator, `w = A·z`, and the pair is
+//! orthonormalised against a stored basis `C` (with `A·U = C`, `CᵀC = I`); the iterate is the
+//! minimum-residual solution over `span U`. For one right-hand side and a basis that is never
+//! truncated this is GMRES in exact arithmetic (the same Krylov space, the same iterates). The
+//! basis is kept from one right-hand side to the next ([`Recycled`]): a new right-hand side is
+//! first projected onto everything solved before, which costs inner products of length `2n`
+//! and no operator application, and its own new directions are orthogonalised against the
+//! whole basis (the recycled space is searched together with its own Krylov space). Several
+//! right-hand sides iterate in lockstep, every round adding one direction each to the shared
+//! basis, and each run's residual is projected onto all of them (a block method).
+//!
+//! The operator applications dominate the cost (one pass over the stored cell systems); the
+//! basis operations are dense products of `2n × p` matrices with `p ≤` [`Recycled`]'s capacity.
+//! A run ends only on its **true** residual `‖b − A·x‖ ≤ tol·‖b‖`, from one more operator
+//! application to the returned `x`.
 
+use faer::{Accum, MatMut, MatRef, Par};
 use num_complex::Complex64 as c64;
 
-fn dot(u: &[c64], v: &[c64]) -> f64 {
-    u.iter()
-        .zip(v)
-        .map(|(a, b)| a.re * b.re + a.im * b.im)
-        .sum()
+fn dot(u: &[f64], v: &[f64]) -> f64 {
+    u.iter().zip(v).map(|(a, b)| a * b).sum()
 }
 
-fn norm(u: &[c64]) -> f64 {
+fn norm(u: &[f64]) -> f64 {
     dot(u, u).sqrt()
 }
 
-/// Outcome of a GMRES run.
+fn to_real(z: &[c64]) -> Vec<f64> {
+    z.iter().flat_map(|v| [v.re, v.im]).collect()
+}
+
+fn to_complex(x: &[f64]) -> Vec<c64> {
+    x.chunks_exact(2).map(|p| c64::new(p[0], p[1])).collect()
+}
+
+/// Outcome of a solve.
 #[derive(Debug, Clone)]
 pub(crate) struct GmresResult {
     pub(crate) x: Vec<c64>,
+    /// Search directions applied to the operator for this right-hand side (the true-residual
+    /// products are not counted).
     pub(crate) iterations: usize,
+    /// True relative residual `‖b − A·x‖/‖b‖`.
     pub(crate) residual: f64,
 }
 
-/// Where a run stands: it next needs `A·x` (the residual of the current iterate) or `A·z_j`
-/// (the next Arnoldi vector).
-enum Phase {
-    Residual,
-    Arnoldi,
+/// The stored basis: `C` orthonormal, `U` with `A·U = C`, both `dim × len` column-major real
+/// matrices, at most `cap` columns. When it is full the oldest column is overwritten (the
+/// method then is truncated GCR, which still lowers every residual monotonically).
+pub(crate) struct Recycled {
+    dim: usize,
+    cap: usize,
+    len: usize,
+    next: usize,
+    c: Vec<f64>,
+    u: Vec<f64>,
 }
 
-/// One restarted GMRES run as a state machine: [`Gmres::request`] hands out the vector the run
-/// needs the operator applied to, [`Gmres::receive`] takes the product. Driving several runs in
-/// lockstep lets one pass over the operator's stored data serve all of them
-/// ([`gmres_many`]); a single run does exactly the arithmetic of the textbook loop.
-struct Gmres<'b> {
-    b: &'b [c64],
-    bnorm: f64,
-    tol: f64,
-    max_iter: usize,
-    restart: usize,
-    x: Vec<c64>,
-    iterations: usize,
-    phase: Phase,
-    v: Vec<Vec<c64>>,
-    h: Vec<Vec<f64>>,
-    cs: Vec<f64>,
-    sn: Vec<f64>,
-    g: Vec<f64>,
-    j: usize,
-    used: usize,
-    done: Option<GmresResult>,
-}
-
-impl<'b> Gmres<'b> {
-    fn new(
-        precond: &dyn Fn(&[c64]) -> Vec<c64>,
-        b: &'b [c64],
-        tol: f64,
-        max_iter: usize,
-        restart: usize,
-    ) -> Self {
-        Gmres {
-            b,
-            bnorm: norm(b).max(f64::MIN_POSITIVE),
-            tol,
-            max_iter,
-            restart,
-            x: precond(b),
-            iterations: 0,
-            phase: Phase::Residual,
-            v: Vec::new(),
-            h: Vec::new(),
-            cs: Vec::new(),
-            sn: Vec::new(),
-            g: Vec::new(),
-            j: 0,
-            used: 0,
-            done: None,
+impl Recycled {
+    /// An empty basis for complex vectors of length `n`, of at most `cap` directions.
+    pub(crate) fn new(n: usize, cap: usize) -> Self {
+        Recycled {
+            dim: 2 * n,
+            cap: cap.max(1),
+            len: 0,
+            next: 0,
+            c: Vec::new(),
+            u: Vec::new(),
         }
     }
 
-    /// The vector to apply the operator to next, or `None` when the run is over.
-    fn request(&self, precond: &dyn Fn(&[c64]) -> Vec<c64>) -> Option<Vec<c64>> {
-        if self.done.is_some() {
+    fn c(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.c[..self.dim * self.len], self.dim, self.len)
+    }
+
+    fn u(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.u[..self.dim * self.len], self.dim, self.len)
+    }
+
+    /// Columns `cols` of `C` and `U`, as the projection `r −= C·α`, `x += U·α`, `α = Cᵀr`
+    /// (twice: classical Gram–Schmidt with one reorthogonalisation).
+    fn project(&self, cols: std::ops::Range<usize>, r: &mut [f64], x: &mut [f64]) {
+        if cols.is_empty() {
+            return;
+        }
+        let (c, u) = (
+            self.c().subcols(cols.start, cols.len()),
+            self.u().subcols(cols.start, cols.len()),
+        );
+        for _ in 0..2 {
+            let mut alpha = vec![0.0; cols.len()];
+            let r_col = MatRef::from_column_major_slice(r, self.dim, 1);
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(&mut alpha, cols.len(), 1),
+                Accum::Replace,
+                c.transpose(),
+                r_col,
+                1.0,
+                Par::Seq,
+            );
+            let a = MatRef::from_column_major_slice(&alpha, cols.len(), 1);
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(r, self.dim, 1),
+                Accum::Add,
+                c,
+                a,
+                -1.0,
+                Par::Seq,
+            );
+            faer::linalg::matmul::matmul(
+                MatMut::from_column_major_slice_mut(x, self.dim, 1),
+                Accum::Add,
+                u,
+                a,
+                1.0,
+                Par::Seq,
+            );
+        }
+    }
+
+    /// Orthonormalises the pair `(z, w = A·z)` against the basis and stores it; returns its
+    /// column, or `None` when `w` lies in the span of the basis (to rounding).
+    fn push(&mut self, mut z: Vec<f64>, mut w: Vec<f64>) -> Option<usize> {
+        let before = norm(&w);
+        // The projection's `x` is `−U·α`: project into a negated z and flip back.
+        z.iter_mut().for_each(|v| *v = -*v);
+        self.project(0..self.len, &mut w, &mut z);
+        let after = norm(&w);
+        if !(after > 1e-12 * before) {
             return None;
         }
-        Some(match self.phase {
-            Phase::Residual => self.x.clone(),
-            Phase::Arnoldi => precond(&self.v[self.j]),
-        })
-    }
-
-    /// Takes the operator applied to the last requested vector.
-    fn receive(&mut self, mut w: Vec<c64>, precond: &dyn Fn(&[c64]) -> Vec<c64>) {
-        match self.phase {
-            Phase::Residual => {
-                let r: Vec<c64> = self.b.iter().zip(&w).map(|(b, a)| b - a).collect();
-                let beta = norm(&r);
-                if beta / self.bnorm <= self.tol || self.iterations >= self.max_iter {
-                    self.done = Some(GmresResult {
-                        x: std::mem::take(&mut self.x),
-                        iterations: self.iterations,
-                        residual: beta / self.bnorm,
-                    });
-                    return;
-                }
-                let restart = self.restart;
-                self.v = vec![r.iter().map(|z| z / beta).collect()];
-                self.h = vec![vec![0.0f64; restart]; restart + 1];
-                self.cs = vec![0.0f64; restart];
-                self.sn = vec![0.0f64; restart];
-                self.g = vec![0.0f64; restart + 1];
-                self.g[0] = beta;
-                self.used = 0;
-                self.j = 0;
-                self.phase = Phase::Arnoldi;
-            }
-            Phase::Arnoldi => {
-                // An iteration is one Arnoldi step; the residual products between restarts
-                // are not counted, so a run stops after exactly `max_iter` iterations.
-                self.iterations += 1;
-                let j = self.j;
-                let (h, cs, sn, g) = (&mut self.h, &mut self.cs, &mut self.sn, &mut self.g);
-                for (i, vi) in self.v.iter().enumerate() {
-                    let hij = dot(vi, &w);
-                    h[i][j] = hij;
-                    for (wk, vk) in w.iter_mut().zip(vi) {
-                        *wk -= vk * hij;
-                    }
-                }
-                let hn = norm(&w);
-                h[j + 1][j] = hn;
-                for i in 0..j {
-                    let t = cs[i] * h[i][j] + sn[i] * h[i + 1][j];
-                    h[i + 1][j] = -sn[i] * h[i][j] + cs[i] * h[i + 1][j];
-                    h[i][j] = t;
-                }
-                let den = (h[j][j] * h[j][j] + h[j + 1][j] * h[j + 1][j]).sqrt();
-                cs[j] = h[j][j] / den;
-                sn[j] = h[j + 1][j] / den;
-                h[j][j] = den;
-                h[j + 1][j] = 0.0;
-                g[j + 1] = -sn[j] * g[j];
-                g[j] *= cs[j];
-                self.used = j + 1;
-                if hn > 0.0 {
-                    self.v.push(w.iter().map(|z| z / hn).collect());
-                }
-                let stop = g[j + 1].abs() / self.bnorm <= self.tol
-                    || self.iterations >= self.max_iter
-                    || hn == 0.0
-                    || j + 1 == self.restart;
-                if !stop {
-                    self.j += 1;
-                    return;
-                }
-                // Back substitution H y = g, then x += M⁻¹·V·y.
-                let used = self.used;
-                let mut y = vec![0.0f64; used];
-                for i in (0..used).rev() {
-                    let mut s = self.g[i];
-                    for k in i + 1..used {
-                        s -= self.h[i][k] * y[k];
-                    }
-                    y[i] = s / self.h[i][i];
-                }
-                let mut u = vec![c64::new(0.0, 0.0); self.b.len()];
-                for (yi, vi) in y.iter().zip(&self.v) {
-                    for (uk, vk) in u.iter_mut().zip(vi) {
-                        *uk += vk * *yi;
-                    }
-                }
-                let du = precond(&u);
-                for (xk, dk) in self.x.iter_mut().zip(du) {
-                    *xk += dk;
-                }
-                self.phase = Phase::Residual;
-            }
+        let s = 1.0 / after;
+        let slot = self.next;
+        if self.len < self.cap {
+            self.c.resize(self.dim * (self.len + 1), 0.0);
+            self.u.resize(self.dim * (self.len + 1), 0.0);
+            self.len += 1;
         }
+        let range = slot * self.dim..(slot + 1) * self.dim;
+        for (d, v) in self.c[range.clone()].iter_mut().zip(&w) {
+            *d = v * s;
+        }
+        for (d, v) in self.u[range].iter_mut().zip(&z) {
+            *d = -v * s;
+        }
+        self.next = (self.next + 1) % self.cap;
+        Some(slot)
     }
 }
 
-/// Solves `A x = b` to relative residual `tol` (or until `max_iter` Arnoldi iterations).
-#[cfg(test)]
-pub(crate) fn gmres(
-    apply: &mut dyn FnMut(&[c64]) -> Vec<c64>,
-    precond: &dyn Fn(&[c64]) -> Vec<c64>,
-    b: &[c64],
-    tol: f64,
-    max_iter: usize,
-    restart: usize,
-) -> GmresResult {
-    let mut run = Gmres::new(precond, b, tol, max_iter, restart);
-    while let Some(v) = run.request(precond) {
-        let w = apply(&v);
-        run.receive(w, precond);
-    }
-    run.done.expect("a finished run has a result")
+/// What a run needs next.
+enum State {
+    /// `A·z` for its next search direction `z = M⁻¹r`.
+    Search(Vec<f64>),
+    /// `A·x`, the true residual of the current iterate.
+    Check,
+    Done(GmresResult),
+}
+
+struct Run<'b> {
+    b: &'b [c64],
+    bnorm: f64,
+    x: Vec<f64>,
+    r: Vec<f64>,
+    iterations: usize,
+    state: State,
 }
 
 /// The operator applied to the vectors of several runs at once: `(run indices, vectors)`.
 pub(crate) type BatchApply<'a> = dyn FnMut(&[usize], &[Vec<c64>]) -> Vec<Vec<c64>> + 'a;
 
-/// Solves `A x_r = b_r` for every right-hand side, the runs in lockstep: each round asks
-/// `apply` for the products of every run still going at once (`apply(indices, vectors)`, the
-/// indices of the runs into `bs`), so one pass over the operator serves them all. Each run is
-/// the run [`gmres`] would do on its own.
+/// Solves `A x_r = b_r` for every right-hand side to true relative residual `tol` (or until a
+/// run has applied `max_iter` search directions), the runs in lockstep and sharing the basis
+/// `basis` with each other and with every earlier solve of the same operator and
+/// preconditioner. Each round asks `apply` for the products of every run still going at once
+/// (`apply(indices, vectors)`, the indices of the runs into `bs`), so one pass over the
+/// operator serves them all. The last product a finished run asked for is `A·x` of its `x`.
 pub(crate) fn gmres_many(
     apply: &mut BatchApply,
     precond: &dyn Fn(&[c64]) -> Vec<c64>,
     bs: &[Vec<c64>],
     tol: f64,
     max_iter: usize,
-    restart: usize,
+    basis: &mut Recycled,
 ) -> Vec<GmresResult> {
-    let mut runs: Vec<Gmres> = bs
+    let mut runs: Vec<Run> = bs
         .iter()
-        .map(|b| Gmres::new(precond, b, tol, max_iter, restart))
+        .map(|b| {
+            let r = to_real(b);
+            let mut run = Run {
+                b,
+                bnorm: norm(&r).max(f64::MIN_POSITIVE),
+                x: vec![0.0; r.len()],
+                r,
+                iterations: 0,
+                state: State::Check,
+            };
+            basis.project(0..basis.len, &mut run.r, &mut run.x);
+            run.state = next_state(&run, precond, tol, max_iter);
+            run
+        })
         .collect();
     loop {
         let (idx, vs): (Vec<usize>, Vec<Vec<c64>>) = runs
             .iter()
             .enumerate()
-            .filter_map(|(i, r)| r.request(precond).map(|v| (i, v)))
+            .filter_map(|(i, run)| match &run.state {
+                State::Search(z) => Some((i, to_complex(z))),
+                State::Check => Some((i, to_complex(&run.x))),
+                State::Done(_) => None,
+            })
             .unzip();
         if idx.is_empty() {
             break;
         }
         let ws = apply(&idx, &vs);
-        for (i, w) in idx.into_iter().zip(ws) {
-            runs[i].receive(w, precond);
+        // New basis columns of this round, in run order.
+        let mut added = Vec::new();
+        for (&i, w) in idx.iter().zip(ws) {
+            let run = &mut runs[i];
+            let w = to_real(&w);
+            match std::mem::replace(&mut run.state, State::Check) {
+                State::Search(z) => {
+                    run.iterations += 1;
+                    added.extend(basis.push(z, w));
+                }
+                State::Check => {
+                    let r: Vec<f64> = to_real(run.b).iter().zip(&w).map(|(b, a)| b - a).collect();
+                    let residual = norm(&r) / run.bnorm;
+                    if residual <= tol || run.iterations >= max_iter || !residual.is_finite() {
+                        run.state = State::Done(GmresResult {
+                            x: to_complex(&run.x),
+                            iterations: run.iterations,
+                            residual,
+                        });
+                        continue;
+                    }
+                    // The recursive residual drifted from the true one: go on from the true.
+                    run.r = r;
+                }
+                State::Done(_) => unreachable!("finished runs ask for nothing"),
+            }
+        }
+        for run in &mut runs {
+            if matches!(run.state, State::Done(_)) {
+                continue;
+            }
+            // Every new column is orthogonal to the older ones, which each residual is already
+            // orthogonal to: projecting onto the new ones is the minimum-residual update.
+            for &col in &added {
+                basis.project(col..col + 1, &mut run.r, &mut run.x);
+            }
+            run.state = next_state(run, precond, tol, max_iter);
         }
     }
     runs.into_iter()
-        .map(|r| r.done.expect("a finished run has a result"))
+        .map(|run| match run.state {
+            State::Done(res) => res,
+            _ => unreachable!("the loop ends when every run is done"),
+        })
         .collect()
+}
+
+/// A run whose (recursive) residual meets the tolerance, or that has used its directions,
+/// checks its true residual; otherwise it searches along its preconditioned residual.
+fn next_state(
+    run: &Run,
+    precond: &dyn Fn(&[c64]) -> Vec<c64>,
+    tol: f64,
+    max_iter: usize,
+) -> State {
+    if norm(&run.r) / run.bnorm <= tol || run.iterations >= max_iter {
+        State::Check
+    } else {
+        State::Search(to_real(&precond(&to_complex(&run.r))))
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// GMRES solves a non-symmetric real-linear system involving conjugation.
+    fn solve_one(
+        op: &dyn Fn(&[c64]) -> Vec<c64>,
+        pre: &dyn Fn(&[c64]) -> Vec<c64>,
+        b: &[c64],
+        tol: f64,
+        max_iter: usize,
+        basis: &mut Recycled,
+    ) -> (GmresResult, usize) {
+        let mut products = 0;
+        let mut apply = |_: &[usize], xs: &[Vec<c64>]| {
+            products += xs.len();
+            xs.iter().map(|x| op(x)).collect()
+        };
+        let res = gmres_many(&mut apply, pre, &[b.to_vec()], tol, max_iter, basis)
+            .pop()
+            .expect("one run");
+        (res, products)
+    }
+
+    /// A non-symmetric real-linear system involving conjugation is solved to the true
+    /// residual, alone, in lockstep with another right-hand side, and again with the basis the
+    /// first solves left, which then needs fewer products.
     #[test]
-    fn solves_real_linear_system() {
+    fn solves_real_linear_system_and_recycles() {
         let n = 30;
         let b: Vec<c64> = (0..n)
             .map(|i| c64::new(i as f64, 1.0 - i as f64 * 0.1))
             .collect();
-        // A x = (2 + i)x + 0.3·conj(x shifted)
+        // A x = (2 + i + 0.05 i·j)x + 0.3·conj(x shifted)
         let op = |x: &[c64]| -> Vec<c64> {
             (0..n)
-                .map(|i| c64::new(2.0, 1.0) * x[i] + 0.3 * x[(i + 1) % n].conj())
+                .map(|i| {
+                    c64::new(2.0, 1.0 + 0.05 * i as f64) * x[i] + 0.3 * x[(i + 1) % n].conj()
+                })
                 .collect()
         };
-        let mut apply = |x: &[c64]| op(x);
         let pre = |x: &[c64]| x.iter().map(|z| z / c64::new(2.0, 1.0)).collect();
-        let res = gmres(&mut apply, &pre, &b, 1e-12, 500, 20);
-        let r = op(&res.x);
-        for i in 0..n {
-            assert!((r[i] - b[i]).norm() < 1e-9);
-        }
-        // Several right-hand sides in lockstep: each run is the run on its own, bit for bit.
-        let b2: Vec<c64> = b.iter().map(|z| z.conj() * 0.5).collect();
-        let mut batched = |_: &[usize], xs: &[Vec<c64>]| xs.iter().map(|x| op(x)).collect();
-        let many = gmres_many(&mut batched, &pre, &[b.clone(), b2.clone()], 1e-12, 500, 20);
-        let alone = gmres(&mut apply, &pre, &b2, 1e-12, 500, 20);
-        assert_eq!(many[0].x, res.x);
-        assert_eq!(many[1].x, alone.x);
-        assert_eq!(many[1].iterations, alone.iterations);
+        let check = |x: &[c64], b: &[c64]| {
+            let r = op(x);
+            for i in 0..n {
+                assert!((r[i] - b[i]).norm() < 1e-9 * 30.0, "row {i}");
+            }
+        };
+        let mut basis = Recycled::new(n, 200);
+        let (first, products) = solve_one(&op, &pre, &b, 1e-12, 500, &mut basis);
+        check(&first.x, &b);
+        assert!(first.residual <= 1e-12);
+        // One product per direction plus the true-residual check.
+        assert_eq!(products, first.iterations + 1);
+        // Two right-hand sides in lockstep on a fresh basis.
+        let b2: Vec<c64> = b.iter().map(|z| z.conj() * 0.5 + 1.0).collect();
+        let mut fresh = Recycled::new(n, 200);
+        let mut apply = |_: &[usize], xs: &[Vec<c64>]| xs.iter().map(|x| op(x)).collect();
+        let many = gmres_many(
+            &mut apply,
+            &pre,
+            &[b.clone(), b2.clone()],
+            1e-12,
+            500,
+            &mut fresh,
+        );
+        check(&many[0].x, &b);
+        check(&many[1].x, &b2);
+        // The same right-hand side again: the basis answers it without a new direction.
+        let (again, products) = solve_one(&op, &pre, &b, 1e-11, 500, &mut basis);
+        check(&again.x, &b);
+        assert_eq!((again.iterations, products), (0, 1));
+        // Another one: fewer directions than on its own.
+        let (alone, _) = solve_one(&op, &pre, &b2, 1e-12, 500, &mut Recycled::new(n, 200));
+        let (recycled, _) = solve_one(&op, &pre, &b2, 1e-12, 500, &mut basis);
+        check(&recycled.x, &b2);
+        assert!(
+            recycled.iterations < alone.iterations,
+            "{} vs {}",
+            recycled.iterations,
+            alone.iterations
+        );
     }
 
-    /// A run that cannot converge stops after exactly `max_iter` iterations, restarts or not,
-    /// so the non-convergence message counts what the setting allows.
+    /// A run that cannot converge stops after exactly `max_iter` directions, whether the basis
+    /// is truncated or not, and reports its true residual.
     #[test]
     fn stops_at_the_iteration_limit() {
         let n = 40;
@@ -284,14 +378,20 @@ mod tests {
             |x: &[c64]| -> Vec<c64> { (0..n).map(|i| x[i] * (1.0 + 1e6 * i as f64)).collect() };
         let b: Vec<c64> = (0..n).map(|i| c64::new(1.0, i as f64)).collect();
         let pre = |x: &[c64]| x.to_vec();
-        for (max_iter, restart) in [(7, 20), (25, 10), (30, 30)] {
-            let mut apply = |x: &[c64]| op(x);
-            let res = gmres(&mut apply, &pre, &b, 1e-15, max_iter, restart);
+        for (max_iter, cap) in [(7, 20), (25, 10), (30, 30)] {
+            let mut basis = Recycled::new(n, cap);
+            let (res, _) = solve_one(&op, &pre, &b, 1e-15, max_iter, &mut basis);
             assert!(res.residual > 1e-15);
-            assert_eq!(
-                res.iterations, max_iter,
-                "limit {max_iter}, restart {restart}"
-            );
+            let r = op(&res.x);
+            let true_res = r
+                .iter()
+                .zip(&b)
+                .map(|(a, b)| (a - b).norm_sqr())
+                .sum::<f64>()
+                .sqrt()
+                / b.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            assert!((res.residual - true_res).abs() <= 1e-12 * true_res.max(1.0));
+            assert_eq!(res.iterations, max_iter, "limit {max_iter}, cap {cap}");
         }
     }
 }

@@ -47,8 +47,12 @@ const RING_DECAY_DB: f64 = 60.0;
 const RING_MARGIN_M: f64 = 30.0;
 /// Minimum ring size.
 const RING_MIN: usize = 4;
-/// GMRES restart length.
+/// GMRES restart length of the cost model's Krylov-basis bound: the recycled basis of the
+/// wheel-force solves holds at most [`BASIS`] pairs of vectors, no more than the
+/// `BATCH · (RESTART + 1)` vectors of lockstep restarted GMRES the bound counts.
 const RESTART: usize = 60;
+/// Directions kept in the recycled Krylov basis of a design's wheel-force solves.
+const BASIS: usize = BATCH * (RESTART + 1) / 2;
 
 const ZERO: c64 = c64::new(0.0, 0.0);
 
@@ -317,8 +321,10 @@ impl<'d> Setup<'d> {
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
         let mut out = Vec::with_capacity(cases.len());
+        // One Krylov basis for every case: each batch starts from what the earlier ones found.
+        let mut basis = gmres::Recycled::new(self.tables.wheels() * self.grid.k_max, BASIS);
         for (b, batch) in cases.chunks(BATCH).enumerate() {
-            out.extend(self.solve_batch(batch, b * BATCH, options)?);
+            out.extend(self.solve_batch(batch, b * BATCH, &mut basis, options)?);
         }
         Ok(out)
     }
@@ -327,6 +333,7 @@ impl<'d> Setup<'d> {
         &self,
         cases: &[Irregularity],
         first: usize,
+        basis: &mut gmres::Recycled,
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
         let design = self.design;
@@ -372,7 +379,7 @@ impl<'d> Setup<'d> {
             &rhs,
             design.solver.tolerance,
             design.solver.max_iterations,
-            RESTART,
+            basis,
         );
         for res in &results {
             if res.residual.is_nan() || res.residual > design.solver.tolerance {

@@ -534,6 +534,25 @@ impl Scratch {
             group_bracket: vec![ZERO; group * grid.slots() * r_n],
         }
     }
+
+    /// Grows the buffers (never shrinks them) to serve `r_n` load sets over groups of `group`.
+    pub(crate) fn fit(&mut self, grid: &Grid, group: usize, r_n: usize) {
+        let grow = |v: &mut Vec<c64>, len: usize| {
+            if v.len() < len {
+                v.resize(len, ZERO);
+            }
+        };
+        let (n, g) = (grid.n * r_n, group * grid.slots() * r_n);
+        grow(&mut self.cell.b, n);
+        grow(&mut self.cell.d, n);
+        grow(&mut self.group_s, g);
+        grow(&mut self.group_bracket, g);
+        for v in [&mut self.cell.dr, &mut self.cell.di] {
+            if v.len() < n {
+                v.resize(n, 0.0);
+            }
+        }
+    }
 }
 
 /// Folded loads `B` and cell solutions `D`, `N × R` (one column per load set), and the real
@@ -575,40 +594,43 @@ fn fold_and_solve(grid: &Grid, pt: &Point, loads: LoadSums, half: &[c64], cb: &m
     pt.a_tilde.apply(b, r_n, 1.0 / grid.c, d, dr, di);
 }
 
-/// [`fold_and_solve`] for one ω on its own, with `S_{m,r} = Σ_l P̃_{r,l,m}·e^{iβ*s_l}`.
-///
-/// `pt_in` holds `P_{l,m}·e^{−i2πm·s_l/L}` of `r_n` load sets in the layout of
-/// [`Tables::premultiply`]: the ω-independent part of each load's phase, applied once per
-/// product.
-fn load_and_solve(
+/// The load sums `S_{m,r}(ω) = Σ_l P̃_{r,l,m}·e^{iβ*s_l}` of the consecutive grid points `pts`
+/// for every harmonic of the union `lo..lo + width` of their bands and every load set, as one
+/// matrix product with the travel phases: `sc.group_s`, one contiguous column of
+/// `width·R` per point (element `(m − lo)·R + r`). `None` when no point has a band.
+fn group_sums(
     grid: &Grid,
     tables: &Tables,
-    pt: &Point,
+    pts: &[Point],
     pt_in: &[c64],
     r_n: usize,
     sc: &mut Scratch,
-) {
-    let (kk, wheels) = (grid.k_max as i64, tables.wheels());
-    let (lo, hi) = ((pt.m_lo + kk) as usize, (pt.m_hi + kk) as usize + 1);
-    let mut s = Vec::with_capacity((hi - lo) * r_n);
-    for slot in lo..hi {
-        for r in 0..r_n {
-            let at = (slot * r_n + r) * wheels;
-            s.push(
-                pt_in[at..at + wheels]
-                    .iter()
-                    .zip(tables.travel(pt.nu, 1))
-                    .map(|(p, a)| p * a)
-                    .sum::<c64>(),
-            );
-        }
-    }
-    let loads = LoadSums {
-        s: &s,
-        stride: r_n,
-        r_n,
-    };
-    fold_and_solve(grid, pt, loads, &tables.half_phase[lo..hi], &mut sc.cell);
+) -> Option<(i64, usize)> {
+    let active = || pts.iter().filter(|p| p.m_lo <= p.m_hi);
+    let lo = active().map(|p| p.m_lo).min()?;
+    let hi = active().map(|p| p.m_hi).max()?;
+    let (kk, wheels, g_n) = (grid.k_max as i64, tables.wheels(), pts.len());
+    let width = (hi - lo + 1) as usize;
+    let rows = width * r_n;
+    let slot_lo = (lo + kk) as usize;
+    debug_assert!(pts.iter().enumerate().all(|(g, p)| p.nu == pts[0].nu + g));
+    let a = faer::MatRef::from_column_major_slice(tables.travel(pts[0].nu, g_n), wheels, g_n);
+    let loads = faer::MatRef::from_column_major_slice(
+        &pt_in[slot_lo * r_n * wheels..(slot_lo * r_n + rows) * wheels],
+        wheels,
+        rows,
+    );
+    // Sᵀ ((width·R) × G, one contiguous column per point) = loadsᵀ·A.
+    let s_t = faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..rows * g_n], rows, g_n);
+    faer::linalg::matmul::matmul(
+        s_t,
+        faer::Accum::Replace,
+        loads.transpose(),
+        a,
+        c64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
+    Some((lo, width))
 }
 
 /// Adds the contributions of the grid points `pts` (consecutive ω) to the rail displacement
@@ -632,36 +654,15 @@ pub(crate) fn apply_group(
     out: &mut [c64],
     sc: &mut Scratch,
 ) {
-    let active = || pts.iter().filter(|p| p.m_lo <= p.m_hi);
-    let (Some(lo), Some(hi)) = (
-        active().map(|p| p.m_lo).min(),
-        active().map(|p| p.m_hi).max(),
-    ) else {
+    let Some((lo, width)) = group_sums(grid, tables, pts, pt_in, r_n, sc) else {
         return;
     };
     let (kk, n, wheels, g_n) = (grid.k_max as i64, grid.n, tables.wheels(), pts.len());
-    let width = (hi - lo + 1) as usize;
     let rows = width * r_n;
     let slot_lo = (lo + kk) as usize;
     let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
-    debug_assert!(pts.iter().enumerate().all(|(g, p)| p.nu == pts[0].nu + g));
     let a = faer::MatRef::from_column_major_slice(tables.travel(pts[0].nu, g_n), wheels, g_n);
-    let loads = faer::MatRef::from_column_major_slice(
-        &pt_in[slot_lo * r_n * wheels..(slot_lo * r_n + rows) * wheels],
-        wheels,
-        rows,
-    );
-    // Sᵀ ((width·R) × G, one contiguous column per point) = loadsᵀ·A.
-    let s_t = faer::MatMut::from_column_major_slice_mut(&mut sc.group_s[..rows * g_n], rows, g_n);
-    faer::linalg::matmul::matmul(
-        s_t,
-        faer::Accum::Replace,
-        loads.transpose(),
-        a,
-        c64::new(1.0, 0.0),
-        faer::Par::Seq,
-    );
     let half = &tables.half_phase[slot_lo..slot_lo + width];
     for (g, pt) in pts.iter().enumerate() {
         let bracket = &mut sc.group_bracket[g * rows..(g + 1) * rows];
@@ -734,35 +735,68 @@ pub(crate) struct PointResponse {
     pub(crate) observed: [c64; N_OBS],
 }
 
-/// Fastener forces, lower-structure displacements and observed quantities at this ω, for each
-/// of the `r_n` load sets in `pt_in` (the layout of [`Tables::premultiply`]).
-pub(crate) fn respond_point(
+/// Fastener forces, lower-structure displacements and observed quantities at every grid point
+/// of `pts` (consecutive ω), for each of the `r_n` load sets in `pt_in` (the layout of
+/// [`Tables::premultiply`]): per point, then per load set. The load sums of the group are one
+/// matrix product ([`group_sums`], as in [`apply_group`]), and the cell solves of every load set
+/// at one ω one `N × N` by `N × R` product.
+pub(crate) fn respond_group(
     grid: &Grid,
     tables: &Tables,
-    pt: &Point,
+    pts: &[Point],
     pt_in: &[c64],
     r_n: usize,
     sc: &mut Scratch,
+) -> Vec<Vec<PointResponse>> {
+    let band = group_sums(grid, tables, pts, pt_in, r_n, sc);
+    let kk = grid.k_max as i64;
+    let mut phase = Vec::with_capacity(grid.n);
+    pts.iter()
+        .enumerate()
+        .map(|(g, pt)| match band {
+            Some((lo, width)) if pt.m_lo <= pt.m_hi => {
+                let rows = width * r_n;
+                let slot_lo = (lo + kk) as usize;
+                let (c0, c1) = ((pt.m_lo - lo) as usize, (pt.m_hi - lo) as usize + 1);
+                let loads = LoadSums {
+                    s: &sc.group_s[g * rows + c0 * r_n..g * rows + c1 * r_n],
+                    stride: r_n,
+                    r_n,
+                };
+                let half = &tables.half_phase[slot_lo + c0..slot_lo + c1];
+                fold_and_solve(grid, pt, loads, half, &mut sc.cell);
+                respond_point(grid, tables, pt, r_n, &sc.cell, &mut phase)
+            }
+            _ => (0..r_n)
+                .map(|_| PointResponse {
+                    fastener: vec![ZERO; grid.n],
+                    under_fastener: vec![ZERO; grid.n],
+                    observed: [ZERO; N_OBS],
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// The responses at one ω from the folded loads `B` and cell solutions `D` of `r_n` load sets
+/// in `cb` ([`fold_and_solve`]); `phase` is a buffer for the fastener phases `e^{−iβ*x_i}`,
+/// evaluated once for all load sets.
+fn respond_point(
+    grid: &Grid,
+    tables: &Tables,
+    pt: &Point,
+    r_n: usize,
+    cb: &CellBuffers,
+    phase: &mut Vec<c64>,
 ) -> Vec<PointResponse> {
     let n = grid.n;
-    if pt.m_lo > pt.m_hi {
-        return (0..r_n)
-            .map(|_| PointResponse {
-                fastener: vec![ZERO; n],
-                under_fastener: vec![ZERO; n],
-                observed: [ZERO; N_OBS],
-            })
-            .collect();
-    }
-    load_and_solve(grid, tables, pt, pt_in, r_n, sc);
     let inv_n = 1.0 / n as f64;
     let beta_star = pt.omega / grid.c;
+    phase.clear();
+    phase.extend((0..n).map(|i| c64::from_polar(1.0, -beta_star * (i as f64 + 0.5) * grid.d)));
     (0..r_n)
         .map(|r| {
-            let (b, d) = (
-                &sc.cell.b[r * n..(r + 1) * n],
-                &sc.cell.d[r * n..(r + 1) * n],
-            );
+            let (b, d) = (&cb.b[r * n..(r + 1) * n], &cb.d[r * n..(r + 1) * n]);
             let mut observed = [ZERO; N_OBS];
             let mut f: Vec<c64> = d.iter().map(|d| d * inv_n).collect();
             let mut ws: Vec<c64> = (0..n)
@@ -770,10 +804,9 @@ pub(crate) fn respond_point(
                 .collect();
             tables.fft_inv.process(&mut f);
             tables.fft_inv.process(&mut ws);
-            for i in 0..n {
-                let e = c64::from_polar(1.0, -beta_star * (i as f64 + 0.5) * grid.d);
-                f[i] *= e;
-                ws[i] *= e;
+            for ((f, ws), e) in f.iter_mut().zip(ws.iter_mut()).zip(phase.iter()) {
+                *f *= e;
+                *ws *= e;
             }
             if !pt.transfer.is_empty() {
                 for (o, v) in observed.iter_mut().enumerate() {

@@ -272,12 +272,7 @@ pub(crate) fn gmres_many(
 
 /// A run whose (recursive) residual meets the tolerance, or that has used its directions,
 /// checks its true residual; otherwise it searches along its preconditioned residual.
-fn next_state(
-    run: &Run,
-    precond: &dyn Fn(&[c64]) -> Vec<c64>,
-    tol: f64,
-    max_iter: usize,
-) -> State {
+fn next_state(run: &Run, precond: &dyn Fn(&[c64]) -> Vec<c64>, tol: f64, max_iter: usize) -> State {
     if norm(&run.r) / run.bnorm <= tol || run.iterations >= max_iter {
         State::Check
     } else {
@@ -320,9 +315,7 @@ mod tests {
         // A x = (2 + i + 0.05 i·j)x + 0.3·conj(x shifted)
         let op = |x: &[c64]| -> Vec<c64> {
             (0..n)
-                .map(|i| {
-                    c64::new(2.0, 1.0 + 0.05 * i as f64) * x[i] + 0.3 * x[(i + 1) % n].conj()
-                })
+                .map(|i| c64::new(2.0, 1.0 + 0.05 * i as f64) * x[i] + 0.3 * x[(i + 1) % n].conj())
                 .collect()
         };
         let pre = |x: &[c64]| x.iter().map(|z| z / c64::new(2.0, 1.0)).collect();

@@ -24,6 +24,7 @@ mod solution;
 mod wheels;
 
 use std::f64::consts::PI;
+use std::sync::Mutex;
 
 use num_complex::Complex64 as c64;
 use rayon::prelude::*;
@@ -47,6 +48,9 @@ const RING_DECAY_DB: f64 = 60.0;
 const RING_MARGIN_M: f64 = 30.0;
 /// Minimum ring size.
 const RING_MIN: usize = 4;
+/// Groups of [`CHUNK`] grid points per parallel work item of a moving-load product (fixed:
+/// the partial sums do not depend on the thread count).
+const GROUPS_PER_ITEM: usize = 8;
 /// GMRES restart length of the cost model's Krylov-basis bound: the recycled basis of the
 /// wheel-force solves holds at most [`BASIS`] pairs of vectors, no more than the
 /// `BATCH · (RESTART + 1)` vectors of lockstep restarted GMRES the bound counts.
@@ -206,6 +210,8 @@ struct Setup<'d> {
     compliance: wheels::WheelCompliance,
     /// Rail displacement harmonics under the static loads alone.
     y_static: Vec<c64>,
+    /// Group buffers of the moving-load products, reused from product to product.
+    pool: Mutex<Vec<Scratch>>,
     clock: std::time::Instant,
 }
 
@@ -256,6 +262,7 @@ impl<'d> Setup<'d> {
             pre,
             compliance,
             y_static: Vec::new(),
+            pool: Mutex::new(Vec::new()),
             clock,
         };
         let zero = vec![ZERO; setup.tables.wheels() * setup.grid.k_max];
@@ -285,7 +292,7 @@ impl<'d> Setup<'d> {
 
     /// The rail displacement harmonics under every wheel of each load set.
     fn product(&self, ps: &[&[c64]]) -> Vec<Vec<c64>> {
-        rail_product(&self.grid, &self.tables, &self.points, ps)
+        rail_product(&self.grid, &self.tables, &self.points, ps, &self.pool)
     }
 
     /// The wheel-force right-hand side of an irregularity: `Z_k·e^{ikβ₀s_j}` minus the
@@ -395,6 +402,10 @@ impl<'d> Setup<'d> {
                 });
             }
         }
+        // The group buffers are not needed by the passage: free them before its peak.
+        if let Ok(mut p) = self.pool.lock() {
+            p.clear();
+        }
         let iterations: Vec<usize> = results.iter().map(|r| r.iterations).collect();
         emit(SolveEvent::WheelSolve {
             design: &design.name,
@@ -469,22 +480,42 @@ impl<'d> Setup<'d> {
 
 /// The rail displacement harmonics under every wheel produced by each set of moving loads
 /// `ps` (each `J × (2K+1)`), symmetrised over `±ω`: one pass over the grid for all of them.
-fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], ps: &[&[c64]]) -> Vec<Vec<c64>> {
+///
+/// The grid is cut into fixed work items of [`GROUPS_PER_ITEM`] groups of [`CHUNK`] points;
+/// each item accumulates one partial product, and the partials are added in item order, so the
+/// result does not depend on the thread count. The group buffers come from `pool` and go back
+/// to it (at most one set per thread is in use at a time).
+fn rail_product(
+    grid: &Grid,
+    tables: &Tables,
+    points: &[Point],
+    ps: &[&[c64]],
+    pool: &Mutex<Vec<Scratch>>,
+) -> Vec<Vec<c64>> {
     let slots = grid.slots();
     let (j_n, r_n) = (tables.wheels(), ps.len());
+    let len = j_n * slots * r_n;
     let pt_in = tables.premultiply(ps);
     let partial: Vec<Vec<c64>> = points
-        .par_chunks(CHUNK)
-        .map_init(
-            || Scratch::new(grid, CHUNK, r_n),
-            |sc, chunk| {
-                let mut out = vec![ZERO; j_n * slots * r_n];
-                cell::apply_group(grid, tables, chunk, &pt_in, r_n, &mut out, sc);
-                out
-            },
-        )
+        .par_chunks(CHUNK * GROUPS_PER_ITEM)
+        .map(|item| {
+            let mut sc = pool
+                .lock()
+                .ok()
+                .and_then(|mut p| p.pop())
+                .unwrap_or_else(|| Scratch::new(grid, CHUNK, r_n));
+            sc.fit(grid, CHUNK, r_n);
+            let mut out = vec![ZERO; len];
+            for group in item.chunks(CHUNK) {
+                cell::apply_group(grid, tables, group, &pt_in, r_n, &mut out, &mut sc);
+            }
+            if let Ok(mut p) = pool.lock() {
+                p.push(sc);
+            }
+            out
+        })
         .collect();
-    let mut acc = vec![ZERO; j_n * slots * r_n];
+    let mut acc = vec![ZERO; len];
     for part in partial {
         for (a, v) in acc.iter_mut().zip(part) {
             *a += v;
@@ -714,13 +745,8 @@ fn passage_results(
     let per_point: Vec<Vec<cell::PointResponse>> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, 0, r_n),
-            |sc, chunk| {
-                chunk
-                    .iter()
-                    .map(|pt| cell::respond_point(grid, tables, pt, &pt_in, r_n, sc))
-                    .collect::<Vec<_>>()
-            },
+            || Scratch::new(grid, CHUNK, r_n),
+            |sc, group| cell::respond_group(grid, tables, group, &pt_in, r_n, sc),
         )
         .flatten_iter()
         .collect();

@@ -86,16 +86,20 @@ fn a_rule_judges_its_statistic_of_the_realisations() {
             .iter()
             .map(|(one, s)| metric.measure(one, s).unwrap().value)
             .collect();
+        // The realisations share one recycled Krylov basis, so each equals its solve alone to
+        // the iterative tolerance (relative residual 1e-7), not bit for bit; a metric that is
+        // a small difference of forces (the unloading rate is the dynamic part of the load, a
+        // few per cent of it) carries that error amplified by the ratio, up to 1e-5 of itself.
         for (a, b) in over.values.iter().zip(&values) {
             assert!(
-                (a - b).abs() <= 1e-6 * b.abs().max(1e-12),
+                (a - b).abs() <= 1e-5 * b.abs().max(1e-12),
                 "{}: {a} vs {b}",
                 rule.id
             );
         }
         let expect = rule.statistic.statistic.of(&values).unwrap();
         assert!(
-            (m.value - expect).abs() <= 1e-6 * expect.abs().max(1e-12),
+            (m.value - expect).abs() <= 1e-5 * expect.abs().max(1e-12),
             "{}: judged {} vs {expect}",
             rule.id,
             m.value

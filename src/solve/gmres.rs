@@ -135,7 +135,8 @@ impl Recycled {
         z.iter_mut().for_each(|v| *v = -*v);
         self.project(0..self.len, &mut w, &mut z);
         let after = norm(&w);
-        if !(after > 1e-12 * before) {
+        // (A NaN norm counts as degenerate too.)
+        if after.is_nan() || after <= 1e-12 * before {
             return None;
         }
         let s = 1.0 / after;

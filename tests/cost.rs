@@ -256,7 +256,7 @@ fn dry_run_prints_the_estimate() {
         String::from_utf8_lossy(&out.stderr)
     );
     for want in [
-        "4668 frequency points",
+        " frequency points, 209 harmonics, ring of 12 spans",
         "209 harmonics",
         "ring of 12 spans",
         "at most",

@@ -25,20 +25,30 @@ use crate::model::Design;
 const ZERO: c64 = c64::new(0.0, 0.0);
 
 /// The frequency grid and the problem's fixed dimensions.
+///
+/// The grid is graded (method.md §3): band `b` of [`super::bands::Plan`] has its own ring
+/// `n_b` and step `Ω₀/n_b`, and its points carry the band's smooth weight `ψ_b(ω)`. The points
+/// of all bands are listed in ascending ω in [`Grid::nodes`].
 #[derive(Debug, Clone)]
 pub(crate) struct Grid {
-    /// Ring size `n_B`.
+    /// Largest ring size `n_B` (the passage window).
     pub(crate) ring: usize,
     /// Span passing angular frequency `Ω₀ = 2πc/L`.
     pub(crate) omega0: f64,
-    /// Grid step `Δω = Ω₀/n_B`.
+    /// Finest grid step `Δω = Ω₀/n_B`: the step of the reported spectra.
     pub(crate) d_omega: f64,
     /// Highest harmonic `K`.
     pub(crate) k_max: usize,
     /// Wavenumber cut-off.
     pub(crate) beta_max: f64,
-    /// Number of ω > 0 grid points.
+    /// Number of points of the finest uniform grid up to `ω_max` (the spectra's length).
     pub(crate) n_omega: usize,
+    /// Ring size of each band, ascending in ω.
+    pub(crate) rings: Vec<usize>,
+    /// Upper end of each band's support, rad/s (infinite for the last).
+    pub(crate) tops: Vec<f64>,
+    /// The computed points, ascending in ω.
+    pub(crate) nodes: Vec<Node>,
     /// Speed, span, fastener count and spacing.
     pub(crate) c: f64,
     pub(crate) span: f64,
@@ -46,22 +56,42 @@ pub(crate) struct Grid {
     pub(crate) d: f64,
 }
 
+/// One computed point of the graded grid.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Node {
+    pub(crate) omega: f64,
+    /// Band and index `μ` in it: `ω = (μ + ½)·Ω₀/n_b`.
+    pub(crate) band: usize,
+    pub(crate) mu: usize,
+    /// The band's weight `ψ_b(ω)`.
+    pub(crate) psi: f64,
+    /// Quadrature weight of the ω sums, `ψ_b(ω)·(Ω₀/n_b)/2π`.
+    pub(crate) weight: f64,
+}
+
 impl Grid {
-    /// `ω_ν = (ν + ½)·Δω`.
-    pub(crate) fn omega(&self, nu: usize) -> f64 {
-        (nu as f64 + 0.5) * self.d_omega
-    }
     /// Number of harmonic slots `2K + 1`.
     pub(crate) fn slots(&self) -> usize {
         2 * self.k_max + 1
+    }
+    /// The highest frequency band `b` holds, rad/s.
+    pub(crate) fn band_top(&self, b: usize) -> f64 {
+        let omega_max = self.k_max as f64 * self.omega0 + self.c * self.beta_max;
+        self.tops[b].min(omega_max)
+    }
+    /// Grid step of band `b`.
+    pub(crate) fn band_step(&self, b: usize) -> f64 {
+        self.omega0 / self.rings[b] as f64
     }
 }
 
 /// Everything stored for one ω of the grid.
 pub(crate) struct Point {
-    /// Index `ν` on the grid.
-    pub(crate) nu: usize,
+    /// Index in [`Grid::nodes`].
+    pub(crate) idx: usize,
     pub(crate) omega: f64,
+    /// Quadrature weight `ψ_b(ω)·Δω_b/2π`.
+    pub(crate) weight: f64,
     /// `Ã = N·Â⁻¹` off its diagonal in single precision, split into real and imaginary
     /// parts (column-major `N×N`, zero on the diagonal): see [`CellMatrix`].
     a_tilde: CellMatrix,
@@ -106,9 +136,9 @@ impl Tables {
         let half_phase = (-k..=k)
             .map(|m| c64::from_polar(1.0, PI * m as f64 / grid.n as f64))
             .collect();
-        let mut travel = Vec::with_capacity(grid.n_omega * offsets.len());
-        for nu in 0..grid.n_omega {
-            let beta_star = grid.omega(nu) / grid.c;
+        let mut travel = Vec::with_capacity(grid.nodes.len() * offsets.len());
+        for node in &grid.nodes {
+            let beta_star = node.omega / grid.c;
             travel.extend(offsets.iter().map(|&s| c64::from_polar(1.0, beta_star * s)));
         }
         let mut planner = rustfft::FftPlanner::new();
@@ -126,10 +156,10 @@ impl Tables {
         self.offsets.len()
     }
 
-    /// The travel phases of the grid points `nu..nu + count`, `J` per point.
-    fn travel(&self, nu: usize, count: usize) -> &[c64] {
+    /// The travel phases of the grid points `idx..idx + count`, `J` per point.
+    fn travel(&self, idx: usize, count: usize) -> &[c64] {
         let j = self.wheels();
-        &self.travel[nu * j..(nu + count) * j]
+        &self.travel[idx * j..(idx + count) * j]
     }
 
     /// `P_{l,m}·e^{−i2πm·s_l/L}`: the `R` load sets `ps` (each wheel-major `J × (2K+1)`) with
@@ -170,17 +200,18 @@ impl Tables {
     }
 }
 
-/// Builds the stored data of grid point `nu`.
+/// Builds the stored data of grid point `idx` of [`Grid::nodes`].
 pub(crate) fn setup_point(
     design: &Design,
     grid: &Grid,
     law: &DampingLaw,
     lower: &LowerStructure,
     tables: &Tables,
-    nu: usize,
+    idx: usize,
     sc: &mut SetupScratch,
 ) -> Result<Point, SolveError> {
-    let omega = grid.omega(nu);
+    let node = grid.nodes[idx];
+    let omega = node.omega;
     let freq_hz = omega / (2.0 * PI);
     let n = grid.n;
     let rail_ei = law.complex(
@@ -248,8 +279,9 @@ pub(crate) fn setup_point(
         .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
         .collect();
     Ok(Point {
-        nu,
+        idx,
         omega,
+        weight: node.weight,
         g_band,
         a_tilde,
         lambda,
@@ -597,7 +629,7 @@ fn load_and_solve(
             s.push(
                 pt_in[at..at + wheels]
                     .iter()
-                    .zip(tables.travel(pt.nu, 1))
+                    .zip(tables.travel(pt.idx, 1))
                     .map(|(p, a)| p * a)
                     .sum::<c64>(),
             );
@@ -643,10 +675,9 @@ pub(crate) fn apply_group(
     let width = (hi - lo + 1) as usize;
     let rows = width * r_n;
     let slot_lo = (lo + kk) as usize;
-    let w = grid.d_omega / (2.0 * PI);
     let (inv_c, inv_l) = (1.0 / grid.c, 1.0 / grid.span);
-    debug_assert!(pts.iter().enumerate().all(|(g, p)| p.nu == pts[0].nu + g));
-    let a = faer::MatRef::from_column_major_slice(tables.travel(pts[0].nu, g_n), wheels, g_n);
+    debug_assert!(pts.iter().enumerate().all(|(g, p)| p.idx == pts[0].idx + g));
+    let a = faer::MatRef::from_column_major_slice(tables.travel(pts[0].idx, g_n), wheels, g_n);
     let loads = faer::MatRef::from_column_major_slice(
         &pt_in[slot_lo * r_n * wheels..(slot_lo * r_n + rows) * wheels],
         wheels,
@@ -680,6 +711,7 @@ pub(crate) fn apply_group(
             r_n,
         };
         fold_and_solve(grid, pt, loads, half, &mut sc.cell);
+        let w = pt.weight;
         for r in 0..r_n {
             let d = &sc.cell.d[r * n..(r + 1) * n];
             let mut bin = pt.m_lo.rem_euclid(n as i64) as usize;
@@ -716,7 +748,7 @@ pub(crate) fn apply_group(
 /// phases `e^{iβ_k(s_l − s_j)}`.
 pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
-    let w = grid.d_omega / (2.0 * PI);
+    let w = pt.weight;
     for k in pt.m_lo..=pt.m_hi {
         let g = pt.g_band[(k - pt.m_lo) as usize];
         let r = k.rem_euclid(n) as usize;

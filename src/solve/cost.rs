@@ -10,13 +10,13 @@
 //! in `f64` and saturates, so absurd settings give a finite, huge estimate at once instead of an
 //! overflow.
 
-use std::f64::consts::{LN_10, PI};
+use std::f64::consts::PI;
 use std::fmt;
 
 use serde::Serialize;
 
 use super::cell::{Point, PointResponse};
-use super::damping::{DampingLaw, Part};
+use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
 use crate::model::Design;
@@ -196,7 +196,12 @@ struct Dims {
     ring_reason: String,
     /// Ring size by train length alone (with the minimum).
     ring_by_len: f64,
+    /// Points of the finest uniform grid up to `ω_max` (the spectra's length).
     n_omega: f64,
+    /// Computed points of the graded grid.
+    points: f64,
+    /// Samples of a passage history.
+    hist: f64,
     width: f64,
     f0: f64,
     has_girder: bool,
@@ -215,79 +220,13 @@ struct Dims {
 }
 
 /// The slowest decaying lower-structure mode `(decay time, name, frequency, effective loss)`.
-pub(super) fn slowest_mode(
-    design: &Design,
-    law: &DampingLaw,
-) -> Option<(f64, &'static str, f64, f64)> {
-    let mut slowest: Option<(f64, &'static str, f64, f64)> = None;
-    let mut consider = |f: Option<f64>, eta: f64, part: Part, name: &'static str| {
-        if let Some(f) = f {
-            let w = 2.0 * PI * f;
-            let eta_eff = law.effective_loss(eta, part, w).max(1e-6);
-            let t = (RING_DECAY_DB / 20.0 * LN_10) / (0.5 * eta_eff * w);
-            if slowest.is_none_or(|s| t > s.0) {
-                slowest = Some((t, name, f, eta_eff));
-            }
-        }
-    };
-    if let Some(g) = design.effective_girder() {
-        consider(
-            design.girder_first_mode(),
-            g.beam.loss_factor,
-            Part::Girder,
-            "girder first mode",
-        );
-    }
-    if let Some(sp) = design.support {
-        consider(
-            design.slab_bounce_frequency(),
-            sp.loss_factor,
-            Part::Support,
-            "slab bounce",
-        );
-    }
-    slowest
+fn slowest_mode(design: &Design, law: &DampingLaw) -> Option<(f64, String, f64, f64)> {
+    super::bands::slowest_mode(design, law).map(|m| (m.t60, m.name, m.f, m.eta))
 }
 
 /// Length of the train from its first to its last wheel, m.
 pub(super) fn train_length(design: &Design) -> f64 {
-    -design
-        .train
-        .wheels
-        .iter()
-        .map(|w| w.offset)
-        .fold(0.0, f64::min)
-}
-
-/// Ring size and reason as `make_grid` chooses them, in `f64` (no saturation), plus the ring by
-/// train length alone.
-fn ring_choice(design: &Design, law: &DampingLaw) -> (f64, String, f64) {
-    let span = design.span;
-    let period = span / design.train.speed;
-    let by_len = count(((2.0 * train_length(design) + RING_MARGIN_M) / span).ceil());
-    let ring_min = RING_MIN as f64;
-    match design.solver.ring_spans {
-        Some(n) => (
-            n as f64,
-            "set in the design file".to_string(),
-            by_len.max(ring_min),
-        ),
-        None => {
-            let slowest = slowest_mode(design, law);
-            let by_decay = slowest.map_or(0.0, |s| count((s.0 / period).ceil()));
-            let ring = by_decay.max(by_len).max(ring_min);
-            let reason = match slowest {
-                Some((t, name, f, eta)) if by_decay >= by_len && by_decay >= ring_min => format!(
-                    "{name} {f:.2} Hz, loss factor {eta:.3}: {RING_DECAY_DB:.0} dB decay in {t:.2} s"
-                ),
-                _ if by_len >= ring_min => {
-                    format!("ring length at least twice the train length plus {RING_MARGIN_M:.0} m")
-                }
-                _ => "minimum ring size".to_string(),
-            };
-            (ring, reason, by_len.max(ring_min))
-        }
-    }
+    super::bands::train_length(design)
 }
 
 /// Distinct wheel separations `s_l − s_j` (merged within 1 nm, as the preconditioner does), or
@@ -336,10 +275,13 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
     let n = design.fasteners_per_cell() as f64;
     let d = design.fastener_pitch();
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
-    let (ring, ring_reason, ring_by_len) = ring_choice(design, &law);
+    let plan = super::bands::Plan::new(design, &law, omega0);
+    let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;
     let omega_max = k * omega0 + c * beta_max;
     let n_omega = count((omega_max / d_omega - 0.5).floor()) + 1.0;
+    let points = sat(plan.points(omega0, omega_max));
+    let hist = sat(ring * super::bands::samples_per_span(omega0, omega_max));
     let span_w = sat(c * beta_max / omega0);
     let slots = sat(2.0 * k + 1.0);
     let width = sat(2.0 * span_w.floor() + 1.0).min(slots);
@@ -371,6 +313,8 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
         ring_reason,
         ring_by_len,
         n_omega,
+        points,
+        hist,
         width,
         f0,
         has_girder,
@@ -421,11 +365,11 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     ]);
     let points = part(
         "per-frequency cell inverses, lattice eigenvalues, transfer rows and wavenumber bands",
-        m.n_omega * (point + FRAGMENTATION * nn),
+        m.points * (point + FRAGMENTATION * nn),
     );
     let tables = part(
         "wheel travel phases and harmonic tables",
-        sum(&[cvec(m.n_omega * j), cvec(j * m.slots), cvec(m.slots)]),
+        sum(&[cvec(m.points * j), cvec(j * m.slots), cvec(m.slots)]),
     );
     let lower_geometry = part("lower-structure beam lines", 24.0 * (m.nodes_s + m.nodes_g));
     let fixed = t * PER_THREAD_BYTES;
@@ -508,7 +452,7 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
                 6.0 * js,
             ]),
     );
-    let groups = (m.n_omega / CHUNK as f64).ceil();
+    let groups = (m.points / CHUNK as f64).ceil();
     let products = part(
         "moving-load product partial sums (one per group of 64 frequencies)",
         sum(&[
@@ -518,7 +462,7 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     );
     // The solutions of the realisations solved so far are kept (each: the wheel series and
     // spectra, the passage signals and the fastener envelopes).
-    let hist = pow2(4.0 * m.n_omega);
+    let hist = m.hist;
     let wheel_hist = pow2(8.0 * m.k).max(256.0);
     let signals = if m.has_girder { 6.0 } else { 2.0 };
     let one_solution = sum(&[
@@ -540,10 +484,11 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
         stored.clone(),
     ];
     // Passage: fastener forces and slab displacements at every grid point, then one history of
-    // `m = 2^⌈log₂ 4n_ω⌉` samples per fastener, observed signal and girder profile point.
+    // `ring·q` samples per fastener (each thread's dropped after its envelope), observed signal
+    // and girder profile point, and the spectra of the observed signals.
     let responses = part(
         "fastener responses at every frequency",
-        m.n_omega
+        m.points
             * sum(&[
                 2.0 * std::mem::size_of::<PointResponse>() as f64,
                 2.0 * cvec(n),
@@ -553,8 +498,8 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     let histories = part(
         "passage histories and spectra",
         sum(&[
-            (n + signals + profile) * rvec(hist),
-            signals * (rvec(m.n_omega) + cvec(m.n_omega)),
+            (1.0 + signals + profile) * rvec(hist),
+            signals * rvec(m.n_omega),
             2.0 * cvec(hist),
             40.0 * n,
             4.0 * js,
@@ -562,13 +507,16 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     );
     let passage_thread = part(
         "passage scratch per thread (FFT buffers)",
-        t * sum(&[cvec(m.n_omega), 3.0 * cvec(hist), rvec(hist), 2.0 * cvec(n)])
-            + j * sum(&[
-                3.0 * rvec(wheel_hist),
-                3.0 * cvec(m.k + 1.0),
-                2.0 * cvec(wheel_hist),
-            ])
-            + fixed,
+        t * sum(&[
+            cvec(m.points),
+            3.0 * cvec(hist),
+            3.0 * rvec(hist),
+            2.0 * cvec(n),
+        ]) + j * sum(&[
+            3.0 * rvec(wheel_hist),
+            3.0 * cvec(m.k + 1.0),
+            2.0 * cvec(wheel_hist),
+        ]) + fixed,
     );
     let passage = vec![
         points,
@@ -597,10 +545,10 @@ fn work(m: &Dims) -> Work {
         + m.n_a * m.n_a * n
         + m.nf * m.na * n;
     let per_point_setup = n.powi(3) + 2.0 * n * n * log_n + lower + m.width;
-    let setup = sat(m.n_omega * per_point_setup + m.n_omega * m.width * m.nd + m.k * m.j.powi(3));
-    let per_iteration = sat(m.n_omega * (n * n + 2.0 * m.j * m.width + m.width));
-    let hist = pow2(4.0 * m.n_omega);
-    let passage = sat(m.n_omega * (n * n + 2.0 * n * log_n + N_OBS as f64 * n)
+    let setup = sat(m.points * per_point_setup + m.points * m.width * m.nd + m.k * m.j.powi(3));
+    let per_iteration = sat(m.points * (n * n + 2.0 * m.j * m.width + m.width));
+    let hist = m.hist;
+    let passage = sat(m.points * (n * n + 2.0 * n * log_n + N_OBS as f64 * n)
         + (n + 6.0 + PROFILE as f64) * hist * hist.log2());
     Work {
         setup,
@@ -645,7 +593,7 @@ pub fn estimate_with_threads(design: &Design, threads: usize) -> Estimate {
     let drivers = drivers(design, &m, nd, threads, peak_bytes);
     Estimate {
         design: design.name.clone(),
-        frequency_points: m.n_omega,
+        frequency_points: m.points,
         harmonics: m.k,
         ring_spans: m.ring,
         ring_reason: m.ring_reason.clone(),
@@ -832,7 +780,8 @@ fn why(knob: Knob, design: &Design, m: &Dims) -> String {
         ),
         Knob::RingDecay => {
             let law = DampingLaw::new(design);
-            let (t, name, f, eta) = slowest_mode(design, &law).unwrap_or((0.0, "mode", 0.0, 0.0));
+            let (t, name, f, eta) =
+                slowest_mode(design, &law).unwrap_or((0.0, "mode".to_string(), 0.0, 0.0));
             format!(
                 "the automatic ring covers {RING_DECAY_DB:.0} dB of decay of the {name} ({} Hz, \
                  loss factor {}: {} s), a ring of {} spans where the train alone needs {}, so {} \
@@ -1454,7 +1403,7 @@ mod tests {
         for d in cases() {
             let (g, reason) = super::super::make_grid(&d, &DampingLaw::new(&d));
             let e = estimate_with_threads(&d, 2);
-            assert_eq!(e.frequency_points, g.n_omega as f64, "{}", d.name);
+            assert_eq!(e.frequency_points, g.nodes.len() as f64, "{}", d.name);
             assert_eq!(e.harmonics, g.k_max as f64, "{}", d.name);
             assert_eq!(e.ring_spans, g.ring as f64, "{}", d.name);
             assert_eq!(e.ring_reason, reason, "{}", d.name);
@@ -1462,9 +1411,11 @@ mod tests {
             // Every grid point's wavenumber band (as `setup_point` clips it) fits the bound.
             let k = g.k_max as i64;
             let span_w = g.c * g.beta_max / g.omega0;
-            let widest = (0..g.n_omega)
-                .map(|nu| {
-                    let x = g.omega(nu) / g.omega0;
+            let widest = g
+                .nodes
+                .iter()
+                .map(|node| {
+                    let x = node.omega / g.omega0;
                     let lo = ((x - span_w).ceil() as i64).max(-k);
                     let hi = ((x + span_w).floor() as i64).min(k);
                     (hi - lo + 1).max(0)
@@ -1571,7 +1522,8 @@ mod tests {
         );
     }
 
-    /// The heavy designs of issue 15 give a finite, huge estimate at once, and name their driver.
+    /// The heavy designs of issue 15 give a finite, huge estimate at once (beyond the largest
+    /// default limit, 4 GiB), and name their driver.
     #[test]
     fn heavy_designs_are_huge_and_name_their_driver() {
         let clock = std::time::Instant::now();
@@ -1579,7 +1531,7 @@ mod tests {
             let e = estimate_with_threads(&d, 2);
             eprintln!("{what}: {}", bytes(e.peak_bytes));
             assert!(
-                e.peak_bytes.is_finite() && e.peak_bytes > 8.0 * GIB,
+                e.peak_bytes.is_finite() && e.peak_bytes > 4.0 * GIB,
                 "{what}: {}",
                 e.peak_bytes
             );

@@ -9,6 +9,7 @@
 // Dense numerical kernels read clearer with explicit index loops.
 #![allow(clippy::needless_range_loop)]
 
+mod bands;
 mod beam;
 mod cell;
 mod cost;
@@ -41,12 +42,7 @@ use lower::LowerStructure;
 
 /// Grid points per parallel work item (fixed, so results do not depend on the thread count).
 const CHUNK: usize = 64;
-/// Decay the ring period must cover, dB (method.md §3).
-const RING_DECAY_DB: f64 = 60.0;
-/// Minimum ring length beyond twice the train length, m.
-const RING_MARGIN_M: f64 = 30.0;
-/// Minimum ring size.
-const RING_MIN: usize = 4;
+use bands::{RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
 /// GMRES restart length.
 const RESTART: usize = 60;
 
@@ -219,11 +215,11 @@ impl<'d> Setup<'d> {
         let loads: Vec<f64> = design.train.wheels.iter().map(|w| w.load).collect();
         let tables = Tables::new(&grid, &offsets);
         let lower = LowerStructure::new(design, law);
-        let points: Vec<Point> = (0..grid.n_omega)
+        let points: Vec<Point> = (0..grid.nodes.len())
             .into_par_iter()
             .map_init(
                 || cell::SetupScratch::new(&grid, &tables),
-                |sc, nu| cell::setup_point(design, &grid, &law, &lower, &tables, nu, sc),
+                |sc, idx| cell::setup_point(design, &grid, &law, &lower, &tables, idx, sc),
             )
             .collect::<Result<_, _>>()?;
         emit(SolveEvent::Setup {
@@ -441,7 +437,7 @@ impl<'d> Setup<'d> {
                     harmonics: self.grid.k_max,
                     span_frequency: self.grid.omega0 / (2.0 * PI),
                     wavenumber_cutoff: self.grid.beta_max,
-                    frequency_points: self.grid.n_omega,
+                    frequency_points: self.grid.nodes.len(),
                     iterations: res.iterations,
                     residual: res.residual,
                     damping: self.law.name().to_string(),
@@ -500,7 +496,8 @@ fn rail_product(grid: &Grid, tables: &Tables, points: &[Point], ps: &[&[c64]]) -
         .collect()
 }
 
-/// Chooses `K`, `β_max` and the ring size `n_B` (method.md §3), with the reason for `n_B`.
+/// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the
+/// ring sizes.
 fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let c = design.train.speed;
     let span = design.span;
@@ -518,30 +515,32 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
         .max(1);
     let d = design.fastener_pitch();
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
-    let period = span / c;
-    let (ring, reason) = match design.solver.ring_spans {
-        Some(n) => (n, "set in the design file".to_string()),
-        None => {
-            let train_len = cost::train_length(design);
-            let by_len = ((2.0 * train_len + RING_MARGIN_M) / span).ceil() as usize;
-            let slowest = cost::slowest_mode(design, law);
-            let by_decay = slowest.map_or(0, |s| (s.0 / period).ceil() as usize);
-            let ring = by_decay.max(by_len).max(RING_MIN);
-            let reason = match slowest {
-                Some((t, name, f, eta)) if by_decay >= by_len && by_decay >= RING_MIN => format!(
-                    "{name} {f:.2} Hz, loss factor {eta:.3}: {RING_DECAY_DB:.0} dB decay in {t:.2} s"
-                ),
-                _ if by_len >= RING_MIN => {
-                    format!("ring length at least twice the train length plus {RING_MARGIN_M:.0} m")
-                }
-                _ => "minimum ring size".to_string(),
-            };
-            (ring, reason)
-        }
-    };
-    let d_omega = omega0 / ring as f64;
+    let plan = bands::Plan::new(design, law, omega0);
     let omega_max = k_max as f64 * omega0 + c * beta_max;
+    let ring = plan.ring_max() as usize;
+    let d_omega = omega0 / ring as f64;
     let n_omega = (omega_max / d_omega - 0.5).floor() as usize + 1;
+    let mut nodes = Vec::with_capacity(plan.points(omega0, omega_max) as usize);
+    for (b, band) in plan.bands.iter().enumerate() {
+        let step = omega0 / band.ring;
+        let (first, count) = plan.indices(b, omega0, omega_max);
+        for mu in first as usize..(first + count) as usize {
+            let omega = (mu as f64 + 0.5) * step;
+            // Every indexed point is kept (a few at the ramps' ends weigh next to nothing), so
+            // the cost model's count is the grid's.
+            let psi = plan.psi(b, omega);
+            nodes.push(cell::Node {
+                omega,
+                band: b,
+                mu,
+                psi,
+                weight: psi * step / (2.0 * PI),
+            });
+        }
+    }
+    // One order for all bands (ties between bands broken by the band), so that consecutive
+    // points are close in ω and every product runs over the points in the same order.
+    nodes.sort_by(|a, b| a.omega.total_cmp(&b.omega).then(a.band.cmp(&b.band)));
     let grid = Grid {
         ring,
         omega0,
@@ -549,12 +548,15 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
         k_max,
         beta_max,
         n_omega,
+        rings: plan.bands.iter().map(|b| b.ring as usize).collect(),
+        tops: plan.bands.iter().map(|b| b.hi).collect(),
+        nodes,
         c,
         span,
         n: design.fasteners_per_cell(),
         d,
     };
-    (grid, reason)
+    (grid, plan.reason())
 }
 
 /// Samples `Σ_{k=−K}^{K} X_k e^{ikΩ₀t}` (with `X_{−k} = conj X_k`) at `m` points over one period.
@@ -657,35 +659,202 @@ fn wheel_results(
         .collect()
 }
 
-/// Time history on the passage window from the positive half of the ω grid:
-/// `x(t) = (Δω/2π)·2 Re Σ_ν X_ν e^{iω_ν t}`.
-fn passage_history(
-    grid: &Grid,
-    spectrum: &[c64],
-    t_start: f64,
+/// Samples per period of a band's highest frequency, below which its history is computed on a
+/// coarser step and interpolated: four-point Lagrange interpolation of a sinusoid sampled 64
+/// times a period errs by at most `(2π/64)⁴·9/(16·24)` ≈ 2·10⁻⁶ of its amplitude.
+const BAND_SAMPLES: f64 = 64.0;
+
+/// A band's period is tapered over `1/TAPER_PARTS` of it at each end for the spectra.
+const TAPER_PARTS: usize = 8;
+
+/// The passage window and each band's share of it (method.md §3).
+///
+/// Band `b`'s part of a history, `x_b(t) = (Δω_b/2π)·2 Re Σ_μ ψ_b(ω_μ)·X_μ e^{iω_μ t}`, is
+/// periodic with its ring's period `n_b·L/c`; it is evaluated over one period centred on the
+/// passage, and the bands' periods, all centred there, are added on the largest one. All bands
+/// share the sampling step, `q` samples per span period.
+struct Windows {
+    /// Samples of the whole window (`q` per span period).
     m: usize,
-    fft: &dyn rustfft::Fft<f64>,
-) -> Series {
-    let mut buf = vec![ZERO; m];
-    for (nu, x) in spectrum.iter().enumerate() {
-        buf[nu % m] += x * c64::from_polar(1.0, nu as f64 * grid.d_omega * t_start);
+    dt: f64,
+    t_start: f64,
+    bands: Vec<BandWindow>,
+    /// Per point: `ψ·e^{iμΔω_b t_b}`, the band's phase at the start of its window.
+    factor: Vec<c64>,
+    forward: std::sync::Arc<dyn rustfft::Fft<f64>>,
+}
+
+struct BandWindow {
+    m: usize,
+    /// The band's history is computed every `decimate` samples (a band below `ω_b` is sampled
+    /// at least [`BAND_SAMPLES`] times per period of `ω_b`) and interpolated in between.
+    decimate: usize,
+    /// First sample of the band's window in the whole window.
+    offset: usize,
+    t_start: f64,
+    step: f64,
+    inverse: std::sync::Arc<dyn rustfft::Fft<f64>>,
+}
+
+impl Windows {
+    fn new(grid: &Grid, train_len: f64) -> Self {
+        let omega_max = grid.k_max as f64 * grid.omega0 + grid.c * grid.beta_max;
+        let q = bands::samples_per_span(grid.omega0, omega_max) as usize;
+        let period = grid.span / grid.c;
+        let dt = period / q as f64;
+        let centre = 0.5 * (grid.span + train_len) / grid.c;
+        let t_start = centre - 0.5 * grid.ring as f64 * period;
+        let mut planner = rustfft::FftPlanner::new();
+        let bands: Vec<BandWindow> = grid
+            .rings
+            .iter()
+            .enumerate()
+            .map(|(b, &ring)| {
+                let top = grid.band_top(b);
+                let mut decimate = 1;
+                while 2 * decimate <= q
+                    && (2 * decimate) as f64 * dt * top <= 2.0 * PI / BAND_SAMPLES
+                {
+                    decimate *= 2;
+                }
+                BandWindow {
+                    m: ring * q,
+                    decimate,
+                    offset: (grid.ring - ring) * q / 2,
+                    t_start: centre - 0.5 * ring as f64 * period,
+                    step: grid.band_step(b),
+                    inverse: planner.plan_fft_inverse(ring * q / decimate),
+                }
+            })
+            .collect();
+        let factor = grid
+            .nodes
+            .iter()
+            .map(|n| {
+                let w = &bands[n.band];
+                n.psi * c64::from_polar(1.0, n.mu as f64 * w.step * w.t_start)
+            })
+            .collect();
+        let m = grid.ring * q;
+        Windows {
+            m,
+            dt,
+            t_start,
+            bands,
+            factor,
+            forward: planner.plan_fft_forward(m),
+        }
     }
-    fft.process(&mut buf);
-    let window = 2.0 * PI / grid.d_omega;
-    let dt = window / m as f64;
-    let scale = grid.d_omega / PI;
-    let values = buf
-        .iter()
-        .enumerate()
-        .map(|(n, v)| {
-            let t = t_start + n as f64 * dt;
-            scale * (v * c64::from_polar(1.0, 0.5 * grid.d_omega * t)).re
-        })
-        .collect();
-    Series {
-        start: t_start,
-        step: dt,
-        values,
+
+    /// The history of the quantity whose spectrum at the grid points (in the order of
+    /// [`Grid::nodes`]) is `x`.
+    fn history(&self, grid: &Grid, x: &[c64]) -> Series {
+        self.overlay(grid, x, None)
+    }
+
+    /// [`Windows::history`], and, if `tapered` is given, the same overlay with each band's
+    /// period tapered at its ends (for the spectrum).
+    fn overlay(&self, grid: &Grid, x: &[c64], mut tapered: Option<&mut Vec<f64>>) -> Series {
+        let mut values = vec![0.0; self.m];
+        if let Some(t) = tapered.as_deref_mut() {
+            t.clear();
+            t.resize(self.m, 0.0);
+        }
+        let mut buf = Vec::new();
+        let mut coarse = Vec::new();
+        for (b, w) in self.bands.iter().enumerate() {
+            let mc = w.m / w.decimate;
+            buf.clear();
+            buf.resize(mc, ZERO);
+            for ((node, f), v) in grid.nodes.iter().zip(&self.factor).zip(x) {
+                if node.band == b {
+                    buf[node.mu] += v * f;
+                }
+            }
+            w.inverse.process(&mut buf);
+            let scale = w.step / PI;
+            let step_t = w.decimate as f64 * self.dt;
+            coarse.clear();
+            coarse.extend(buf.iter().enumerate().map(|(k, v)| {
+                let t = w.t_start + k as f64 * step_t;
+                scale * (v * c64::from_polar(1.0, 0.5 * w.step * t)).re
+            }));
+            let d = w.decimate;
+            // Four-point Lagrange interpolation of the periodic coarse samples.
+            let sample = |n: usize| -> f64 {
+                let (k, r) = (n / d, n % d);
+                if r == 0 {
+                    return coarse[k];
+                }
+                let u = r as f64 / d as f64;
+                let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
+                let (a, b0, c, e) = (at(-1), at(0), at(1), at(2));
+                -u * (u - 1.0) * (u - 2.0) / 6.0 * a + (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0 * b0
+                    - (u + 1.0) * u * (u - 2.0) / 2.0 * c
+                    + (u + 1.0) * u * (u - 1.0) / 6.0 * e
+            };
+            let ramp = w.m / TAPER_PARTS;
+            for n in 0..w.m {
+                let v = sample(n);
+                values[w.offset + n] += v;
+                if let Some(t) = tapered.as_deref_mut() {
+                    let edge = n.min(w.m - 1 - n);
+                    let taper = if edge >= ramp {
+                        1.0
+                    } else {
+                        let x = (edge as f64 + 0.5) / ramp as f64;
+                        0.5 - 0.5 * (PI * x).cos()
+                    };
+                    t[w.offset + n] += taper * v;
+                }
+            }
+        }
+        Series {
+            start: self.t_start,
+            step: self.dt,
+            values,
+        }
+    }
+
+    /// The history and the magnitude spectrum `|X|` on the finest step `Ω₀/n_B`.
+    ///
+    /// On a single band the spectrum is the computed values. On a graded grid it is the
+    /// transform `|Δt·Σ_n x_n e^{−iω_ν t_n}|` of the overlay of the bands' periods, each tapered
+    /// over its outer eighths by a raised cosine: the coarser bands are thereby interpolated onto
+    /// the finest step, and the taper keeps the cut at each band's window ends (where its share
+    /// has decayed, but not to zero) from leaking into the weak high-frequency bands.
+    fn signal(&self, grid: &Grid, x: &[c64]) -> Signal {
+        if grid.rings.len() == 1 {
+            return Signal {
+                history: self.history(grid, x),
+                spectrum: Self::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
+            };
+        }
+        let mut tapered = Vec::new();
+        let history = self.overlay(grid, x, Some(&mut tapered));
+        let half = 0.5 * grid.d_omega * self.dt;
+        let mut buf: Vec<c64> = tapered
+            .iter()
+            .enumerate()
+            .map(|(n, &v)| v * c64::from_polar(1.0, -half * n as f64))
+            .collect();
+        self.forward.process(&mut buf);
+        let values = buf[..grid.n_omega.min(buf.len())]
+            .iter()
+            .map(|v| v.norm() * self.dt)
+            .collect();
+        Signal {
+            history,
+            spectrum: Self::spectrum_of(grid, values),
+        }
+    }
+
+    fn spectrum_of(grid: &Grid, values: Vec<f64>) -> Spectrum {
+        Spectrum {
+            first_hz: 0.5 * grid.d_omega / (2.0 * PI),
+            step_hz: grid.d_omega / (2.0 * PI),
+            values,
+        }
     }
 }
 
@@ -739,7 +908,7 @@ fn passage_one(
     responses: &[cell::PointResponse],
 ) -> Result<Passage, SolveError> {
     let n = grid.n;
-    for (nu, r) in responses.iter().enumerate() {
+    for (node, r) in grid.nodes.iter().zip(responses) {
         if r.fastener
             .iter()
             .chain(&r.under_fastener)
@@ -748,24 +917,12 @@ fn passage_one(
         {
             return Err(SolveError::NonFinite {
                 what: "fastener force",
-                freq_hz: grid.omega(nu) / (2.0 * PI),
+                freq_hz: node.omega / (2.0 * PI),
             });
         }
     }
     let train_len = -tables.offsets.iter().copied().fold(0.0, f64::min);
-    let window = 2.0 * PI / grid.d_omega;
-    let t_start = 0.5 * (grid.span + train_len) / grid.c - 0.5 * window;
-    let m = (4 * grid.n_omega).next_power_of_two();
-    let fft = rustfft::FftPlanner::new().plan_fft_inverse(m);
-    let spectrum_of = |x: &[c64]| Spectrum {
-        first_hz: 0.5 * grid.d_omega / (2.0 * PI),
-        step_hz: grid.d_omega / (2.0 * PI),
-        values: x.iter().map(|v| v.norm()).collect(),
-    };
-    let signal = |x: Vec<c64>| Signal {
-        history: passage_history(grid, &x, t_start, m, fft.as_ref()),
-        spectrum: spectrum_of(&x),
-    };
+    let windows = Windows::new(grid, train_len);
     let positions = design.fastener_positions();
     let observed = match design.observe.fastener_position {
         Some(x) => (0..n)
@@ -780,74 +937,73 @@ fn passage_one(
             .position(|&x| x >= 0.5 * grid.span - 1e-9)
             .unwrap_or(0),
     };
-    let histories: Vec<Series> = (0..n)
+    // Each fastener's history gives its envelope; only the observed one is kept.
+    let per_fastener: Vec<(FastenerEnvelope, Option<Series>)> = (0..n)
         .into_par_iter()
         .map(|i| {
             let x: Vec<c64> = responses.iter().map(|r| r.fastener[i]).collect();
-            passage_history(grid, &x, t_start, m, fft.as_ref())
-        })
-        .collect();
-    let fastener_envelopes = histories
-        .iter()
-        .zip(&positions)
-        .map(|(h, &x)| {
+            let h = windows.history(grid, &x);
             let (imax, imin) = (h.argmax(), h.argmin());
-            FastenerEnvelope {
-                position: x,
+            let envelope = FastenerEnvelope {
+                position: positions[i],
                 max_compression: h.values[imax].max(0.0),
                 time_of_max_compression: h.abscissa(imax),
                 max_uplift: (-h.values[imin]).max(0.0),
                 time_of_max_uplift: h.abscissa(imin),
-            }
+            };
+            (envelope, (i == observed).then_some(h))
         })
         .collect();
-    let fastener_force = Signal {
-        history: histories[observed].clone(),
-        spectrum: spectrum_of(
-            &responses
-                .iter()
-                .map(|r| r.fastener[observed])
-                .collect::<Vec<_>>(),
-        ),
+    let mut fastener_envelopes = Vec::with_capacity(n);
+    let mut observed_history = None;
+    for (envelope, h) in per_fastener {
+        fastener_envelopes.push(envelope);
+        if h.is_some() {
+            observed_history = h;
+        }
+    }
+    let x: Vec<c64> = responses.iter().map(|r| r.fastener[observed]).collect();
+    let fastener_force = match observed_history {
+        // On a single band the history is the one already computed.
+        Some(history) if grid.rings.len() == 1 => Signal {
+            history,
+            spectrum: Windows::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
+        },
+        _ => windows.signal(grid, &x),
     };
     let (slab_displacement, slab_displacement_envelope) = if design.has_slab_layer() {
         let env = (0..n)
             .into_par_iter()
             .map(|i| {
                 let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
-                passage_history(grid, &x, t_start, m, fft.as_ref()).max_abs()
+                windows.history(grid, &x).max_abs()
             })
             .collect::<Vec<f64>>()
             .into_iter()
             .fold(0.0, f64::max);
-        (
-            Some(signal(
-                responses
-                    .iter()
-                    .map(|r| r.under_fastener[observed])
-                    .collect(),
-            )),
-            Some(env),
-        )
+        let x: Vec<c64> = responses
+            .iter()
+            .map(|r| r.under_fastener[observed])
+            .collect();
+        (Some(windows.signal(grid, &x)), Some(env))
     } else {
         (None, None)
     };
     let obs = |o: usize| -> Vec<c64> { responses.iter().map(|r| r.observed[o]).collect() };
     let has_girder = lower.has_girder();
-    let girder_displacement = has_girder.then(|| signal(obs(0)));
+    let girder_displacement = has_girder.then(|| windows.signal(grid, &obs(0)));
     let girder_acceleration = has_girder.then(|| {
-        signal(
-            obs(0)
-                .iter()
-                .enumerate()
-                .map(|(nu, w)| -w * grid.omega(nu).powi(2))
-                .collect(),
-        )
+        let a: Vec<c64> = obs(0)
+            .iter()
+            .zip(&grid.nodes)
+            .map(|(w, node)| -w * node.omega.powi(2))
+            .collect();
+        windows.signal(grid, &a)
     });
     let profile = has_girder.then(|| {
         (0..lower::PROFILE)
             .into_par_iter()
-            .map(|q| passage_history(grid, &obs(3 + q), t_start, m, fft.as_ref()))
+            .map(|q| windows.history(grid, &obs(3 + q)))
             .collect::<Vec<_>>()
     });
     let result = PassageResult {
@@ -859,8 +1015,8 @@ fn passage_one(
         slab_displacement_envelope,
         girder_displacement,
         girder_acceleration,
-        bearing_left: has_girder.then(|| signal(obs(1))),
-        bearing_right: has_girder.then(|| signal(obs(2))),
+        bearing_left: has_girder.then(|| windows.signal(grid, &obs(1))),
+        bearing_right: has_girder.then(|| windows.signal(grid, &obs(2))),
     };
     Ok((result, profile))
 }

@@ -183,9 +183,11 @@ pub struct PassageResult {
 /// Settings the solver used, for reports and reproducibility.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolveInfo {
-    /// Ring size `n_B`.
+    /// Ring size `n_B`: the largest ring of the graded grid (the ring of its lowest band).
     pub ring_spans: usize,
-    /// Why that ring size (for example "girder mode 3.86 Hz, η 0.05: 40 dB in 8.1 s").
+    /// Why that ring size, and the rings of the higher bands with where they start (for example
+    /// "girder first mode 3.65 Hz, loss factor 0.050: 60 dB decay in 12.06 s; 6 spans above
+    /// 9.21 Hz (ring length at least twice the train length plus 30 m)").
     pub ring_reason: String,
     /// Highest harmonic index `K`.
     pub harmonics: usize,

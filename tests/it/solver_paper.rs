@@ -285,3 +285,84 @@ fn convergence_at_defaults() {
         }
     }
 }
+
+/// The graded ω grid (method.md §3) against the uniform grid of its largest ring, on a lightly
+/// damped girder (viscous damping referenced at 25 Hz: η_eff = 0.007 at the first mode, which
+/// rings for 83 s and needs 80 spans, against 6 for the train): the graded grid uses under a
+/// sixth of the points, and every maximum and the girder's 1/3-octave spectrum agree.
+#[test]
+fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
+    let src = "extends: dbb\nname: dbb-light\n\
+               irregularity: {sine: {amplitude: 0.5 mm, wavelength: 1.74 m}}\n\
+               damping: {model: viscous, reference-frequencies: {girder: 25 Hz}}\n\
+               solver: {max-frequency: 60 Hz, wavenumber-factor: 1.5}\n";
+    let graded_design = trackcheck::input::load_design_str("light.yaml", src)
+        .unwrap()
+        .design;
+    let graded = solve(&graded_design).unwrap();
+    assert!(
+        graded.info.ring_reason.contains("6 spans above"),
+        "{}",
+        graded.info.ring_reason
+    );
+    let mut uniform_design = graded_design.clone();
+    uniform_design.solver.ring_spans = Some(graded.info.ring_spans);
+    let uniform = solve(&uniform_design).unwrap();
+    assert_eq!(uniform.info.ring_spans, graded.info.ring_spans);
+    assert!(
+        6 * graded.info.frequency_points < uniform.info.frequency_points,
+        "{} points against {}",
+        graded.info.frequency_points,
+        uniform.info.frequency_points
+    );
+    let maxima = |s: &Solution| -> Vec<(&'static str, f64)> {
+        let p = &s.passage;
+        let env = |f: fn(&trackcheck::solve::FastenerEnvelope) -> f64| {
+            p.fastener_envelopes.iter().map(f).fold(0.0, f64::max)
+        };
+        vec![
+            (
+                "wheel force",
+                s.wheels.iter().map(|w| w.force.max()).fold(0.0, f64::max),
+            ),
+            ("track deflection", track_deflection(s)),
+            ("uplift", env(|e| e.max_uplift)),
+            ("compression", env(|e| e.max_compression)),
+            ("bearing", bearing(s)),
+            (
+                "bearing rebound",
+                -p.bearing_left.as_ref().unwrap().history.min(),
+            ),
+            (
+                "girder displacement",
+                p.girder_displacement.as_ref().unwrap().history.max(),
+            ),
+            (
+                "girder acceleration",
+                p.girder_acceleration.as_ref().unwrap().history.max_abs(),
+            ),
+        ]
+    };
+    for ((what, g), (_, u)) in maxima(&graded).into_iter().zip(maxima(&uniform)) {
+        assert!(rel(g, u) < 5e-4, "{what}: graded {g} against uniform {u}");
+    }
+    // 1/3-octave energies of the girder acceleration from 2 Hz to 50 Hz: the graded spectrum
+    // interpolates the 6-span band onto the 80-span step.
+    let energy = |s: &Solution, lo: f64, hi: f64| -> f64 {
+        let sp = &s.passage.girder_acceleration.as_ref().unwrap().spectrum;
+        (0..sp.values.len())
+            .filter(|&i| (lo..hi).contains(&sp.frequency(i)))
+            .map(|i| sp.values[i].powi(2))
+            .sum()
+    };
+    let mut f = 2.0_f64;
+    while f < 50.0 {
+        let (lo, hi) = (f / 2f64.powf(1.0 / 6.0), f * 2f64.powf(1.0 / 6.0));
+        let (g, u) = (energy(&graded, lo, hi), energy(&uniform, lo, hi));
+        assert!(
+            rel(g, u) < 0.02,
+            "{f:.1} Hz band: graded {g:e} against uniform {u:e}"
+        );
+        f *= 2f64.powf(1.0 / 3.0);
+    }
+}

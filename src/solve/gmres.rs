@@ -10,13 +10,14 @@
 //! search direction `z = M⁻¹r` is applied to the operator, `w = A·z`, and the pair is
 //! orthonormalised against a stored basis `C` (with `A·U = C`, `CᵀC = I`); the iterate is the
 //! minimum-residual solution over `span U`. For one right-hand side and a basis that is never
-//! truncated this is GMRES in exact arithmetic (the same Krylov space, the same iterates). The
-//! basis is kept from one right-hand side to the next ([`Recycled`]): a new right-hand side is
-//! first projected onto everything solved before, which costs inner products of length `2n`
-//! and no operator application, and its own new directions are orthogonalised against the
-//! whole basis (the recycled space is searched together with its own Krylov space). Several
-//! right-hand sides iterate in lockstep, every round adding one direction each to the shared
-//! basis, and each run's residual is projected onto all of them (a block method).
+//! truncated this is GMRES in exact arithmetic (the same Krylov space, the same iterates), and
+//! it needs no product for an initial residual. The basis ([`Recycled`]) outlives a solve: a
+//! right-hand side solved with a basis from earlier solves is first projected onto it, which
+//! costs inner products of length `2n` and no operator application, and its own new
+//! directions are orthogonalised against the whole basis. Several right-hand sides iterate in
+//! lockstep, every round adding one direction each to the shared basis, and each run's
+//! residual is projected onto all of them (a block method). The wheel-force solver shares one
+//! basis within a batch of irregularity cases (method.md §4 says why not across batches).
 //!
 //! The operator applications dominate the cost (one pass over the stored cell systems); the
 //! basis operations are dense products of `2n × p` matrices with `p ≤` [`Recycled`]'s capacity.

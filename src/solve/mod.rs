@@ -47,11 +47,12 @@ use bands::{RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
 /// Groups of [`CHUNK`] grid points per parallel work item of a moving-load product (fixed:
 /// the partial sums do not depend on the thread count).
 const GROUPS_PER_ITEM: usize = 8;
-/// GMRES restart length of the cost model's Krylov-basis bound: the recycled basis of the
+/// GMRES restart length of the cost model's Krylov-basis bound: the Krylov basis of a batch's
 /// wheel-force solves holds at most [`BASIS`] pairs of vectors, no more than the
 /// `BATCH · (RESTART + 1)` vectors of lockstep restarted GMRES the bound counts.
 const RESTART: usize = 60;
-/// Directions kept in the recycled Krylov basis of a design's wheel-force solves.
+/// Directions kept in the Krylov basis of a batch's wheel-force solves (a batch of 8 cases
+/// at the default tolerance uses 8–12 each).
 const BASIS: usize = BATCH * (RESTART + 1) / 2;
 
 const ZERO: c64 = c64::new(0.0, 0.0);
@@ -324,9 +325,13 @@ impl<'d> Setup<'d> {
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
         let mut out = Vec::with_capacity(cases.len());
-        // One Krylov basis for every case: each batch starts from what the earlier ones found.
-        let mut basis = gmres::Recycled::new(self.tables.wheels() * self.grid.k_max, BASIS);
         for (b, batch) in cases.chunks(BATCH).enumerate() {
+            // One Krylov basis per batch, shared by its cases. Carrying it on to the next batch
+            // was measured to gain nothing on the shipped designs (the realisations' right
+            // sides are independent in the 2·(orders in the band) dimensions they span, so the
+            // basis of one batch barely reduces the next one's residual) and to cost 10–20 %
+            // in basis operations (method.md §4).
+            let mut basis = gmres::Recycled::new(self.tables.wheels() * self.grid.k_max, BASIS);
             out.extend(self.solve_batch(batch, b * BATCH, &mut basis, options)?);
         }
         Ok(out)

@@ -694,6 +694,20 @@ struct BandWindow {
     t_start: f64,
     step: f64,
     inverse: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    /// The band's points: (index in the grid, `μ`).
+    members: Vec<(usize, usize)>,
+    /// `(Δω_b/π)·e^{i½Δω_b t_k}` at the coarse samples.
+    twiddle: Vec<c64>,
+    /// Lagrange weights of the samples `k−1..=k+2` at `k + r/decimate`, `r = 1..decimate`.
+    lagrange: Vec<[f64; 4]>,
+}
+
+/// Buffers of [`Windows::overlay`] a worker reuses from history to history.
+#[derive(Default)]
+struct OverlayScratch {
+    buf: Vec<c64>,
+    coarse: Vec<f64>,
+    values: Vec<f64>,
 }
 
 impl Windows {
@@ -717,13 +731,40 @@ impl Windows {
                 {
                     decimate *= 2;
                 }
+                let (m, step) = (ring * q, grid.band_step(b));
+                let t_band = centre - 0.5 * ring as f64 * period;
+                let step_t = decimate as f64 * dt;
                 BandWindow {
-                    m: ring * q,
+                    m,
                     decimate,
                     offset: (grid.ring - ring) * q / 2,
-                    t_start: centre - 0.5 * ring as f64 * period,
-                    step: grid.band_step(b),
-                    inverse: planner.plan_fft_inverse(ring * q / decimate),
+                    t_start: t_band,
+                    step,
+                    inverse: planner.plan_fft_inverse(m / decimate),
+                    members: grid
+                        .nodes
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, n)| n.band == b)
+                        .map(|(i, n)| (i, n.mu))
+                        .collect(),
+                    twiddle: (0..m / decimate)
+                        .map(|k| {
+                            let t = t_band + k as f64 * step_t;
+                            step / PI * c64::from_polar(1.0, 0.5 * step * t)
+                        })
+                        .collect(),
+                    lagrange: (1..decimate)
+                        .map(|r| {
+                            let u = r as f64 / decimate as f64;
+                            [
+                                -u * (u - 1.0) * (u - 2.0) / 6.0,
+                                (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
+                                -(u + 1.0) * u * (u - 2.0) / 2.0,
+                                (u + 1.0) * u * (u - 1.0) / 6.0,
+                            ]
+                        })
+                        .collect(),
                 }
             })
             .collect();
@@ -748,56 +789,94 @@ impl Windows {
 
     /// The history of the quantity whose spectrum at the grid points (in the order of
     /// [`Grid::nodes`]) is `x`.
-    fn history(&self, grid: &Grid, x: &[c64]) -> Series {
-        self.overlay(grid, x, None)
+    fn history(&self, x: &[c64]) -> Series {
+        let mut values = Vec::new();
+        self.overlay(x, &mut values, None, &mut OverlayScratch::default());
+        Series {
+            start: self.t_start,
+            step: self.dt,
+            values,
+        }
     }
 
-    /// [`Windows::history`], and, if `tapered` is given, the same overlay with each band's
-    /// period tapered at its ends (for the spectrum).
-    fn overlay(&self, grid: &Grid, x: &[c64], mut tapered: Option<&mut Vec<f64>>) -> Series {
-        let mut values = vec![0.0; self.m];
+    /// The largest and smallest value of the history of `x` and their times, without keeping
+    /// the history.
+    fn extremes(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
+        let mut values = std::mem::take(&mut sc.values);
+        self.overlay(x, &mut values, None, sc);
+        let (mut imax, mut imin) = (0, 0);
+        for (i, v) in values.iter().enumerate() {
+            if *v > values[imax] {
+                imax = i;
+            }
+            if *v < values[imin] {
+                imin = i;
+            }
+        }
+        let t = |i: usize| self.t_start + i as f64 * self.dt;
+        let out = [(values[imax], t(imax)), (values[imin], t(imin))];
+        sc.values = values;
+        out
+    }
+
+    /// Overlays the bands' periods of the history of `x` into `values` (and, if `tapered` is
+    /// given, the same with each band's period tapered at its ends, for the spectrum).
+    fn overlay(
+        &self,
+        x: &[c64],
+        values: &mut Vec<f64>,
+        mut tapered: Option<&mut Vec<f64>>,
+        sc: &mut OverlayScratch,
+    ) {
+        values.clear();
+        values.resize(self.m, 0.0);
         if let Some(t) = tapered.as_deref_mut() {
             t.clear();
             t.resize(self.m, 0.0);
         }
-        let mut buf = Vec::new();
-        let mut coarse = Vec::new();
-        for (b, w) in self.bands.iter().enumerate() {
+        let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
+        for w in &self.bands {
             let mc = w.m / w.decimate;
             buf.clear();
             buf.resize(mc, ZERO);
-            for ((node, f), v) in grid.nodes.iter().zip(&self.factor).zip(x) {
-                if node.band == b {
-                    buf[node.mu] += v * f;
+            for &(i, mu) in &w.members {
+                buf[mu] += x[i] * self.factor[i];
+            }
+            w.inverse.process(buf);
+            coarse.clear();
+            coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+            let d = w.decimate;
+            let out = &mut values[w.offset..w.offset + w.m];
+            if d == 1 {
+                for (o, c) in out.iter_mut().zip(coarse.iter()) {
+                    *o += c;
+                }
+            } else {
+                // Four-point Lagrange interpolation of the periodic coarse samples.
+                for k in 0..mc {
+                    let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
+                    let (a, b0, c, e) = (at(-1), at(0), at(1), at(2));
+                    let row = &mut out[k * d..(k + 1) * d];
+                    row[0] += b0;
+                    for (o, l) in row[1..].iter_mut().zip(&w.lagrange) {
+                        *o += l[0] * a + l[1] * b0 + l[2] * c + l[3] * e;
+                    }
                 }
             }
-            w.inverse.process(&mut buf);
-            let scale = w.step / PI;
-            let step_t = w.decimate as f64 * self.dt;
-            coarse.clear();
-            coarse.extend(buf.iter().enumerate().map(|(k, v)| {
-                let t = w.t_start + k as f64 * step_t;
-                scale * (v * c64::from_polar(1.0, 0.5 * w.step * t)).re
-            }));
-            let d = w.decimate;
-            // Four-point Lagrange interpolation of the periodic coarse samples.
-            let sample = |n: usize| -> f64 {
-                let (k, r) = (n / d, n % d);
-                if r == 0 {
-                    return coarse[k];
-                }
-                let u = r as f64 / d as f64;
-                let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
-                let (a, b0, c, e) = (at(-1), at(0), at(1), at(2));
-                -u * (u - 1.0) * (u - 2.0) / 6.0 * a + (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0 * b0
-                    - (u + 1.0) * u * (u - 2.0) / 2.0 * c
-                    + (u + 1.0) * u * (u - 1.0) / 6.0 * e
-            };
-            let ramp = w.m / TAPER_PARTS;
-            for n in 0..w.m {
-                let v = sample(n);
-                values[w.offset + n] += v;
-                if let Some(t) = tapered.as_deref_mut() {
+            if let Some(t) = tapered.as_deref_mut() {
+                let ramp = w.m / TAPER_PARTS;
+                // This band's share alone, from its coarse samples (the plain overlay above
+                // already holds the earlier bands).
+                let share = |n: usize| -> f64 {
+                    let (k, r) = (n / d, n % d);
+                    if r == 0 {
+                        return coarse[k];
+                    }
+                    let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
+                    let l = &w.lagrange[r - 1];
+                    l[0] * at(-1) + l[1] * at(0) + l[2] * at(1) + l[3] * at(2)
+                };
+                for n in 0..w.m {
                     let edge = n.min(w.m - 1 - n);
                     let taper = if edge >= ramp {
                         1.0
@@ -805,14 +884,9 @@ impl Windows {
                         let x = (edge as f64 + 0.5) / ramp as f64;
                         0.5 - 0.5 * (PI * x).cos()
                     };
-                    t[w.offset + n] += taper * v;
+                    t[w.offset + n] += taper * share(n);
                 }
             }
-        }
-        Series {
-            start: self.t_start,
-            step: self.dt,
-            values,
         }
     }
 
@@ -826,12 +900,22 @@ impl Windows {
     fn signal(&self, grid: &Grid, x: &[c64]) -> Signal {
         if grid.rings.len() == 1 {
             return Signal {
-                history: self.history(grid, x),
+                history: self.history(x),
                 spectrum: Self::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
             };
         }
-        let mut tapered = Vec::new();
-        let history = self.overlay(grid, x, Some(&mut tapered));
+        let (mut values, mut tapered) = (Vec::new(), Vec::new());
+        self.overlay(
+            x,
+            &mut values,
+            Some(&mut tapered),
+            &mut OverlayScratch::default(),
+        );
+        let history = Series {
+            start: self.t_start,
+            step: self.dt,
+            values,
+        };
         let half = 0.5 * grid.d_omega * self.dt;
         let mut buf: Vec<c64> = tapered
             .iter()
@@ -938,45 +1022,29 @@ fn passage_one(
             .unwrap_or(0),
     };
     // Each fastener's history gives its envelope; only the observed one is kept.
-    let per_fastener: Vec<(FastenerEnvelope, Option<Series>)> = (0..n)
+    let fastener_envelopes: Vec<FastenerEnvelope> = (0..n)
         .into_par_iter()
-        .map(|i| {
+        .map_init(OverlayScratch::default, |sc, i| {
             let x: Vec<c64> = responses.iter().map(|r| r.fastener[i]).collect();
-            let h = windows.history(grid, &x);
-            let (imax, imin) = (h.argmax(), h.argmin());
-            let envelope = FastenerEnvelope {
+            let [(max, t_max), (min, t_min)] = windows.extremes(&x, sc);
+            FastenerEnvelope {
                 position: positions[i],
-                max_compression: h.values[imax].max(0.0),
-                time_of_max_compression: h.abscissa(imax),
-                max_uplift: (-h.values[imin]).max(0.0),
-                time_of_max_uplift: h.abscissa(imin),
-            };
-            (envelope, (i == observed).then_some(h))
+                max_compression: max.max(0.0),
+                time_of_max_compression: t_max,
+                max_uplift: (-min).max(0.0),
+                time_of_max_uplift: t_min,
+            }
         })
         .collect();
-    let mut fastener_envelopes = Vec::with_capacity(n);
-    let mut observed_history = None;
-    for (envelope, h) in per_fastener {
-        fastener_envelopes.push(envelope);
-        if h.is_some() {
-            observed_history = h;
-        }
-    }
     let x: Vec<c64> = responses.iter().map(|r| r.fastener[observed]).collect();
-    let fastener_force = match observed_history {
-        // On a single band the history is the one already computed.
-        Some(history) if grid.rings.len() == 1 => Signal {
-            history,
-            spectrum: Windows::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
-        },
-        _ => windows.signal(grid, &x),
-    };
+    let fastener_force = windows.signal(grid, &x);
     let (slab_displacement, slab_displacement_envelope) = if design.has_slab_layer() {
         let env = (0..n)
             .into_par_iter()
-            .map(|i| {
+            .map_init(OverlayScratch::default, |sc, i| {
                 let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
-                windows.history(grid, &x).max_abs()
+                let [(max, _), (min, _)] = windows.extremes(&x, sc);
+                max.abs().max(min.abs())
             })
             .collect::<Vec<f64>>()
             .into_iter()
@@ -1003,7 +1071,7 @@ fn passage_one(
     let profile = has_girder.then(|| {
         (0..lower::PROFILE)
             .into_par_iter()
-            .map(|q| windows.history(grid, &obs(3 + q)))
+            .map(|q| windows.history(&obs(3 + q)))
             .collect::<Vec<_>>()
     });
     let result = PassageResult {

@@ -62,8 +62,9 @@ pub enum Kind {
 }
 
 /// A number in a report unit with its formatted text. As JSON it is SI, in every command:
-/// `{value: 0.00501, unit: "m", text: "5.01 mm"}` (the number in SI to six significant
-/// figures, its SI unit, and the text every other format shows).
+/// `{value: 0.00501, unit: "m", text: "5.01 mm"}`, `{value: 33.3333, unit: "m/s", text:
+/// "120 km/h"}` (the number in SI to six significant figures, its SI unit from [`SI_UNITS`],
+/// and the text every other format shows).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Value {
     /// The number in `unit` (six significant figures).
@@ -74,7 +75,8 @@ pub struct Value {
     pub text: String,
     /// The number in SI (six significant figures): the JSON `value`.
     pub si: f64,
-    /// The SI unit (`m`, `N`, `m/s^2`, `dB`, or empty for ratios): the JSON `unit`.
+    /// The SI unit (one of [`SI_UNITS`]: `m`, `N`, `m/s²`, `dB`, `m/s`, `Hz`, `s`, `1` for a
+    /// pure number): the JSON `unit`.
     pub si_unit: &'static str,
 }
 
@@ -95,11 +97,11 @@ impl schemars::JsonSchema for Value {
     }
     fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
         schemars::json_schema!({
-            "description": "A number in SI (`value`, six significant figures) with its SI unit (`unit`: m, N, m/s², m/s, dB, or 1 for a ratio) and the text the other formats show (`text`, in the report unit: `5.01 mm`).",
+            "description": "A number in SI (`value`, six significant figures) with its SI unit (`unit`: m, N, m/s², dB, m/s, Hz, s, rad/m, or 1 for a pure number: a ratio, a fraction, a factor) and the text the other formats show (`text`, in the report unit: `5.01 mm`, `120 km/h`, `12.7 %`).",
             "type": "object",
             "properties": {
                 "value": {"type": "number"},
-                "unit": {"type": "string"},
+                "unit": {"enum": SI_UNITS},
                 "text": {"type": "string"}
             },
             "required": ["value", "unit", "text"],
@@ -108,7 +110,49 @@ impl schemars::JsonSchema for Value {
     }
 }
 
+/// Every SI unit a [`Value`] of any command's JSON carries: metric and limit dimensions, speed,
+/// frequency, time, and `1` for a pure number (a ratio, a fraction, a factor).
+pub const SI_UNITS: [&str; 9] = ["m", "N", "m/s²", "dB", "1", "m/s", "Hz", "s", "rad/m"];
+
 impl Value {
+    /// A value with its SI number `si` in `si_unit` (one of [`SI_UNITS`]), shown as `text`
+    /// (whose number is `shown` in the report unit `unit`).
+    fn with(si: f64, si_unit: &'static str, shown: f64, unit: &'static str, text: String) -> Value {
+        debug_assert!(SI_UNITS.contains(&si_unit), "{si_unit}");
+        Value {
+            value: fmt::round_sig(shown, 6),
+            unit,
+            text,
+            si: fmt::round_sig(si, 6),
+            si_unit,
+        }
+    }
+
+    /// A train speed given in m/s, shown in km/h (`120 km/h`; JSON `33.3333 m/s`).
+    pub fn speed(m_per_s: f64) -> Value {
+        Value::with(m_per_s, "m/s", m_per_s * 3.6, "km/h", fmt::speed(m_per_s))
+    }
+
+    /// A frequency in Hz (`31.5 Hz`).
+    pub fn frequency(hz: f64) -> Value {
+        Value::with(hz, "Hz", hz, "Hz", fmt::frequency(hz))
+    }
+
+    /// A fraction, shown as a percentage (`0.127`, `12.7 %`).
+    pub fn fraction(f: f64) -> Value {
+        Value::with(f, "1", f * 100.0, "%", fmt::percent(f))
+    }
+
+    /// A time in s (`0.000313 s`).
+    pub fn time(s: f64) -> Value {
+        Value::with(s, "s", s, "s", format!("{} s", fmt::number(s)))
+    }
+
+    /// A pure number (a factor), shown as written (`0.5`).
+    pub fn number(x: f64) -> Value {
+        Value::with(x, "1", x, "", fmt::number(x))
+    }
+
     /// A value given in SI for a metric of dimension `unit`.
     pub fn si(si: f64, unit: Unit) -> Value {
         let v = unit.to_display(si);
@@ -135,8 +179,8 @@ pub struct DesignRow {
     pub description: Option<String>,
     /// Track kind.
     pub track: &'static str,
-    /// Train speed.
-    pub speed: String,
+    /// Train speed (`null` under a load-case file, whose speeds `load_cases.speeds` lists).
+    pub speed: Option<Value>,
     /// Fastener type.
     pub fastener: String,
     /// Clip installation force per rail seat.
@@ -178,13 +222,17 @@ pub struct RuleRow {
     pub metric: &'static str,
     /// Metric title.
     pub metric_title: &'static str,
-    /// The unit of the rule's value in the ranking (the metric's; `%` for a reduction rule,
-    /// `dB` for an insertion-loss rule; empty for ratios).
+    /// The SI unit of the rule's measured value and limit (the metric's: `m`, `N`, `m/s²`,
+    /// `1`; `dB` for an insertion-loss rule), one of [`SI_UNITS`].
     pub unit: &'static str,
-    /// The rule's title with that unit ([`heading`]), for table headings.
+    /// The rule's title with the unit of its value in the ranking ([`heading`]: the metric's
+    /// report unit, `%` for a reduction rule), for table headings.
     pub heading: String,
     /// The requirement in words and numbers (`≤ 4.00 mm`).
     pub requirement: String,
+    /// The limit as data, every number a [`Value`] in SI (`{kind: absolute, comparison:
+    /// at-most, value: {value: 0.004, unit: m, text: "4.00 mm"}}`).
+    pub limit: rules::LimitView,
     /// Severity.
     pub severity: Severity,
     /// Warning threshold on utilisation.
@@ -214,14 +262,24 @@ pub struct RuleRow {
 /// A relative rule's comparison with the baseline.
 #[derive(Debug, Clone, Serialize)]
 pub struct ReductionRow {
-    /// Achieved reduction, fraction.
+    /// Achieved reduction, fraction (JSON: a [`Value`] of unit `1`, text `12.7 %`).
+    #[serde(serialize_with = "fraction_value")]
     pub achieved: f64,
     /// Its text (`12.7 %`).
+    #[serde(skip)]
     pub achieved_text: String,
     /// Required reduction text (`10.0 %`).
+    #[serde(skip)]
     pub required_text: String,
+    /// The required reduction, a fraction (unit `1`, text `10.0 %`).
+    pub required: Value,
     /// The baseline's value.
     pub baseline_value: Value,
+}
+
+/// A fraction as the JSON [`Value`] of unit `1` ([`Value::fraction`]).
+fn fraction_value<S: serde::Serializer>(f: &f64, s: S) -> Result<S::Ok, S::Error> {
+    Value::fraction(*f).serialize(s)
 }
 
 /// An insertion-loss rule's worst band against the baseline.
@@ -229,10 +287,8 @@ pub struct ReductionRow {
 pub struct InsertionLossRow {
     /// The smallest insertion loss over the rule's bands.
     pub worst: Value,
-    /// Nominal centre of the band where it occurs, Hz.
-    pub worst_band_hz: f64,
-    /// Its text (`31.5 Hz`).
-    pub worst_band_text: String,
+    /// Nominal centre of the band where it occurs (`31.5 Hz`).
+    pub worst_band: Value,
     /// The required insertion loss.
     pub required: Value,
     /// The rule's band range (`31.5–80 Hz`).
@@ -388,7 +444,7 @@ pub struct CaseLabel {
 impl CaseLabel {
     /// The case as reports name it.
     pub fn governing(&self) -> GoverningCase {
-        let speed = speed_value(self.speed);
+        let speed = Value::speed(self.speed);
         let mut text = format!("{}, {}", speed.text, self.irregularity);
         if let Some(s) = &self.statistic {
             text.push_str(&format!(", {s}"));
@@ -530,9 +586,13 @@ pub struct BandTable {
 /// One band of a [`BandTable`].
 #[derive(Debug, Clone, Serialize)]
 pub struct BandRow {
+    /// Nominal centre (`31.5 Hz`; the JSON's only form of it).
+    pub band: Value,
     /// Nominal centre, Hz.
+    #[serde(skip)]
     pub band_hz: f64,
     /// Its text.
+    #[serde(skip)]
     pub band_text: String,
     /// Level per design (None: no energy in the band or no such quantity).
     pub levels: Vec<Option<Value>>,
@@ -942,20 +1002,9 @@ pub fn build(input: BuildInput<'_>) -> Report {
     }
 }
 
-/// A speed given in m/s, in km/h.
-fn speed_value(si: f64) -> Value {
-    Value {
-        value: fmt::round_sig(si * 3.6, 6),
-        unit: "km/h",
-        text: fmt::speed(si),
-        si: fmt::round_sig(si, 6),
-        si_unit: "m/s",
-    }
-}
-
 /// The load cases as the report states them.
 fn cases_summary(c: &LoadCases) -> CasesSummary {
-    let speeds: Vec<Value> = c.speeds.iter().map(|&v| speed_value(v)).collect();
+    let speeds: Vec<Value> = c.speeds.iter().map(|&v| Value::speed(v)).collect();
     let speed_text = match speeds.as_slice() {
         [one] => one.text.clone(),
         [first, .., last] => format!(
@@ -1119,13 +1168,8 @@ fn design_rows(r: &Ranked<'_>, file: &dyn Fn(usize) -> String) -> Vec<DesignRow>
                 description: design.description.clone(),
                 track: design.kind.as_str(),
                 speed: match r.load_cases {
-                    Some(c) => match c.speeds.as_slice() {
-                        [first, .., last] => {
-                            format!("{}–{}", fmt::speed(*first), fmt::speed(*last))
-                        }
-                        _ => fmt::speed(design.train.speed),
-                    },
-                    None => fmt::speed(design.train.speed),
+                    Some(_) => None,
+                    None => Some(Value::speed(design.train.speed)),
                 },
                 fastener: design.fastener.type_name.clone(),
                 clip_force_per_seat: design
@@ -1157,8 +1201,9 @@ fn rule_rows(r: &Ranked<'_>, random: bool) -> Vec<RuleRow> {
         .map(|(ri, rule)| RuleRow {
             id: rule.id.clone(),
             title: rule.title.clone(),
-            unit: cell_unit(rule),
+            unit: rule.unit().si_symbol(),
             heading: heading(&rule.title, cell_unit(rule)),
+            limit: rules::LimitView::of(rule),
             document: rule.document.clone(),
             clause: rule.clause.clone(),
             metric: rule.metric,
@@ -1232,6 +1277,7 @@ fn finding_row(r: &Ranked<'_>, rule: &Rule, f: &Finding) -> FindingRow {
             achieved: fmt::round_sig(red.achieved, 6),
             achieved_text: fmt::percent(red.achieved),
             required_text: fmt::percent(red.required),
+            required: Value::fraction(red.required),
             baseline_value: Value::si(red.baseline_value, unit),
         }),
         insertion_loss: insertion_loss_row(rule, f),
@@ -1314,8 +1360,7 @@ fn insertion_loss_row(rule: &Rule, f: &Finding) -> Option<InsertionLossRow> {
     };
     Some(InsertionLossRow {
         worst: Value::si(il.worst_db, Unit::Decibel),
-        worst_band_hz: il.worst_band_hz,
-        worst_band_text: fmt::frequency(il.worst_band_hz),
+        worst_band: Value::frequency(il.worst_band_hz),
         required: Value::si(min_db, Unit::Decibel),
         bands_text: fmt::band_range(from_hz, to_hz),
         bands_judged: il.bands,
@@ -1557,6 +1602,7 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
         let proto = levels.iter().find(|l| l.len() == n).unwrap();
         let rows = (0..n)
             .map(|i| BandRow {
+                band: Value::frequency(proto[i].nominal_hz),
                 band_hz: proto[i].nominal_hz,
                 band_text: fmt::frequency(proto[i].nominal_hz),
                 levels: levels
@@ -1601,6 +1647,7 @@ fn insertion_loss_tables(
         let proto = il.iter().flatten().find(|l| l.len() == n).unwrap();
         let rows = (0..n)
             .map(|i| BandRow {
+                band: Value::frequency(proto[i].band.nominal_hz),
                 band_hz: proto[i].band.nominal_hz,
                 band_text: fmt::frequency(proto[i].band.nominal_hz),
                 levels: il

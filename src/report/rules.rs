@@ -5,8 +5,8 @@ use std::io;
 
 use serde::Serialize;
 
-use super::applies_to;
 use super::emit::{Document, Records, write_tagged_json};
+use super::{Value, applies_to};
 
 /// The `schema` tag of `trackcheck rules --format json` (`schemas/rule-list.schema.json`).
 pub const RULE_LIST_SCHEMA: &str = "trackcheck-rule-list/1";
@@ -18,9 +18,100 @@ pub const METRIC_LIST_SCHEMA: &str = "trackcheck-metric-list/1";
 pub const EXPLANATION_SCHEMA: &str = "trackcheck-explanation/1";
 use super::layout::{Grid, Section};
 use crate::fmt;
+use crate::metrics::Unit;
 use crate::metrics::insertion::IlQuantity;
 use crate::metrics::{METRICS, Metric};
-use crate::rules::{Confidence, Rule, RuleSet};
+use crate::rules::{
+    Comparison, Conditions, Confidence, Limit, Rule, RuleSet, Severity, StatisticChoice,
+};
+
+/// A rule's limit as JSON data, every number a [`Value`] in SI with its SI unit: the same in
+/// `trackcheck rules`, `trackcheck explain` and the report's `rules[]`.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct LimitView {
+    /// `absolute`, `design` (a property of the design times a factor), `reduction` (against
+    /// the reference design) or `insertion-loss` (band levels against the reference design).
+    pub kind: &'static str,
+    /// How the measured value must relate to the limit.
+    pub comparison: Comparison,
+    /// The limit: for `absolute` the value in the metric's SI unit (4 mm is `{value: 0.004,
+    /// unit: m}`), for `reduction` the required fraction (unit `1`), for `insertion-loss` the
+    /// required insertion loss (dB); absent for `design`, whose value is each design's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value: Option<Value>,
+    /// For `design`: the property's id (`fastener.clip-force-per-seat`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub property: Option<&'static str>,
+    /// For `design`: the multiplier of the property (unit `1`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factor: Option<Value>,
+    /// For `insertion-loss`: the quantity whose band levels are compared.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<&'static str>,
+    /// For `insertion-loss`: nominal centre of the lowest band judged (Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub from: Option<Value>,
+    /// For `insertion-loss`: nominal centre of the highest band judged (Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub to: Option<Value>,
+}
+
+impl LimitView {
+    /// The limit of `rule`.
+    pub fn of(rule: &Rule) -> LimitView {
+        let mut v = LimitView {
+            kind: "",
+            comparison: rule.comparison,
+            value: None,
+            property: None,
+            factor: None,
+            quantity: None,
+            from: None,
+            to: None,
+        };
+        match rule.limit {
+            Limit::Absolute { value } => {
+                v.kind = "absolute";
+                v.value = Some(Value::si(value, rule.unit()));
+            }
+            Limit::Design { property, factor } => {
+                v.kind = "design";
+                v.property = Some(property.id);
+                v.factor = Some(Value::number(factor));
+            }
+            Limit::Reduction { fraction } => {
+                v.kind = "reduction";
+                v.value = Some(Value::fraction(fraction));
+            }
+            Limit::InsertionLoss {
+                quantity,
+                min_db,
+                from_hz,
+                to_hz,
+            } => {
+                v.kind = "insertion-loss";
+                v.value = Some(Value::si(min_db, Unit::Decibel));
+                v.quantity = Some(quantity.id());
+                v.from = Some(Value::frequency(from_hz));
+                v.to = Some(Value::frequency(to_hz));
+            }
+        }
+        v
+    }
+}
+
+/// The SI unit of a metric's values as the listings give it (one of [`super::SI_UNITS`]).
+fn si_unit(u: Unit) -> &'static str {
+    u.si_symbol()
+}
+
+/// The unit a metric's values are shown in by the text formats (`mm`, `kN`; `1` for a ratio).
+fn display_unit(u: Unit) -> &'static str {
+    match u.display_symbol() {
+        "" => "1",
+        s => s,
+    }
+}
 
 /// One rule of a listing.
 #[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
@@ -35,8 +126,13 @@ pub struct RuleEntry {
     pub confidence: String,
     /// Metric id.
     pub metric: &'static str,
-    /// The requirement in words and numbers.
+    /// The SI unit of the measured value and of the limit (`m`, `N`, `m/s²`, `1`, `dB`).
+    pub unit: &'static str,
+    /// The requirement in words and numbers (`≤ 4.00 mm`).
     pub requirement: String,
+    /// The limit as data, in SI (`{kind: absolute, comparison: at-most, value: {value: 0.004,
+    /// unit: m, text: "4.00 mm"}}`).
+    pub limit: LimitView,
     /// Where the rule applies.
     pub applies_to: String,
     /// Rule file.
@@ -66,7 +162,9 @@ impl RuleList {
                     severity: r.severity.as_str(),
                     confidence: confidence_label(r.confidence),
                     metric: r.metric,
+                    unit: r.unit().si_symbol(),
                     requirement: r.requirement(),
+                    limit: LimitView::of(r),
                     applies_to: applies_to(r),
                     file: r.file.clone(),
                 })
@@ -148,8 +246,12 @@ impl Document for RuleList {
 pub struct MetricEntry {
     /// Id (`rail.displacement.max`, `insertion-loss.bearing-force`).
     pub id: &'static str,
-    /// Report unit (`1` for a ratio).
+    /// SI unit of its values, the unit of every JSON value (`m`, `N`, `m/s²`, `dB`, `1` for a
+    /// ratio).
     pub unit: &'static str,
+    /// The unit the text formats show its values in (`mm`, `kN`, `m/s²`, `dB`, `1`): the
+    /// listing's `unit` column.
+    pub display_unit: &'static str,
     /// What it is.
     pub title: String,
 }
@@ -168,17 +270,16 @@ impl MetricList {
             .iter()
             .map(|m| MetricEntry {
                 id: m.id(),
-                unit: match m.unit().display_symbol() {
-                    "" => "1",
-                    u => u,
-                },
+                unit: si_unit(m.unit()),
+                display_unit: display_unit(m.unit()),
                 title: m.title().to_string(),
             })
             .collect();
         // Insertion-loss limits name a quantity, not a metric; list what they measure too.
         metrics.extend(IlQuantity::ALL.into_iter().map(|q| MetricEntry {
             id: q.measure_id(),
-            unit: "dB",
+            unit: si_unit(Unit::Decibel),
+            display_unit: display_unit(Unit::Decibel),
             title: format!(
                 "{} (insertion-loss limits, `quantity: {}`)",
                 q.measure_title(),
@@ -203,7 +304,13 @@ impl Document for MetricList {
                 rows: self
                     .metrics
                     .iter()
-                    .map(|m| vec![m.id.to_string(), m.unit.to_string(), m.title.clone()])
+                    .map(|m| {
+                        vec![
+                            m.id.to_string(),
+                            m.display_unit.to_string(),
+                            m.title.clone(),
+                        ]
+                    })
                     .collect(),
                 numeric: vec![false; 3],
             }),
@@ -213,7 +320,7 @@ impl Document for MetricList {
     fn records(&self) -> Records {
         let mut t = Records::new(["metric", "unit", "what"]);
         for m in &self.metrics {
-            t.push([m.id, m.unit, m.title.as_str()]);
+            t.push([m.id, m.display_unit, m.title.as_str()]);
         }
         t
     }
@@ -231,8 +338,10 @@ pub struct MeasureDoc {
     pub id: &'static str,
     /// Title.
     pub title: &'static str,
-    /// Report unit (`1` for a ratio).
+    /// SI unit of its values (`m`, `N`, `m/s²`, `dB`, `1` for a ratio).
     pub unit: &'static str,
+    /// The unit the text formats show its values in (`mm`, `kN`; `1` for a ratio).
+    pub display_unit: &'static str,
     /// Full documentation, one paragraph per line.
     pub doc: &'static str,
 }
@@ -244,10 +353,8 @@ impl MeasureDoc {
             kind: "metric",
             id: m.id(),
             title: m.title(),
-            unit: match m.unit().display_symbol() {
-                "" => "1",
-                u => u,
-            },
+            unit: si_unit(m.unit()),
+            display_unit: display_unit(m.unit()),
             doc: m.doc(),
         }
     }
@@ -258,7 +365,8 @@ impl MeasureDoc {
             kind: "insertion-loss",
             id: q.measure_id(),
             title: q.measure_title(),
-            unit: "dB",
+            unit: si_unit(Unit::Decibel),
+            display_unit: display_unit(Unit::Decibel),
             doc: q.measure_doc(),
         }
     }
@@ -325,11 +433,102 @@ const INSERTION_LOSS_NOTE: &str = "Insertion-loss rule: evaluated by `trackcheck
     0 dB by definition); `trackcheck check` without --baseline, `sweep` and `tune` skip the \
     rule (no baseline).";
 
+/// Where a rule applies, as JSON: its speeds as [`Value`]s in m/s.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct ConditionsView {
+    /// Track kinds the rule applies to (`null`: all).
+    pub tracks: Option<Vec<&'static str>>,
+    /// Lowest train speed the rule applies to.
+    pub speed_min: Option<Value>,
+    /// Highest train speed the rule applies to.
+    pub speed_max: Option<Value>,
+}
+
+impl ConditionsView {
+    fn of(c: &Conditions) -> ConditionsView {
+        ConditionsView {
+            tracks: c
+                .tracks
+                .as_ref()
+                .map(|t| t.iter().map(|k| k.as_str()).collect()),
+            speed_min: c.speed_min.map(Value::speed),
+            speed_max: c.speed_max.map(Value::speed),
+        }
+    }
+}
+
+/// A validated rule as `trackcheck explain --format json` gives it: the rule file's fields,
+/// with the limit and the speed conditions as [`Value`]s in SI.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct RuleView {
+    /// Stable kebab-case id.
+    pub id: String,
+    /// One-line title.
+    pub title: String,
+    /// Code document, or the basis of a derived rule.
+    pub document: String,
+    /// Clause, if known.
+    pub clause: Option<String>,
+    /// The metric's id (for an insertion-loss rule, its quantity's insertion-loss measure).
+    pub metric: &'static str,
+    /// The SI unit of the measured value and of an absolute limit.
+    pub unit: &'static str,
+    /// The limit, in SI.
+    pub limit: LimitView,
+    /// Severity.
+    pub severity: Severity,
+    /// Utilisation (measured over limit, a pure number) at or above which a passing rule
+    /// warns.
+    pub warn_at: Option<f64>,
+    /// Where the rule applies.
+    pub when: ConditionsView,
+    /// The statistic judged over realisations.
+    pub statistic: StatisticChoice,
+    /// Source confidence.
+    pub confidence: Confidence,
+    /// Where the value was read.
+    pub source: Option<String>,
+    /// Longer notes.
+    pub notes: Option<String>,
+    /// How to fix a violation.
+    pub help: String,
+    /// Display name of the rule file.
+    pub file: String,
+}
+
+impl RuleView {
+    /// The view of `r`.
+    pub fn of(r: &Rule) -> RuleView {
+        RuleView {
+            id: r.id.clone(),
+            title: r.title.clone(),
+            document: r.document.clone(),
+            clause: r.clause.clone(),
+            metric: r.metric,
+            unit: r.unit().si_symbol(),
+            limit: LimitView::of(r),
+            severity: r.severity,
+            warn_at: r.warn_at,
+            when: ConditionsView::of(&r.when),
+            statistic: r.statistic.clone(),
+            confidence: r.confidence,
+            source: r.source.clone(),
+            notes: r.notes.clone(),
+            help: r.help.clone(),
+            file: r.file.clone(),
+        }
+    }
+}
+
 /// A rule's full documentation with its measured value's (`trackcheck explain RULE`).
 #[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct RuleExplanation {
-    /// The rule as validated.
+    /// The rule as validated (emitters read it; the JSON gives [`RuleView`] instead).
+    #[serde(skip)]
     pub rule: Rule,
+    /// The rule, its numbers in SI.
+    #[serde(rename = "rule")]
+    pub view: RuleView,
     /// Its requirement in words and numbers.
     pub requirement: String,
     /// Where it applies.
@@ -369,6 +568,7 @@ impl Explanation {
                 applies_to: applies_to(r),
                 confidence_meaning: confidence_meaning(r.confidence),
                 measured,
+                view: RuleView::of(r),
                 rule: r.clone(),
             })));
         }
@@ -455,7 +655,7 @@ impl Document for Explanation {
         let measure = |t: &mut Records, m: &MeasureDoc| {
             t.push(["measured", m.id]);
             t.push(["measured title", m.title]);
-            t.push(["unit", m.unit]);
+            t.push(["unit", m.display_unit]);
             t.push(["documentation", m.doc]);
         };
         match self {

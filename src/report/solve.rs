@@ -5,6 +5,7 @@ use std::io;
 
 use serde::Serialize;
 
+use super::Value;
 use super::emit::{Document, Records, write_tagged_json};
 
 /// The `schema` tag of `trackcheck solve --format json` (`schemas/solve.schema.json`).
@@ -42,18 +43,77 @@ pub struct SummaryRow {
 pub struct SolveSummary {
     /// Design name.
     pub design: String,
-    /// Train speed, m/s.
-    pub speed_m_per_s: f64,
-    /// Cell length, m.
-    pub span_m: f64,
-    /// The solver's settings.
-    #[schemars(with = "serde_json::Map<String, serde_json::Value>")]
+    /// Train speed (`{value: 33.3333, unit: "m/s", text: "120 km/h"}`).
+    pub speed: super::Value,
+    /// Cell length (m).
+    pub span: super::Value,
+    /// The solver's settings (JSON: [`SolverView`], its quantities in SI).
+    #[serde(serialize_with = "solver_json")]
+    #[schemars(with = "SolverView")]
     pub solver: SolveInfo,
     /// Every registered metric, registry order.
     pub metrics: Vec<SummaryRow>,
     /// Track kind.
     #[serde(skip)]
     pub track: &'static str,
+}
+
+/// The periodic solver's settings as JSON ([`SolveInfo`] with its quantities as [`Value`]s in
+/// SI; counts stay plain integers).
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct SolverView {
+    /// Ring size `n_B` (spans).
+    pub ring_spans: usize,
+    /// Why that ring size.
+    pub ring_reason: String,
+    /// Highest harmonic index `K`.
+    pub harmonics: usize,
+    /// Span passing frequency `f₀ = c/L` (Hz).
+    pub span_frequency: Value,
+    /// Wavenumber cut-off `β_max` (rad/m).
+    pub wavenumber_cutoff: Value,
+    /// Number of ω grid points evaluated (ω > 0 half).
+    pub frequency_points: usize,
+    /// Iterations of the wheel-force solve.
+    pub iterations: usize,
+    /// Final relative residual of the wheel-force solve (unit `1`).
+    pub residual: Value,
+    /// Damping model name.
+    pub damping: String,
+}
+
+impl SolverView {
+    /// The view of `i`.
+    pub fn of(i: &SolveInfo) -> SolverView {
+        SolverView {
+            ring_spans: i.ring_spans,
+            ring_reason: i.ring_reason.clone(),
+            harmonics: i.harmonics,
+            span_frequency: Value::frequency(i.span_frequency),
+            wavenumber_cutoff: Value::with(
+                i.wavenumber_cutoff,
+                "rad/m",
+                i.wavenumber_cutoff,
+                "rad/m",
+                format!("{} rad/m", fmt::number(i.wavenumber_cutoff)),
+            ),
+            frequency_points: i.frequency_points,
+            iterations: i.iterations,
+            residual: Value::with(
+                i.residual,
+                "1",
+                i.residual,
+                "",
+                fmt::scientific(i.residual, 1),
+            ),
+            damping: i.damping.clone(),
+        }
+    }
+}
+
+/// Serializes a [`SolveInfo`] as its [`SolverView`].
+pub(crate) fn solver_json<S: serde::Serializer>(i: &SolveInfo, s: S) -> Result<S::Ok, S::Error> {
+    SolverView::of(i).serialize(s)
 }
 
 /// The note under the summary's table.
@@ -89,8 +149,8 @@ pub fn summary(design: &Design, s: &Solution) -> SolveSummary {
         .collect();
     SolveSummary {
         design: design.name.clone(),
-        speed_m_per_s: s.speed,
-        span_m: s.span,
+        speed: Value::speed(s.speed),
+        span: Value::si(s.span, crate::metrics::Unit::Length),
         solver: s.info.clone(),
         metrics,
         track: design.kind.as_str(),
@@ -136,9 +196,7 @@ impl Document for SolveSummary {
         vec![Section {
             title: format!(
                 "trackcheck solve: {} ({}, {})",
-                self.design,
-                self.track,
-                fmt::speed(self.speed_m_per_s)
+                self.design, self.track, self.speed.text
             ),
             level: 1,
             fields: vec![("Solver".into(), self.solver_text())],

@@ -5,6 +5,7 @@ use std::io;
 
 use serde::Serialize;
 
+use super::Value;
 use super::emit::{Document, Records, write_tagged_json};
 
 /// The `schema` tag of `trackcheck verify --format json` (`schemas/verify.schema.json`).
@@ -24,27 +25,163 @@ pub struct Verification {
     pub design: String,
     /// Wheels of the train (the leading one only with `--lead-wheel-only`).
     pub wheels: usize,
-    /// Train speed, m/s.
-    pub speed_m_per_s: f64,
+    /// Train speed (`{value: 33.3333, unit: "m/s", text: "120 km/h"}`).
+    pub speed: super::Value,
     /// Whether the design's hysteretic damping was replaced by the viscous model.
     pub damping_converted: bool,
-    /// Viscous reference frequencies both solvers used, Hz.
-    #[schemars(with = "std::collections::BTreeMap<String, f64>")]
+    /// Viscous reference frequencies both solvers used (Hz), by component.
+    #[serde(serialize_with = "references_json")]
+    #[schemars(with = "std::collections::BTreeMap<String, Value>")]
     pub references: ResolvedReferences,
-    /// The periodic solver's settings.
-    #[schemars(with = "serde_json::Map<String, serde_json::Value>")]
+    /// The periodic solver's settings (its quantities in SI).
+    #[serde(serialize_with = "super::solve::solver_json")]
+    #[schemars(with = "super::solve::SolverView")]
     pub periodic: SolveInfo,
-    /// The time-domain solver's settings.
-    #[schemars(with = "serde_json::Map<String, serde_json::Value>")]
+    /// The time-domain solver's settings (its quantities in SI).
+    #[serde(serialize_with = "time_domain_json")]
+    #[schemars(with = "TimeDomainView")]
     pub time_domain: TimeDomainInfo,
-    /// Largest accepted difference, fraction (0.02 for 2 %).
+    /// Largest accepted difference, fraction (0.02 for 2 %; JSON: unit `1`, text `2.00 %`).
+    #[serde(serialize_with = "fraction_json")]
+    #[schemars(with = "Value")]
     pub tolerance: f64,
-    /// Every registered metric, compared.
+    /// Every registered metric, compared (JSON: [`ComparisonView`]s, every value in SI).
+    #[serde(serialize_with = "rows_json")]
+    #[schemars(with = "Vec<ComparisonView>")]
     pub rows: Vec<MetricComparison>,
     /// Metrics judged against the tolerance.
     pub judged: usize,
     /// Ids of the judged metrics that differ by more than the tolerance.
     pub failed: Vec<&'static str>,
+}
+
+/// The viscous reference frequencies as [`Value`]s in Hz, by component.
+fn references_view(r: &ResolvedReferences) -> std::collections::BTreeMap<&'static str, Value> {
+    [
+        ("rail", r.rail),
+        ("fastener", r.fastener),
+        ("slab", r.slab),
+        ("support", r.support),
+        ("girder", r.girder),
+        ("bearing", r.bearing),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k, Value::frequency(v)))
+    .collect()
+}
+
+fn references_json<S: serde::Serializer>(r: &ResolvedReferences, s: S) -> Result<S::Ok, S::Error> {
+    references_view(r).serialize(s)
+}
+
+fn fraction_json<S: serde::Serializer>(f: &f64, s: S) -> Result<S::Ok, S::Error> {
+    Value::fraction(*f).serialize(s)
+}
+
+/// The time-domain solver's settings as JSON ([`TimeDomainInfo`] with its quantities as
+/// [`Value`]s in SI; counts stay plain integers).
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct TimeDomainView {
+    /// Spans in the ring.
+    pub ring_spans: usize,
+    /// Index of the span whose passage is recorded.
+    pub observed_span: usize,
+    /// Rail element length (m).
+    pub rail_element_length: Value,
+    /// Longest slab or girder element (m; 0 without slabs and girders).
+    pub max_lower_element_length: Value,
+    /// Time step (s).
+    pub time_step: Value,
+    /// Time steps taken.
+    pub steps: usize,
+    /// Simulated time (s).
+    pub duration: Value,
+    /// Unknowns of the structure.
+    pub dofs: usize,
+    /// Half-bandwidth of the factored matrix.
+    pub bandwidth: usize,
+    /// Distance the leading wheel travels before the recorded passage starts (m).
+    pub lead_in: Value,
+    /// Whether the design's hysteretic damping was replaced by the viscous model.
+    pub converted_from_hysteretic: bool,
+    /// Reference frequencies of the viscous model (Hz), by component.
+    pub references: std::collections::BTreeMap<&'static str, Value>,
+}
+
+impl TimeDomainView {
+    /// The view of `i`.
+    pub fn of(i: &TimeDomainInfo) -> TimeDomainView {
+        let m = |x: f64| Value::si(x, Unit::Length);
+        TimeDomainView {
+            ring_spans: i.ring_spans,
+            observed_span: i.observed_span,
+            rail_element_length: m(i.rail_element_length),
+            max_lower_element_length: m(i.max_lower_element_length),
+            time_step: Value::time(i.time_step),
+            steps: i.steps,
+            duration: Value::time(i.duration),
+            dofs: i.dofs,
+            bandwidth: i.bandwidth,
+            lead_in: m(i.lead_in),
+            converted_from_hysteretic: i.converted_from_hysteretic,
+            references: references_view(&i.references),
+        }
+    }
+}
+
+/// One row of the comparison as JSON: both solvers' values, the scale and the difference as
+/// [`Value`]s in SI.
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
+pub struct ComparisonView {
+    /// Metric id.
+    pub id: &'static str,
+    /// Metric title.
+    pub title: &'static str,
+    /// The periodic solver's value.
+    pub periodic: Option<Value>,
+    /// The time-domain solver's value.
+    pub time_domain: Option<Value>,
+    /// The magnitude the difference is divided by: the larger of the two values, or for a
+    /// small quantity the largest value of the same signal.
+    pub scale: Value,
+    /// What `scale` is, when it is not the value itself.
+    pub scale_of: Option<&'static str>,
+    /// `(time_domain − periodic)/scale`, a fraction (unit `1`), or for a level the difference
+    /// in dB.
+    pub difference: Option<Value>,
+    /// How the row is judged.
+    pub judgement: Judgement,
+}
+
+impl ComparisonView {
+    /// The view of `r`.
+    pub fn of(r: &MetricComparison) -> ComparisonView {
+        let v = |x: f64| Value::si(x, r.unit);
+        ComparisonView {
+            id: r.id,
+            title: r.title,
+            periodic: r.periodic.map(v),
+            time_domain: r.time_domain.map(v),
+            scale: v(r.scale),
+            scale_of: r.scale_of,
+            difference: r.difference.map(|d| {
+                if r.unit == Unit::Decibel {
+                    v(d)
+                } else {
+                    Value::fraction(d)
+                }
+            }),
+            judgement: r.judgement,
+        }
+    }
+}
+
+fn rows_json<S: serde::Serializer>(rows: &[MetricComparison], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(rows.iter().map(ComparisonView::of))
+}
+
+fn time_domain_json<S: serde::Serializer>(i: &TimeDomainInfo, s: S) -> Result<S::Ok, S::Error> {
+    TimeDomainView::of(i).serialize(s)
 }
 
 impl Verification {
@@ -71,7 +208,7 @@ impl Verification {
         Verification {
             design: design.name.clone(),
             wheels: design.train.wheels.len(),
-            speed_m_per_s: design.train.speed,
+            speed: Value::speed(design.train.speed),
             damping_converted: converted,
             references: design
                 .viscous_references()
@@ -211,7 +348,7 @@ impl Document for Verification {
                 self.design,
                 self.wheels,
                 if self.wheels == 1 { "" } else { "s" },
-                fmt::speed(self.speed_m_per_s)
+                self.speed.text
             ),
             level: 1,
             fields: self.fields(),

@@ -240,7 +240,7 @@ mod tests {
                     design: design.name.clone(),
                     design_index: d,
                     speed: kmh / 3.6,
-                    speed_text: crate::fmt::speed(kmh / 3.6),
+                    shown_speed: crate::report::Value::speed(kmh / 3.6),
                     metrics: vec![None; metrics::METRICS.len()],
                     metrics_si: si,
                     verdict: if fails { Verdict::Fail } else { Verdict::Pass },

@@ -13,7 +13,6 @@ pub mod tune;
 
 use serde::Serialize;
 
-use crate::fmt;
 use crate::metrics;
 use crate::model::Design;
 use crate::report::Value;
@@ -72,10 +71,13 @@ pub struct Point {
     /// The design's index in the designs swept (names need not be unique).
     #[serde(skip)]
     pub design_index: usize,
-    /// Train speed, m/s.
+    /// Train speed, m/s (for limits and figures; the JSON gives [`Point::shown_speed`]).
+    #[serde(skip)]
     pub speed: f64,
-    /// Speed as shown (`120 km/h`).
-    pub speed_text: String,
+    /// Train speed: in JSON `{value: 33.3333, unit: "m/s", text: "120 km/h"}`, like every
+    /// speed of every command; `text` is how the tables show it.
+    #[serde(rename = "speed")]
+    pub shown_speed: Value,
     /// Every registered metric, in registry order (`None`: not available for this track).
     pub metrics: Vec<Option<Value>>,
     /// The same values in SI, for limits and figures.
@@ -146,7 +148,7 @@ pub fn sweep(
                 design: d.name.clone(),
                 design_index,
                 speed: v,
-                speed_text: fmt::speed(v),
+                shown_speed: Value::speed(v),
                 metrics: metrics::METRICS
                     .iter()
                     .zip(&si)

@@ -131,7 +131,7 @@ fn sweep_sections(sweep: &Sweep) -> Vec<Section> {
                 .iter()
                 .map(|p| {
                     vec![
-                        format!("{}{}", p.speed_text, mark(p)),
+                        format!("{}{}", p.shown_speed.text, mark(p)),
                         p.verdict.label().to_string(),
                         if p.failed.is_empty() {
                             "—".to_string()
@@ -147,7 +147,7 @@ fn sweep_sections(sweep: &Sweep) -> Vec<Section> {
         header.extend(
             points
                 .iter()
-                .map(|p| format!("{}{}", p.speed_text, mark(p))),
+                .map(|p| format!("{}{}", p.shown_speed.text, mark(p))),
         );
         let mut rows = Vec::new();
         let mut absent = Vec::new();
@@ -168,7 +168,7 @@ fn sweep_sections(sweep: &Sweep) -> Vec<Section> {
         let failing: Vec<&str> = points
             .iter()
             .filter(|p| p.verdict == Verdict::Fail)
-            .map(|p| p.speed_text.as_str())
+            .map(|p| p.shown_speed.text.as_str())
             .collect();
         out.push(Section {
             title: format!("Design {name}"),

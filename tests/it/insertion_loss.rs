@@ -55,13 +55,13 @@ fn table_min(table: &Value, design: &str, lo: f64, hi: f64) -> (f64, f64) {
         .unwrap()
         .iter()
         .filter(|r| {
-            let b = r["band_hz"].as_f64().unwrap();
+            let b = r["band"]["value"].as_f64().unwrap();
             b >= lo * (1.0 - 1e-9) && b <= hi * (1.0 + 1e-9)
         })
         .filter_map(|r| {
             r["levels"][col]["value"]
                 .as_f64()
-                .map(|v| (v, r["band_hz"].as_f64().unwrap()))
+                .map(|v| (v, r["band"]["value"].as_f64().unwrap()))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("bands in range")
@@ -142,7 +142,11 @@ fn insertion_loss_rules_follow_the_reported_tables() {
             "{}: {measured} vs {min}",
             r.id
         );
-        assert_eq!(f["insertion_loss"]["worst_band_hz"].as_f64(), Some(band));
+        assert_eq!(
+            f["insertion_loss"]["worst_band"]["value"].as_f64(),
+            Some(band)
+        );
+        assert_eq!(f["insertion_loss"]["worst_band"]["unit"], "Hz");
         let passes = min >= min_db;
         assert_eq!(f["status"] == "fail", !passes, "{}: {f}", r.id);
         let u = f["utilisation"].as_f64().unwrap();
@@ -192,7 +196,8 @@ fn insertion_loss_rules_follow_the_reported_tables() {
         .insertion_loss
         .as_ref()
         .unwrap()
-        .worst_band_text
+        .worst_band
+        .text
         .clone();
     for format in [
         Format::Table,

@@ -24,6 +24,7 @@ mod input_schema;
 mod insertion_loss;
 mod irregularity;
 mod irregularity_input;
+mod json_units;
 mod layers;
 mod mutate;
 mod output_schema;

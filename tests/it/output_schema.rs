@@ -78,9 +78,11 @@ fn sweep_and_tune_json() {
     validate("sweep.schema.json", "trackcheck-sweep/1", &j);
     let p = &j["points"][0];
     assert!(
-        (p["speed"].as_f64().unwrap() - 10.0).abs() < 1e-9,
+        (p["speed"]["value"].as_f64().unwrap() - 10.0).abs() < 1e-9,
         "36 km/h is 10 m/s"
     );
+    assert_eq!(p["speed"]["unit"], "m/s");
+    assert_eq!(p["speed"]["text"], "36 km/h");
     let k = j["metric_ids"]
         .as_array()
         .unwrap()
@@ -148,7 +150,12 @@ fn rules_and_explain_json() {
     validate("explanation.schema.json", "trackcheck-explanation/1", &j);
     assert_eq!(j["explains"], "rule");
     // The limit of a rule is SI: 4 mm is 0.004 m.
-    assert_eq!(j["rule"]["limit"]["value"], 0.004, "{}", j["rule"]["limit"]);
+    assert_eq!(
+        j["rule"]["limit"]["value"]["value"], 0.004,
+        "{}",
+        j["rule"]["limit"]
+    );
+    assert_eq!(j["rule"]["limit"]["value"]["unit"], "m");
     let (code, j) = json(&["explain", "rail.displacement.max"]);
     assert_eq!(code, 0);
     validate("explanation.schema.json", "trackcheck-explanation/1", &j);

@@ -125,7 +125,7 @@ fn relative_rule_baseline_is_the_reference() {
         .unwrap();
     // Softer pads spread the load: less compression per fastener than the baseline.
     assert!(
-        soft["reduction"]["achieved"].as_f64().unwrap() > 0.02,
+        soft["reduction"]["achieved"]["value"].as_f64().unwrap() > 0.02,
         "{soft}"
     );
     assert_eq!(soft["effect"], "ok");

@@ -82,7 +82,7 @@ fn sweep_and_tune_json() {
         "36 km/h is 10 m/s"
     );
     assert_eq!(p["speed"]["unit"], "m/s");
-    assert_eq!(p["speed"]["text"], "36 km/h");
+    assert_eq!(p["speed"]["text"], "36.0 km/h");
     let k = j["metric_ids"]
         .as_array()
         .unwrap()
@@ -133,7 +133,8 @@ fn verify_json() {
         .iter()
         .find(|r| r["id"] == "wheel.force.max")
         .unwrap();
-    assert_eq!(row["unit"], "N");
+    assert_eq!(row["periodic"]["unit"], "N");
+    assert_eq!(row["time_domain"]["unit"], "N");
 }
 
 /// `rules`, `rules --metrics`, `explain` of a rule and of a metric.

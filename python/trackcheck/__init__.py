@@ -392,8 +392,8 @@ class Outcome:
 
     def to_pandas(self):
         """The findings as a pandas DataFrame: one row per rule and design, measured value,
-        limit and margin in SI units (their ``*_unit`` columns: ``m``, ``N``, ``m/s^2``, or
-        empty for ratios), utilisation."""
+        limit and margin in SI units (their ``*_unit`` columns: ``m``, ``N``, ``m/s²``,
+        ``dB``, or ``1`` for ratios), utilisation."""
         import pandas as pd
 
         rows = []

@@ -25,13 +25,27 @@ use crate::rules::{
     Comparison, Conditions, Confidence, Limit, Rule, RuleSet, Severity, StatisticChoice,
 };
 
+/// What kind of limit a rule has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum LimitKind {
+    /// A fixed value in the metric's unit.
+    Absolute,
+    /// A property of the design times a factor.
+    Design,
+    /// A required reduction against the reference design.
+    Reduction,
+    /// A required insertion loss against the reference design, band by band.
+    InsertionLoss,
+}
+
 /// A rule's limit as JSON data, every number a [`Value`] in SI with its SI unit: the same in
 /// `trackcheck rules`, `trackcheck explain` and the report's `rules[]`.
 #[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct LimitView {
     /// `absolute`, `design` (a property of the design times a factor), `reduction` (against
     /// the reference design) or `insertion-loss` (band levels against the reference design).
-    pub kind: &'static str,
+    pub kind: LimitKind,
     /// How the measured value must relate to the limit.
     pub comparison: Comparison,
     /// The limit: for `absolute` the value in the metric's SI unit (4 mm is `{value: 0.004,
@@ -60,7 +74,7 @@ impl LimitView {
     /// The limit of `rule`.
     pub fn of(rule: &Rule) -> LimitView {
         let mut v = LimitView {
-            kind: "",
+            kind: LimitKind::Absolute,
             comparison: rule.comparison,
             value: None,
             property: None,
@@ -71,16 +85,15 @@ impl LimitView {
         };
         match rule.limit {
             Limit::Absolute { value } => {
-                v.kind = "absolute";
                 v.value = Some(Value::si(value, rule.unit()));
             }
             Limit::Design { property, factor } => {
-                v.kind = "design";
+                v.kind = LimitKind::Design;
                 v.property = Some(property.id);
                 v.factor = Some(Value::number(factor));
             }
             Limit::Reduction { fraction } => {
-                v.kind = "reduction";
+                v.kind = LimitKind::Reduction;
                 v.value = Some(Value::fraction(fraction));
             }
             Limit::InsertionLoss {
@@ -89,7 +102,7 @@ impl LimitView {
                 from_hz,
                 to_hz,
             } => {
-                v.kind = "insertion-loss";
+                v.kind = LimitKind::InsertionLoss;
                 v.value = Some(Value::si(min_db, Unit::Decibel));
                 v.quantity = Some(quantity.id());
                 v.from = Some(Value::frequency(from_hz));

@@ -50,6 +50,7 @@ const COUNTS: &[&str] = &[
     "wheels",
     "threads",
     "realisations",
+    "nearest",
     "cell_unknowns",
     "band",
     "bytes",
@@ -113,12 +114,11 @@ fn unit_errors(doc: &Value, shared: &[&str]) -> Vec<String> {
             Value::Number(n) => {
                 let x = n.as_f64().unwrap();
                 let unit = parent.and_then(|m| m.get("unit")).and_then(Value::as_str);
-                let ok = if key == "value" && unit.is_some() && !path.ends_with("]") {
+                let ok = if let (Some(u), "value") = (unit, key) {
                     let text_ok = parent
                         .and_then(|m| m.get("text"))
                         .is_none_or(|t| t.is_string());
-                    (SI_UNITS.contains(&unit.unwrap()) || cx.shared_unit_covers(path, key))
-                        && text_ok
+                    (SI_UNITS.contains(&u) || cx.shared_unit_covers(path, key)) && text_ok
                 } else if COUNTS.contains(&key) {
                     x >= 0.0 && x.fract() == 0.0
                 } else if UTILISATIONS.contains(&key) {
@@ -356,6 +356,48 @@ fn load_case_report_is_si() {
         speeds,
         [(20.0, "m/s", "72.0 km/h"), (30.0, "m/s", "108 km/h")]
     );
+}
+
+/// A random irregularity (3 realisations of a spectrum): each realisation's value and the
+/// statistics are SI values too, and the report validates against its schema.
+#[test]
+fn random_irregularity_report_is_si() {
+    let dir = std::env::temp_dir().join(format!("trackcheck-json-random-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let design = dir.join("sheng-random.yaml");
+    std::fs::write(
+        &design,
+        "extends: sheng2007-ballasted\nname: sheng-random\nirregularity:\n  spectrum:\n    \
+         name: german-low\n    band: {from: 0.2 m, to: 0.6 m}\n    realisations: 3\n    \
+         seed: 1\n",
+    )
+    .unwrap();
+    let (_, j) = json(&["check", design.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_si("check (random irregularity)", "report.schema.json", &j);
+    let f = j["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["rule"] == "wheel-unloading")
+        .unwrap();
+    let st = &f["statistic"];
+    assert_eq!(st["realisations"], 3, "{st}");
+    assert_eq!(st["values"].as_array().unwrap().len(), 3);
+    assert!(
+        st["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v["unit"] == "1")
+    );
+    let cell = j["metrics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["id"] == "wheel.force.max")
+        .unwrap();
+    assert_eq!(cell["values"][0]["statistic"]["mean"]["unit"], "N");
 }
 
 /// `solve`, `solve --dry-run`, `sweep` (120 km/h is 33.3333 m/s), `tune` and `verify`.

@@ -4,7 +4,8 @@
 //! - the `value` of an object whose `unit` is an SI unit of the fixed list [`SI_UNITS`] (a
 //!   `{value, unit, text}` value; the solve summary's metric rows carry `unit` and `value` the
 //!   same way);
-//! - a count (a plain non-negative integer: ranks, indices, spans, steps, bytes);
+//! - a count (a plain non-negative integer: ranks, indices, spans, steps, bytes; a dry run's
+//!   modelled operation counts need not be whole);
 //! - a utilisation (measured over limit, a pure number: `utilisation`, `worst_utilisation`,
 //!   `warn_at`, a tune's `objective`);
 //! - a coordinate of a structured location (`x` in m, `t` in s, `band_hz` in Hz: the shape the
@@ -56,12 +57,10 @@ const COUNTS: &[&str] = &[
     "bytes",
     "peak_bytes",
     "max_memory_bytes",
-    // A dry run's operation counts (`estimate.work`).
-    "setup",
-    "per_iteration",
-    "passage",
-    "bound",
 ];
+
+/// A dry run's modelled operation counts (`estimate.work`): non-negative, not whole numbers.
+const OPERATIONS: &[&str] = &["setup", "per_iteration", "passage", "bound"];
 
 /// Utilisations: a value over its limit, a pure number by definition.
 const UTILISATIONS: &[&str] = &["utilisation", "worst_utilisation", "warn_at", "objective"];
@@ -121,6 +120,8 @@ fn unit_errors(doc: &Value, shared: &[&str]) -> Vec<String> {
                     (SI_UNITS.contains(&u) || cx.shared_unit_covers(path, key)) && text_ok
                 } else if COUNTS.contains(&key) {
                     x >= 0.0 && x.fract() == 0.0
+                } else if OPERATIONS.contains(&key) {
+                    x >= 0.0 && path.contains(".work.")
                 } else if UTILISATIONS.contains(&key) {
                     true
                 } else if LOCATION.contains(&key) {

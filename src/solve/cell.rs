@@ -567,6 +567,13 @@ impl Scratch {
         }
     }
 
+    /// Buffers for [`respond_group`], which needs the group's load sums but no brackets.
+    pub(crate) fn for_responses(grid: &Grid, group: usize, r_n: usize) -> Self {
+        let mut sc = Scratch::new(grid, 0, r_n);
+        sc.group_s = vec![ZERO; group * grid.slots() * r_n];
+        sc
+    }
+
     /// Grows the buffers (never shrinks them) to serve `r_n` load sets over groups of `group`.
     pub(crate) fn fit(&mut self, grid: &Grid, group: usize, r_n: usize) {
         let grow = |v: &mut Vec<c64>, len: usize| {

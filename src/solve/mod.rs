@@ -1003,7 +1003,7 @@ fn passage_results(
     let per_point: Vec<Vec<cell::PointResponse>> = points
         .par_chunks(CHUNK)
         .map_init(
-            || Scratch::new(grid, CHUNK, r_n),
+            || Scratch::for_responses(grid, CHUNK, r_n),
             |sc, group| cell::respond_group(grid, tables, group, &pt_in, r_n, sc),
         )
         .flatten_iter()

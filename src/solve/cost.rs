@@ -443,7 +443,7 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     // Up to BATCH realisations iterate together, each with its own basis.
     let lockstep = m.cases.min(BATCH as f64);
     let krylov = part(
-        "GMRES Krylov basis and work vectors (one per realisation solved in lockstep)",
+        "GCR Krylov basis and work vectors (shared by the realisations solved in lockstep)",
         lockstep
             * sum(&[
                 (RESTART as f64 + 1.0) * cvec(unknowns),

@@ -111,17 +111,31 @@ fn count(x: f64) -> f64 {
     }
 }
 
-/// Passage history samples per span period `L/c`: at least eight per period of `ω_max`, as a
-/// power of two (so every band's window is a whole number of samples from the whole window's
-/// start). Eight rather than the Nyquist two keeps the peaks of the histories within about
-/// `(2π/8)²/8` ≈ 0.08 of the content at `ω_max`, where little is left, and far closer below.
+/// Passage history samples per span period `L/c`: at least eight per period of `ω_max`, rounded up
+/// to a number `2^a·3^b` with `a ≥ 4` (so that the FFTs of `ring·q` samples stay fast, every band's
+/// window is a whole number of samples from the whole window's start, and a low band can be
+/// computed every 2, 4, 8 or 16 samples). Eight rather
+/// than the Nyquist two keeps the sampled peaks of the histories within 0.1 % of the true ones:
+/// at about seven a period of `ω_max` the sampled minimum bearing reaction of DBB moved by 0.28 %
+/// with the sampling phase.
 pub(crate) fn samples_per_span(omega0: f64, omega_max: f64) -> f64 {
-    let q = (8.0 * omega_max / omega0).ceil();
-    if q.is_finite() && q < 2f64.powi(60) {
-        (q.max(2.0) as u64).next_power_of_two() as f64
-    } else {
-        f64::MAX
+    let want = (8.0 * omega_max / omega0).ceil().max(2.0);
+    if !(want.is_finite() && want < 2f64.powi(60)) {
+        return f64::MAX;
     }
+    let want = want as u64;
+    let mut best = u64::MAX;
+    let mut p3 = 1u64;
+    while p3 <= want {
+        // The smallest 2^a·3^b ≥ want, a ≥ 4, with this power of three.
+        let mut v = 16 * p3;
+        while v < want {
+            v *= 2;
+        }
+        best = best.min(v);
+        p3 *= 3;
+    }
+    best as f64
 }
 
 /// One band of the grid: ring `ring` on the support `(lo, hi)` of its weight `ψ`.
@@ -299,6 +313,27 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn samples_per_span_are_even_smooth_and_enough() {
+        for ratio in [1.0, 3.0, 47.3, 389.2, 806.0, 1433.0, 1e5] {
+            let q = samples_per_span(1.0, ratio);
+            let mut r = q as u64;
+            assert_eq!(r % 16, 0, "{q}");
+            while r.is_multiple_of(2) {
+                r /= 2;
+            }
+            while r.is_multiple_of(3) {
+                r /= 3;
+            }
+            assert_eq!(r, 1, "{q} is 2^a·3^b");
+            assert!(
+                q >= 8.0 * ratio && q < 8.0 * ratio * 1.5 + 16.0,
+                "{ratio}: {q}"
+            );
+        }
+        assert_eq!(samples_per_span(1.0, f64::INFINITY), f64::MAX);
+    }
 
     #[test]
     fn the_weights_are_a_smooth_partition_of_unity() {

@@ -769,7 +769,7 @@ impl Windows {
             .map(|(b, &ring)| {
                 let top = grid.band_top(b);
                 let mut decimate = 1;
-                while 2 * decimate <= q
+                while q.is_multiple_of(2 * decimate)
                     && (2 * decimate) as f64 * dt * top <= 2.0 * PI / BAND_SAMPLES
                 {
                     decimate *= 2;

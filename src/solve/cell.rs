@@ -74,10 +74,13 @@ impl Grid {
     pub(crate) fn slots(&self) -> usize {
         2 * self.k_max + 1
     }
+    /// The top of the grid, `KΩ₀ + cβ_max`, rad/s.
+    pub(crate) fn omega_max(&self) -> f64 {
+        self.k_max as f64 * self.omega0 + self.c * self.beta_max
+    }
     /// The highest frequency band `b` holds, rad/s.
     pub(crate) fn band_top(&self, b: usize) -> f64 {
-        let omega_max = self.k_max as f64 * self.omega0 + self.c * self.beta_max;
-        self.tops[b].min(omega_max)
+        self.tops[b].min(self.omega_max())
     }
     /// Grid step of band `b`.
     pub(crate) fn band_step(&self, b: usize) -> f64 {

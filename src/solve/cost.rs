@@ -15,6 +15,7 @@ use std::fmt;
 
 use serde::Serialize;
 
+use super::bands::train_length;
 use super::cell::{Point, PointResponse};
 use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
@@ -222,11 +223,6 @@ struct Dims {
 /// The slowest decaying lower-structure mode `(decay time, name, frequency, effective loss)`.
 fn slowest_mode(design: &Design, law: &DampingLaw) -> Option<(f64, String, f64, f64)> {
     super::bands::slowest_mode(design, law).map(|m| (m.t60, m.name, m.f, m.eta))
-}
-
-/// Length of the train from its first to its last wheel, m.
-pub(super) fn train_length(design: &Design) -> f64 {
-    super::bands::train_length(design)
 }
 
 /// Distinct wheel separations `s_l − s_j` (merged within 1 nm, as the preconditioner does), or

@@ -755,8 +755,7 @@ struct OverlayScratch {
 
 impl Windows {
     fn new(grid: &Grid, train_len: f64) -> Self {
-        let omega_max = grid.k_max as f64 * grid.omega0 + grid.c * grid.beta_max;
-        let q = bands::samples_per_span(grid.omega0, omega_max) as usize;
+        let q = bands::samples_per_span(grid.omega0, grid.omega_max()) as usize;
         let period = grid.span / grid.c;
         let dt = period / q as f64;
         let centre = 0.5 * (grid.span + train_len) / grid.c;
@@ -889,37 +888,21 @@ impl Windows {
             coarse.clear();
             coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
             let d = w.decimate;
-            let out = &mut values[w.offset..w.offset + w.m];
-            if d == 1 {
-                for (o, c) in out.iter_mut().zip(coarse.iter()) {
-                    *o += c;
+            // Four-point Lagrange interpolation of the periodic coarse samples.
+            let share = |n: usize| -> f64 {
+                let (k, r) = (n / d, n % d);
+                if r == 0 {
+                    return coarse[k];
                 }
-            } else {
-                // Four-point Lagrange interpolation of the periodic coarse samples.
-                for k in 0..mc {
-                    let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
-                    let (a, b0, c, e) = (at(-1), at(0), at(1), at(2));
-                    let row = &mut out[k * d..(k + 1) * d];
-                    row[0] += b0;
-                    for (o, l) in row[1..].iter_mut().zip(&w.lagrange) {
-                        *o += l[0] * a + l[1] * b0 + l[2] * c + l[3] * e;
-                    }
-                }
-            }
-            if let Some(t) = tapered.as_deref_mut() {
-                let ramp = w.m / TAPER_PARTS;
-                // This band's share alone, from its coarse samples (the plain overlay above
-                // already holds the earlier bands).
-                let share = |n: usize| -> f64 {
-                    let (k, r) = (n / d, n % d);
-                    if r == 0 {
-                        return coarse[k];
-                    }
-                    let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
-                    let l = &w.lagrange[r - 1];
-                    l[0] * at(-1) + l[1] * at(0) + l[2] * at(1) + l[3] * at(2)
-                };
-                for n in 0..w.m {
+                let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
+                let l = &w.lagrange[r - 1];
+                l[0] * at(-1) + l[1] * at(0) + l[2] * at(1) + l[3] * at(2)
+            };
+            let ramp = w.m / TAPER_PARTS;
+            for n in 0..w.m {
+                let v = share(n);
+                values[w.offset + n] += v;
+                if let Some(t) = tapered.as_deref_mut() {
                     let edge = n.min(w.m - 1 - n);
                     let taper = if edge >= ramp {
                         1.0
@@ -927,7 +910,7 @@ impl Windows {
                         let x = (edge as f64 + 0.5) / ramp as f64;
                         0.5 - 0.5 * (PI * x).cos()
                     };
-                    t[w.offset + n] += taper * share(n);
+                    t[w.offset + n] += taper * v;
                 }
             }
         }
@@ -1015,9 +998,11 @@ fn passage_results(
             case.push(r);
         }
     }
+    // The window, the bands' FFT plans and twiddles are the same for every case.
+    let windows = Windows::new(grid, bands::train_length(design));
     by_case
         .iter()
-        .map(|responses| passage_one(design, grid, tables, lower, responses))
+        .map(|responses| passage_one(design, grid, &windows, lower, responses))
         .collect()
 }
 
@@ -1025,7 +1010,7 @@ fn passage_results(
 fn passage_one(
     design: &Design,
     grid: &Grid,
-    tables: &Tables,
+    windows: &Windows,
     lower: &LowerStructure,
     responses: &[cell::PointResponse],
 ) -> Result<Passage, SolveError> {
@@ -1043,8 +1028,6 @@ fn passage_one(
             });
         }
     }
-    let train_len = -tables.offsets.iter().copied().fold(0.0, f64::min);
-    let windows = Windows::new(grid, train_len);
     let positions = design.fastener_positions();
     let observed = match design.observe.fastener_position {
         Some(x) => (0..n)

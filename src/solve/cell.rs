@@ -17,8 +17,9 @@ use num_complex::Complex64 as c64;
 use rustfft::Fft;
 
 use super::SolveError;
+use super::cellmat::{ApplyBuffers, CellMatrix, CellMatrixError};
 use super::damping::{DampingLaw, Part};
-use super::lower::{LowerStructure, N_OBS};
+use super::lower::{LowerStructure, N_OBS, PROFILE};
 use super::rail::FreeRail;
 use crate::model::Design;
 
@@ -95,22 +96,65 @@ pub(crate) struct Point {
     pub(crate) omega: f64,
     /// Quadrature weight `ψ_b(ω)·Δω_b/2π`.
     pub(crate) weight: f64,
-    /// `Ã = N·Â⁻¹` off its diagonal in single precision, split into real and imaginary
-    /// parts (column-major `N×N`, zero on the diagonal): see [`CellMatrix`].
+    /// `Ã = N·Â⁻¹` in half storage (its symmetric form, off-diagonal in single precision):
+    /// see [`CellMatrix`].
     a_tilde: CellMatrix,
     /// Circulant eigenvalues `Λ`.
     lambda: Vec<c64>,
     /// `1/k_rp*`.
     kf_inv: c64,
-    /// `N_OBS×N` transfer receptances (empty on rigid ground), in single precision: they only
-    /// weight the fastener forces in the sums of the observed quantities (method.md §3).
+    /// The transfer receptances of the observed quantities that are their own mirror image or
+    /// the first of a mirror pair ([`mirror_rows`]: the others are these rows reversed), `N`
+    /// per row (empty on rigid ground), in single precision: they only weight the fastener
+    /// forces in the sums of the observed quantities (method.md §3).
     transfer: Vec<num_complex::Complex32>,
     /// Harmonics `m` with `|β_m| ≤ β_max`, clipped to `[−K, K]` (empty if `lo > hi`).
     pub(crate) m_lo: i64,
     pub(crate) m_hi: i64,
-    /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi`, evaluated once here for every product.
-    g_band: Vec<c64>,
+    /// The free rail at this ω, for `Ĝ(β_m, ω)` of the band (evaluated where it is used, not
+    /// stored: a band is 361 values against the rail's two).
+    rail: FreeRail,
 }
+
+impl Point {
+    /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi` into `out`.
+    fn g_band(&self, grid: &Grid, out: &mut Vec<c64>) {
+        let beta_star = self.omega / grid.c;
+        out.clear();
+        out.extend(
+            (self.m_lo..=self.m_hi)
+                .map(|m| self.rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span)),
+        );
+    }
+}
+
+/// Where observed quantity `o` (of [`N_OBS`]) is stored: its row among the stored transfer rows,
+/// and whether it is that row reversed in the fastener order (its mirror image about
+/// mid-span). The rows are the girder mid-span displacement (its own image), the two bearing
+/// reactions (images of each other) and the girder profile points `q` (image `PROFILE−1−q`).
+pub(crate) fn mirror_rows() -> [(usize, bool); N_OBS] {
+    let image = |o: usize| match o {
+        0 => 0,
+        1 => 2,
+        2 => 1,
+        _ => 3 + (PROFILE - 1 - (o - 3)),
+    };
+    let mut out = [(0, false); N_OBS];
+    let mut stored = 0;
+    for o in 0..N_OBS {
+        let m = image(o);
+        if m >= o {
+            out[o] = (stored, false);
+            stored += 1;
+        } else {
+            out[o] = (out[m].0, true);
+        }
+    }
+    out
+}
+
+/// Number of stored transfer rows (see [`mirror_rows`]).
+pub(crate) const STORED_OBS: usize = 2 + PROFILE.div_ceil(2);
 
 /// Per-design constant tables shared by all products.
 pub(crate) struct Tables {
@@ -123,6 +167,8 @@ pub(crate) struct Tables {
     /// `e^{iβ*_ν·s_l}` (`β*_ν = ω_ν/c`) for every grid point and wheel, `J` per point: the
     /// ω-dependent part of the load phases, so a run of consecutive points is a `J × G` matrix.
     travel: Vec<c64>,
+    /// The phases `s_k` that make the cell matrix symmetric ([`super::cellmat`]).
+    pub(crate) sym_phase: Vec<c64>,
     fft_fwd: Arc<dyn Fft<f64>>,
     fft_inv: Arc<dyn Fft<f64>>,
 }
@@ -150,6 +196,7 @@ impl Tables {
             wheel_phase,
             travel,
             half_phase,
+            sym_phase: super::cellmat::symmetrising_phases(grid.n),
             fft_fwd: planner.plan_fft_forward(grid.n),
             fft_inv: planner.plan_fft_inverse(grid.n),
         }
@@ -270,33 +317,74 @@ pub(crate) fn setup_point(
             faer::dyn_stack::MemStack::new(&mut sc.mem),
         );
     }
-    let a_tilde = CellMatrix::new(sc.inv.as_ref(), n as f64).ok_or(SolveError::Singular {
-        what: "cell",
-        freq_hz,
-    })?;
+    let a_tilde =
+        CellMatrix::new(sc.inv.as_ref(), n as f64, &tables.sym_phase).map_err(|e| match e {
+            CellMatrixError::NonFinite => SolveError::Singular {
+                what: "cell",
+                freq_hz,
+            },
+            CellMatrixError::Asymmetric(asymmetry) => SolveError::Asymmetric {
+                what: "cell matrix",
+                freq_hz,
+                asymmetry,
+            },
+        })?;
     let k = grid.k_max as i64;
     let span_w = grid.c * grid.beta_max / grid.omega0;
     let m_lo = (((omega / grid.omega0) - span_w).ceil() as i64).max(-k);
     let m_hi = (((omega / grid.omega0) + span_w).floor() as i64).min(k);
-    let g_band = (m_lo..=m_hi)
-        .map(|m| rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span))
-        .collect();
+    let transfer =
+        stored_transfer(&resp.transfer, n).map_err(|asymmetry| SolveError::Asymmetric {
+            what: "transfer receptance",
+            freq_hz,
+            asymmetry,
+        })?;
     Ok(Point {
         idx,
         omega,
         weight: node.weight,
-        g_band,
+        rail,
         a_tilde,
         lambda,
         kf_inv: 1.0 / kf,
-        transfer: resp
-            .transfer
-            .iter()
-            .map(|t| num_complex::Complex32::new(t.re as f32, t.im as f32))
-            .collect(),
+        transfer,
         m_lo,
         m_hi,
     })
+}
+
+/// The stored rows of the `N_OBS×N` transfer receptances `t` (row-major; empty on rigid
+/// ground), in single precision, after checking that every mirrored row is its image reversed
+/// to rounding (else the relative difference).
+fn stored_transfer(t: &[c64], n: usize) -> Result<Vec<num_complex::Complex32>, f64> {
+    if t.is_empty() {
+        return Ok(Vec::new());
+    }
+    let rows = mirror_rows();
+    let largest = t.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max).sqrt();
+    let mut asym = 0.0f64;
+    for (o, &(row, reversed)) in rows.iter().enumerate() {
+        if reversed {
+            let image = rows
+                .iter()
+                .position(|&(r, rev)| r == row && !rev)
+                .expect("an image");
+            for i in 0..n {
+                asym = asym.max((t[o * n + i] - t[image * n + n - 1 - i]).norm_sqr());
+            }
+        }
+    }
+    let asym = asym.sqrt();
+    if asym > super::cellmat::SYMMETRY_TOLERANCE * largest {
+        return Err(asym / largest);
+    }
+    Ok(rows
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, reversed))| !reversed)
+        .flat_map(|(o, _)| &t[o * n..(o + 1) * n])
+        .map(|v| num_complex::Complex32::new(v.re as f32, v.im as f32))
+        .collect())
 }
 
 /// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch
@@ -348,160 +436,6 @@ fn dft_basis(
                 .zip(&cols[j * n..(j + 1) * n])
         {
             *a = c * inv_n;
-        }
-    }
-}
-
-/// The stored cell matrix `Ã = N·Â⁻¹` of one grid point.
-///
-/// The diagonal is kept in double precision: it carries the self-receptance of every harmonic,
-/// `1 − Ĝ_k·Ã_rr/L`, where the free-rail and fastener terms cancel to about seven digits at
-/// the smallest wavenumbers. The off-diagonal entries couple different DFT bins, enter no such
-/// cancellation, and are stored in single precision (relative rounding 6·10⁻⁸), split into real
-/// and imaginary parts so that the products vectorise; this halves the largest part of the
-/// solver's memory and the memory traffic of every operator application (method.md §3).
-pub(crate) struct CellMatrix {
-    n: usize,
-    /// `Re Ã_ij`, `Im Ã_ij` column-major, zero on the diagonal.
-    re: Vec<f32>,
-    im: Vec<f32>,
-    /// `Ã_ii`.
-    diag: Vec<c64>,
-}
-
-impl CellMatrix {
-    /// `scale·inv`, or `None` when an entry is not finite (or overflows single precision).
-    fn new(inv: faer::MatRef<c64>, scale: f64) -> Option<Self> {
-        let n = inv.nrows();
-        let (mut re, mut im) = (vec![0f32; n * n], vec![0f32; n * n]);
-        let mut diag = vec![ZERO; n];
-        for j in 0..n {
-            for i in 0..n {
-                let v = inv[(i, j)] * scale;
-                if !v.is_finite() {
-                    return None;
-                }
-                if i == j {
-                    diag[i] = v;
-                } else {
-                    re[j * n + i] = v.re as f32;
-                    im[j * n + i] = v.im as f32;
-                }
-            }
-        }
-        if re.iter().chain(&im).any(|v| !v.is_finite()) {
-            return None;
-        }
-        Some(CellMatrix { n, re, im, diag })
-    }
-
-    /// `Ã_rr`.
-    pub(crate) fn diagonal(&self, r: usize) -> c64 {
-        self.diag[r]
-    }
-
-    /// `D = scale·Ã·B` for the `r_n` columns of `b` (`N × R` column-major), accumulated in the
-    /// split buffers `dr`, `di` and written to `d`.
-    fn apply(
-        &self,
-        b: &[c64],
-        r_n: usize,
-        scale: f64,
-        d: &mut [c64],
-        dr: &mut [f64],
-        di: &mut [f64],
-    ) {
-        let n = self.n;
-        let (dr, di) = (&mut dr[..n * r_n], &mut di[..n * r_n]);
-        dr.fill(0.0);
-        di.fill(0.0);
-        off_diagonal_product(&self.re, &self.im, n, &b[..n * r_n], dr, di);
-        for r in 0..r_n {
-            for i in 0..n {
-                let k = r * n + i;
-                d[k] = (c64::new(dr[k], di[k]) + self.diag[i] * b[k]) * scale;
-            }
-        }
-    }
-}
-
-/// `y += A·b` for the off-diagonal part `A` of a [`CellMatrix`] (split single-precision
-/// columns `re`, `im`) and every column of `b` (`N × R`), `y` split into `yr`, `yi`. Runs the
-/// widest vector instructions the processor has (chosen at run time, as faer does); the
-/// fallback is the same loop for any processor.
-fn off_diagonal_product(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    b: &[c64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, the only feature the function enables.
-            unsafe { off_diagonal_avx512(re, im, n, b, yr, yi) };
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { off_diagonal_avx2(re, im, n, b, yr, yi) };
-            return;
-        }
-    }
-    off_diagonal_kernel(re, im, n, b, yr, yi);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn off_diagonal_avx512(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    b: &[c64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    off_diagonal_kernel(re, im, n, b, yr, yi)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn off_diagonal_avx2(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    b: &[c64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    off_diagonal_kernel(re, im, n, b, yr, yi)
-}
-
-/// The loop of [`off_diagonal_product`], inlined into each instruction-set variant.
-#[inline(always)]
-fn off_diagonal_kernel(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    b: &[c64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    let r_n = b.len() / n;
-    for j in 0..n {
-        let (cr, ci) = (&re[j * n..(j + 1) * n], &im[j * n..(j + 1) * n]);
-        for r in 0..r_n {
-            let bj = b[r * n + j];
-            let (br, bi) = (bj.re, bj.im);
-            let (yr, yi) = (&mut yr[r * n..(r + 1) * n], &mut yi[r * n..(r + 1) * n]);
-            for (((yr, yi), &ar), &ai) in yr.iter_mut().zip(yi.iter_mut()).zip(cr).zip(ci) {
-                let (ar, ai) = (ar as f64, ai as f64);
-                *yr += ar * br - ai * bi;
-                *yi += ar * bi + ai * br;
-            }
         }
     }
 }
@@ -562,8 +496,8 @@ impl Scratch {
             cell: CellBuffers {
                 b: vec![ZERO; grid.n * r_n],
                 d: vec![ZERO; grid.n * r_n],
-                dr: vec![0.0; grid.n * r_n],
-                di: vec![0.0; grid.n * r_n],
+                apply: ApplyBuffers::default(),
+                g: Vec::new(),
             },
             group_s: vec![ZERO; group * grid.slots() * r_n],
             group_bracket: vec![ZERO; group * grid.slots() * r_n],
@@ -589,11 +523,6 @@ impl Scratch {
         grow(&mut self.cell.d, n);
         grow(&mut self.group_s, g);
         grow(&mut self.group_bracket, g);
-        for v in [&mut self.cell.dr, &mut self.cell.di] {
-            if v.len() < n {
-                v.resize(n, 0.0);
-            }
-        }
     }
 }
 
@@ -602,8 +531,9 @@ impl Scratch {
 struct CellBuffers {
     b: Vec<c64>,
     d: Vec<c64>,
-    dr: Vec<f64>,
-    di: Vec<f64>,
+    apply: ApplyBuffers,
+    /// `Ĝ(β_m, ω)` of the point's band.
+    g: Vec<c64>,
 }
 
 /// The load sums `S_{m,r}` of one ω for the harmonics of its band and `r_n` load sets, at
@@ -617,15 +547,22 @@ struct LoadSums<'a> {
 /// Folds the load sums of one ω (`half` the matching `e^{iπm/N}`) into the DFT bins
 /// `B_r = Σ_m Ĝ_m·S_{m,r}·e^{iπm/N}` (bin `m mod N`, column `r` of `b`, `N × R`) and solves the
 /// cell for all load sets at once: `D = (1/c)·Ã·B` in `d` (one `N × N` by `N × R` product).
-fn fold_and_solve(grid: &Grid, pt: &Point, loads: LoadSums, half: &[c64], cb: &mut CellBuffers) {
+fn fold_and_solve(
+    grid: &Grid,
+    tables: &Tables,
+    pt: &Point,
+    loads: LoadSums,
+    half: &[c64],
+    cb: &mut CellBuffers,
+) {
     let (n, r_n) = (grid.n, loads.r_n);
-    let (b, d, dr, di) = (&mut cb.b, &mut cb.d, &mut cb.dr, &mut cb.di);
-    let (b, d) = (&mut b[..n * r_n], &mut d[..n * r_n]);
+    pt.g_band(grid, &mut cb.g);
+    let (b, d) = (&mut cb.b[..n * r_n], &mut cb.d[..n * r_n]);
     b.fill(ZERO);
     for r in 0..r_n {
         let col = &mut b[r * n..(r + 1) * n];
         let mut bin = pt.m_lo.rem_euclid(n as i64) as usize;
-        for (i, (gm, h)) in pt.g_band.iter().zip(half).enumerate() {
+        for (i, (gm, h)) in cb.g.iter().zip(half).enumerate() {
             col[bin] += gm * loads.s[i * loads.stride + r] * h;
             bin += 1;
             if bin == n {
@@ -633,7 +570,8 @@ fn fold_and_solve(grid: &Grid, pt: &Point, loads: LoadSums, half: &[c64], cb: &m
             }
         }
     }
-    pt.a_tilde.apply(b, r_n, 1.0 / grid.c, d, dr, di);
+    pt.a_tilde
+        .apply(b, r_n, 1.0 / grid.c, &tables.sym_phase, d, &mut cb.apply);
 }
 
 /// The load sums `S_{m,r}(ω) = Σ_l P̃_{r,l,m}·e^{iβ*s_l}` of the consecutive grid points `pts`
@@ -721,12 +659,12 @@ pub(crate) fn apply_group(
             stride: r_n,
             r_n,
         };
-        fold_and_solve(grid, pt, loads, half, &mut sc.cell);
+        fold_and_solve(grid, tables, pt, loads, half, &mut sc.cell);
         let w = pt.weight;
         for r in 0..r_n {
             let d = &sc.cell.d[r * n..(r + 1) * n];
             let mut bin = pt.m_lo.rem_euclid(n as i64) as usize;
-            for (i, (gm, h)) in pt.g_band.iter().zip(half).enumerate() {
+            for (i, (gm, h)) in sc.cell.g.iter().zip(half).enumerate() {
                 let at = (c0 + i) * r_n + r;
                 let sv = s[i * r_n + r];
                 bracket[at] = gm * (sv * inv_c - inv_l * h.conj() * d[bin]) * w;
@@ -757,11 +695,11 @@ pub(crate) fn apply_group(
 /// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every
 /// harmonic slot in its band: a load at harmonic `k` seen at its own harmonic, before the wheel
 /// phases `e^{iβ_k(s_l − s_j)}`.
-pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
+pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, g: &mut Vec<c64>, out: &mut [c64]) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
     let w = pt.weight;
-    for k in pt.m_lo..=pt.m_hi {
-        let g = pt.g_band[(k - pt.m_lo) as usize];
+    pt.g_band(grid, g);
+    for (k, &g) in (pt.m_lo..=pt.m_hi).zip(g.iter()) {
         let r = k.rem_euclid(n) as usize;
         out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde.diagonal(r) / grid.span);
     }
@@ -806,7 +744,7 @@ pub(crate) fn respond_group(
                     r_n,
                 };
                 let half = &tables.half_phase[slot_lo + c0..slot_lo + c1];
-                fold_and_solve(grid, pt, loads, half, &mut sc.cell);
+                fold_and_solve(grid, tables, pt, loads, half, &mut sc.cell);
                 respond_point(grid, tables, pt, r_n, &sc.cell, &mut phase)
             }
             _ => (0..r_n)
@@ -836,6 +774,7 @@ fn respond_point(
     let beta_star = pt.omega / grid.c;
     phase.clear();
     phase.extend((0..n).map(|i| c64::from_polar(1.0, -beta_star * (i as f64 + 0.5) * grid.d)));
+    let rows = &mirror_rows();
     (0..r_n)
         .map(|r| {
             let (b, d) = (&cb.b[r * n..(r + 1) * n], &cb.d[r * n..(r + 1) * n]);
@@ -851,12 +790,11 @@ fn respond_point(
                 *ws *= e;
             }
             if !pt.transfer.is_empty() {
-                for (o, v) in observed.iter_mut().enumerate() {
+                for (v, &(row, reversed)) in observed.iter_mut().zip(rows) {
+                    let t = &pt.transfer[row * n..(row + 1) * n];
+                    let at = |i: usize| if reversed { f[n - 1 - i] } else { f[i] };
                     *v = (0..n)
-                        .map(|i| {
-                            let t = pt.transfer[o * n + i];
-                            c64::new(t.re as f64, t.im as f64) * f[i]
-                        })
+                        .map(|i| c64::new(t[i].re as f64, t[i].im as f64) * at(i))
                         .sum();
                 }
             }
@@ -873,58 +811,61 @@ fn respond_point(
 mod tests {
     use super::*;
 
-    /// The stored cell matrix applies as the double-precision matrix would: exactly on the
-    /// diagonal, and off it within the single-precision rounding of the entries (relative
-    /// 6·10⁻⁸ each), for several right-hand sides at once and across a wide range of magnitudes.
+    /// Reciprocity and mirror symmetry: for every layout (direct fixation on a girder, floating
+    /// slabs on pads and on steel springs, sleepers on ballast) and both damping models, the two
+    /// halves of `Sᴴ·Â⁻¹·S` agree to rounding (10⁻⁹ of the largest entry, against 10⁻³–10⁻¹
+    /// for the wrong phases), and so do the mirrored transfer rows (checked by `setup_point`).
     #[test]
-    fn cell_matrix_product_matches_double_precision() {
-        let n = 37;
-        let a = Mat::<c64>::from_fn(n, n, |i, j| {
-            let (x, y) = (i as f64, j as f64);
-            let scale = if i == j {
-                1e9
-            } else {
-                1e6 * (-(x - y).abs() / 9.0).exp()
-            };
-            c64::new((1.3 * x + 0.7 * y).sin(), (0.4 * x - 1.1 * y).cos()) * scale
-        });
-        let m = CellMatrix::new(a.as_ref(), 2.0).expect("finite");
-        let r_n = 3;
-        let b: Vec<c64> = (0..n * r_n)
-            .map(|k| c64::new((k as f64 * 0.37).cos(), (k as f64 * 0.91).sin()))
+    fn cell_inverse_is_symmetric_for_every_layout() {
+        let viscous = "extends: dbb\nname: v\ndamping:\n  model: viscous\n";
+        let mut designs: Vec<Design> = ["dbb", "rpfs", "ssfs", "sheng2007-ballasted"]
+            .iter()
+            .map(|name| {
+                let path = format!("presets/{name}.yaml");
+                crate::input::load_design(std::path::Path::new(&path))
+                    .expect("preset loads")
+                    .design
+            })
             .collect();
-        let (mut d, mut dr, mut di) = (vec![ZERO; n * r_n], vec![0.0; n * r_n], vec![0.0; n * r_n]);
-        m.apply(&b, r_n, 0.5, &mut d, &mut dr, &mut di);
-        for r in 0..r_n {
-            for i in 0..n {
-                let exact: c64 = (0..n).map(|j| a[(i, j)] * b[r * n + j]).sum();
-                let off: f64 = (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| (a[(i, j)] * b[r * n + j]).norm())
-                    .sum();
-                let err = (d[r * n + i] - exact).norm();
+        designs.push(
+            crate::input::load_design_str("v.yaml", viscous)
+                .expect("loads")
+                .design,
+        );
+        for design in &designs {
+            let law = DampingLaw::new(design);
+            let (grid, _) = super::super::make_grid_for_tests(design, &law);
+            let lower = LowerStructure::new(design, law);
+            let offsets: Vec<f64> = design.train.wheels.iter().map(|w| w.offset).collect();
+            let tables = Tables::new(&grid, &offsets);
+            let mut sc = SetupScratch::new(&grid, &tables);
+            let step = (grid.nodes.len() / 40).max(1);
+            for idx in (0..grid.nodes.len()).step_by(step) {
+                let pt = setup_point(design, &grid, &law, &lower, &tables, idx, &mut sc)
+                    .expect("the cell is symmetric");
                 assert!(
-                    err <= 1e-7 * off + 1e-12 * exact.norm(),
-                    "row {i}, set {r}: {err}"
+                    pt.a_tilde.asymmetry() <= 1e-9,
+                    "{}: {:.1e} at {} rad/s",
+                    design.name,
+                    pt.a_tilde.asymmetry(),
+                    pt.omega
                 );
             }
         }
-        // Diagonal only: exact to rounding in double precision.
-        let diag = Mat::<c64>::from_fn(n, n, |i, j| {
-            if i == j {
-                c64::new(1.0 + i as f64, 0.1) * 1e-9
-            } else {
-                ZERO
-            }
-        });
-        let m = CellMatrix::new(diag.as_ref(), 1.0).expect("finite");
-        m.apply(&b[..n], 1, 1.0, &mut d, &mut dr, &mut di);
-        for i in 0..n {
-            assert_eq!(d[i], diag[(i, i)] * b[i]);
-        }
-        // A non-finite entry is refused.
-        let mut bad = a.clone();
-        bad[(1, 2)] = c64::new(f64::NAN, 0.0);
-        assert!(CellMatrix::new(bad.as_ref(), 1.0).is_none());
+    }
+
+    /// The mirror map pairs the bearings and the profile points `q ↔ PROFILE−1−q`, keeps the
+    /// mid-span and middle profile rows as their own images, and stores [`STORED_OBS`] rows.
+    #[test]
+    fn mirror_rows_pair_the_images() {
+        let rows = mirror_rows();
+        assert_eq!(rows.iter().filter(|r| !r.1).count(), STORED_OBS);
+        assert_eq!(rows[1], (1, false));
+        assert_eq!(rows[2], (1, true));
+        assert_eq!(rows[3 + PROFILE - 1], (rows[3].0, true));
+        assert!(!rows[0].1 && !rows[3 + PROFILE / 2].1);
+        let mut stored: Vec<usize> = rows.iter().filter(|r| !r.1).map(|r| r.0).collect();
+        stored.dedup();
+        assert_eq!(stored, (0..STORED_OBS).collect::<Vec<_>>());
     }
 }

@@ -16,7 +16,7 @@ use std::fmt;
 use serde::Serialize;
 
 use super::bands::train_length;
-use super::cell::{Point, PointResponse};
+use super::cell::{Point, PointResponse, STORED_OBS};
 use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
@@ -344,23 +344,26 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     };
     let (n, j, t) = (m.n, m.j, m.threads);
     let nn = mat(n, n);
-    // The stored cell matrix: off-diagonal real and imaginary parts in single precision, the
-    // diagonal in double; the transfer rows in single precision.
-    let cell = sum(&[2.0 * (4.0 * n * n + ALLOC_OVERHEAD), cvec(n)]);
+    // The stored cell matrix in half storage: the strict lower triangle's real and imaginary
+    // parts in single precision, the diagonal in double; the transfer rows of the observed
+    // quantities up to their mirror images, in single precision.
+    let cell = sum(&[
+        2.0 * (4.0 * super::cellmat::stored_len(n as usize) as f64 + ALLOC_OVERHEAD),
+        cvec(n),
+    ]);
     let point = sum(&[
         cell,
         cvec(n),
         if m.has_girder {
-            8.0 * N_OBS as f64 * n + ALLOC_OVERHEAD
+            8.0 * STORED_OBS as f64 * n + ALLOC_OVERHEAD
         } else {
             0.0
         },
-        cvec(m.width),
         // The set-up collects through a list of vectors and appends: twice the struct.
         2.0 * std::mem::size_of::<Point>() as f64,
     ]);
     let points = part(
-        "per-frequency cell inverses, lattice eigenvalues, transfer rows and wavenumber bands",
+        "per-frequency cell inverses (half storage), lattice eigenvalues and transfer rows",
         m.points * (point + FRAGMENTATION * nn),
     );
     let tables = part(

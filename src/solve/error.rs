@@ -18,6 +18,25 @@ pub enum SolveError {
         /// Frequency, Hz.
         freq_hz: f64,
     },
+    /// A cell quantity that the cell's reciprocity and mirror symmetry make symmetric was not
+    /// (the solver stores half of it: method.md §3).
+    #[error(
+        "the {what} is not mirror-symmetric at {freq_hz:.4} Hz (relative difference {asymmetry:.1e})"
+    )]
+    #[diagnostic(
+        code(trackcheck::solve::asymmetric),
+        help(
+            "the solver assumes a cell that is its own mirror image about mid-span; this is a bug in trackcheck if the design validated: please report it with the design file"
+        )
+    )]
+    Asymmetric {
+        /// Which quantity.
+        what: &'static str,
+        /// Frequency, Hz.
+        freq_hz: f64,
+        /// Largest difference of the two halves relative to the largest entry.
+        asymmetry: f64,
+    },
     /// A result was NaN or infinite.
     #[error("non-finite {what} at {freq_hz:.4} Hz")]
     #[diagnostic(
@@ -79,6 +98,8 @@ pub mod code {
             "a cell or lower-structure system is singular at one frequency (an undamped resonance on the frequency grid)";
         NON_FINITE = "trackcheck::solve::non_finite",
             "a result of the periodic solver became NaN or infinite (the quantity is named, with its frequency where known)";
+        ASYMMETRIC = "trackcheck::solve::asymmetric",
+            "a cell matrix or transfer receptance that the cell's mirror symmetry makes symmetric is not (a bug: the design validated but broke an assumption of the solver)";
         NOT_CONVERGED = "trackcheck::solve::not_converged",
             "the iterative wheel/rail force solve did not reach `solver.tolerance` within `solver.max-iterations`";
         TOO_LARGE = "trackcheck::solve::too_large",

@@ -12,6 +12,7 @@
 mod bands;
 mod beam;
 mod cell;
+mod cellmat;
 mod cost;
 mod damping;
 mod dense;
@@ -537,6 +538,11 @@ fn rail_product(
             y
         })
         .collect()
+}
+
+#[cfg(test)]
+pub(crate) fn make_grid_for_tests(design: &Design, law: &DampingLaw) -> (Grid, String) {
+    make_grid(design, law)
 }
 
 /// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the

@@ -52,35 +52,44 @@ impl BlockPreconditioner {
         let slots = grid.slots();
         // Fixed chunks reduced in order: the blocks do not depend on the thread count.
         let per = PRECOND_CHUNK;
-        let partial: Vec<Vec<c64>> = points
+        // Each chunk's partial sums cover only the slots of its points' bands.
+        let partial: Vec<(usize, Vec<c64>)> = points
             .par_chunks(per)
             .map(|chunk| {
-                let mut acc = vec![ZERO; slots * nd];
+                let kk = grid.k_max as i64;
+                let active = || chunk.iter().filter(|p| p.m_lo <= p.m_hi);
+                let (Some(lo), Some(hi)) = (
+                    active().map(|p| p.m_lo).min(),
+                    active().map(|p| p.m_hi).max(),
+                ) else {
+                    return (0, Vec::new());
+                };
+                let first = (lo + kk) as usize;
+                let mut acc = vec![ZERO; (hi - lo + 1) as usize * nd];
                 let mut rho = vec![ZERO; slots];
                 let mut e = vec![ZERO; nd];
-                for pt in chunk {
-                    if pt.m_lo > pt.m_hi {
-                        continue;
-                    }
+                let mut g = Vec::new();
+                for pt in active() {
                     for (ed, &d) in e.iter_mut().zip(&deltas) {
                         *ed = c64::from_polar(1.0, pt.omega * d / grid.c);
                     }
-                    self_receptance_terms(grid, pt, &mut rho);
+                    self_receptance_terms(grid, pt, &mut g, &mut rho);
                     for k in pt.m_lo..=pt.m_hi {
-                        let slot = (k + grid.k_max as i64) as usize;
+                        let slot = (k + kk) as usize;
                         let r = rho[slot];
-                        let row = &mut acc[slot * nd..(slot + 1) * nd];
+                        let at = slot - first;
+                        let row = &mut acc[at * nd..(at + 1) * nd];
                         for (a, ed) in row.iter_mut().zip(&e) {
                             *a += r * ed;
                         }
                     }
                 }
-                acc
+                (first, acc)
             })
             .collect();
         let mut acc = vec![ZERO; slots * nd];
-        for part in partial {
-            for (a, v) in acc.iter_mut().zip(part) {
+        for (first, part) in partial {
+            for (a, v) in acc[first * nd..].iter_mut().zip(part) {
                 *a += v;
             }
         }

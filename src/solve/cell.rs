@@ -400,6 +400,16 @@ impl CellMatrix {
         self.diag[r]
     }
 
+    /// `Ã_ab`: the diagonal in double precision, off it the stored single precision.
+    pub(crate) fn entry(&self, a: usize, b: usize) -> c64 {
+        if a == b {
+            self.diag[a]
+        } else {
+            let at = b * self.n + a;
+            c64::new(self.re[at] as f64, self.im[at] as f64)
+        }
+    }
+
     /// `D = scale·Ã·B` for the `r_n` columns of `b` (`N × R` column-major), accumulated in the
     /// split buffers `dr`, `di` and written to `d`.
     fn apply(
@@ -764,6 +774,38 @@ pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, out: &mut [c64]) {
         let g = pt.g_band[(k - pt.m_lo) as usize];
         let r = k.rem_euclid(n) as usize;
         out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde.diagonal(r) / grid.span);
+    }
+}
+
+/// The coupling terms `c_km(ω) = (Δω/2π)·(Ĝ_k/c)·(δ_km − e^{iπ(m−k)/N}·Ĝ_m·Ã_{k mod N, m mod N}/L)`
+/// of this ω between the harmonic slots `k` and `m` of its band: a load at harmonic `m` seen at
+/// harmonic `k`, before the wheel phases. `ks` lists the harmonics (inside `m_lo..=m_hi`); `out`
+/// gets `c_km` at `a·ks.len() + b` for `k = ks[a]`, `m = ks[b]`. For `k = m` it is the
+/// [`self_receptance_terms`] value.
+pub(crate) fn coupling_terms(grid: &Grid, pt: &Point, ks: &[i64], out: &mut [c64]) {
+    let n = grid.n as i64;
+    let len = ks.len();
+    let scale = pt.weight / grid.c;
+    // Ĝ_m·e^{iπm/N} and the DFT bin of every harmonic.
+    let cols: Vec<(c64, usize, c64)> = ks
+        .iter()
+        .map(|&m| {
+            let g = pt.g_band[(m - pt.m_lo) as usize];
+            let h = c64::from_polar(1.0, PI * m as f64 / grid.n as f64);
+            (g * h, m.rem_euclid(n) as usize, h)
+        })
+        .collect();
+    for (a, &k) in ks.iter().enumerate() {
+        let gk = pt.g_band[(k - pt.m_lo) as usize];
+        let (_, rk, hk) = cols[a];
+        let row = scale * gk * hk.conj() / grid.span;
+        for (b, &(gm, rm, _)) in cols.iter().enumerate() {
+            out[a * len + b] = if a == b {
+                scale * gk * (1.0 - gk * pt.a_tilde.diagonal(rk) / grid.span)
+            } else {
+                -row * gm * pt.a_tilde.entry(rk, rm)
+            };
+        }
     }
 }
 

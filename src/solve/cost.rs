@@ -19,6 +19,7 @@ use super::bands::train_length;
 use super::cell::{Point, PointResponse};
 use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
+use super::precond;
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
 use crate::model::Design;
 
@@ -408,13 +409,18 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
             t * setup_thread + fixed,
         ),
     ];
-    // Preconditioner: per-block partial sums over the distinct wheel separations, then one
-    // inverted J×J block per harmonic (kept through the solve).
+    // Preconditioner: per-chunk partial sums of the self terms over the distinct wheel
+    // separations, the separations' phases at every point, and per thread one window's
+    // coupling sums and its matrix; then one factored `J·E × J·E` block per window of harmonics
+    // (kept through the solve).
+    let (n_win, e_win) = precond::windows(m.k as usize);
+    let (n_win, dim_win) = (n_win as f64, j * e_win as f64);
     let inv = part(
-        "preconditioner blocks (one J×J inverse per harmonic)",
-        m.k * mat(j, j),
+        "preconditioner windows (one factored J·E × J·E block per window of harmonics)",
+        n_win * (mat(dim_win, dim_win) + 2.0 * rvec(dim_win)),
     );
     let blocks = 4.0 * t;
+    let e2 = (e_win * e_win) as f64;
     let precond = vec![
         points.clone(),
         tables.clone(),
@@ -427,7 +433,13 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
                 rvec(j * j),
                 rvec(m.nd),
                 blocks * (cvec(m.slots) + cvec(m.nd)),
-                2.0 * mat(j, j),
+                m.points * (cvec(m.nd) + 16.0),
+                t * sum(&[
+                    2.0 * cvec(e2 * m.nd),
+                    2.0 * cvec(e2),
+                    2.0 * mat(dim_win, dim_win),
+                    cvec(dim_win),
+                ]),
             ]) + fixed,
         ),
     ];
@@ -541,8 +553,16 @@ fn work(m: &Dims) -> Work {
         + m.n_a * m.n_a * n
         + m.nf * m.na * n;
     let per_point_setup = n.powi(3) + 2.0 * n * n * log_n + lower + m.width;
-    let setup = sat(m.points * per_point_setup + m.points * m.width * m.nd + m.k * m.j.powi(3));
-    let per_iteration = sat(m.points * (n * n + 2.0 * m.j * m.width + m.width));
+    // The preconditioner: the self terms of the band and the coupling of the harmonics near
+    // β = 0 within each window, over the separations, then the windows' LU factorisations.
+    let (n_win, e_win) = precond::windows(m.k as usize);
+    let (n_win, e_win) = (n_win as f64, e_win as f64);
+    let near = (2.0 * precond::BETA_FRACTION * n + 1.0).min(m.width);
+    let dim_win = m.j * e_win;
+    let precond = m.points * (m.width + near * e_win) * m.nd + n_win * dim_win.powi(3) / 3.0;
+    let setup = sat(m.points * per_point_setup + precond);
+    let per_iteration =
+        sat(m.points * (n * n + 2.0 * m.j * m.width + m.width) + n_win * dim_win * dim_win);
     let hist = m.hist;
     let passage = sat(m.points * (n * n + 2.0 * n * log_n + N_OBS as f64 * n)
         + (n + 6.0 + PROFILE as f64) * hist * hist.log2());

@@ -46,6 +46,7 @@ impl Lu {
     }
 
     /// `A⁻¹`.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn inverse(&self) -> Mat<c64> {
         let n = self.lu.nrows();
         let mut out = Mat::<c64>::zeros(n, n);

@@ -366,3 +366,20 @@ fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
         f *= 2f64.powf(1.0 / 3.0);
     }
 }
+
+/// The windowed preconditioner carries the coupling between neighbouring harmonics (method.md
+/// §4): the paper's DBB reaches the true relative residual 10⁻⁷ in at most 6 directions (4
+/// measured; 12 with per-harmonic blocks alone), and the floating-slab presets in no more than
+/// the 11 and 10 they took with per-harmonic blocks.
+#[test]
+fn wheel_solve_directions() {
+    for (name, most) in [("dbb", 6), ("rpfs", 11), ("ssfs", 10)] {
+        let info = &solved(name).info;
+        assert!(info.residual <= 1e-7, "{name}: residual {}", info.residual);
+        assert!(
+            info.iterations <= most,
+            "{name}: {} directions, expected at most {most}",
+            info.iterations
+        );
+    }
+}

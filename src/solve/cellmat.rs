@@ -112,6 +112,19 @@ impl CellMatrix {
         self.diag[r]
     }
 
+    /// `Ã_ab = s_a·C_ab·s̄_b`: the diagonal in double precision, off it the stored single
+    /// precision.
+    pub(crate) fn entry(&self, a: usize, b: usize) -> c64 {
+        if a == b {
+            return self.diag[a];
+        }
+        let (i, j) = (a.max(b), a.min(b));
+        let at = row_offset(i) + j;
+        let c = c64::new(self.re[at] as f64, self.im[at] as f64);
+        let phase = std::f64::consts::PI * (a as f64 - b as f64) / self.n as f64;
+        c * c64::from_polar(1.0, phase)
+    }
+
     /// `D = scale·Ã·B` for the `r_n` columns of `b` (`N × R` column-major), with `s` the phases
     /// of [`symmetrising_phases`], using the buffers of `w`.
     pub(crate) fn apply(

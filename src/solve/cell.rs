@@ -40,6 +40,8 @@ pub(crate) struct Grid {
     pub(crate) d_omega: f64,
     /// Highest harmonic `K`.
     pub(crate) k_max: usize,
+    /// Highest harmonic order of the irregularity cases (0 for none).
+    pub(crate) max_order: usize,
     /// Wavenumber cut-off.
     pub(crate) beta_max: f64,
     /// Number of points of the finest uniform grid up to `ω_max` (the spectra's length).
@@ -378,13 +380,23 @@ fn stored_transfer(t: &[c64], n: usize) -> Result<Vec<num_complex::Complex32>, f
     if asym > super::cellmat::SYMMETRY_TOLERANCE * largest {
         return Err(asym / largest);
     }
-    Ok(rows
-        .iter()
-        .enumerate()
-        .filter(|(_, (_, reversed))| !reversed)
-        .flat_map(|(o, _)| &t[o * n..(o + 1) * n])
-        .map(|v| num_complex::Complex32::new(v.re as f32, v.im as f32))
-        .collect())
+    // Each stored row is the mean of the row and its image's reversal (its own reversal for the
+    // mid-span rows, which are their own images).
+    let mut out = Vec::with_capacity(STORED_OBS * n);
+    for (o, &(row, reversed)) in rows.iter().enumerate() {
+        if reversed {
+            continue;
+        }
+        let image = rows
+            .iter()
+            .position(|&(r, rev)| r == row && rev)
+            .unwrap_or(o);
+        out.extend((0..n).map(|i| {
+            let v = 0.5 * (t[o * n + i] + t[image * n + n - 1 - i]);
+            num_complex::Complex32::new(v.re as f32, v.im as f32)
+        }));
+    }
+    Ok(out)
 }
 
 /// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch

@@ -11,16 +11,19 @@
 //! `C = B⁻¹ = Sᴴ·Â⁻¹·S`: `Ã = N·S·C·Sᴴ` is stored as `C`'s strict lower triangle (single
 //! precision, split into real and imaginary parts) and its diagonal (double precision; the
 //! diagonal of `C` is that of `Â⁻¹`). The two halves of the computed inverse agree to rounding;
-//! [`CellMatrix::new`] stores their mean and refuses a matrix whose halves differ by more
-//! (a layout that broke the symmetry would be caught here, not answered wrongly).
+//! [`CellMatrix::new`] stores their mean and refuses a matrix whose halves differ by more than
+//! [`SYMMETRY_TOLERANCE`] (a layout that broke the symmetry would be caught here, not answered
+//! wrongly).
 
 use faer::MatRef;
 use num_complex::Complex64 as c64;
 
-/// Largest difference of the two halves of `C`, relative to its largest entry, that
-/// [`CellMatrix::new`] accepts as rounding. The computed inverses of the presets' cells differ
-/// by at most about 10⁻¹³; single-precision storage rounds every entry by 6·10⁻⁸.
-pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-7;
+/// Largest difference of the two halves of `C` (and of mirrored transfer rows), relative to the
+/// largest entry, that [`CellMatrix::new`] accepts as rounding. The computed inverses of the
+/// presets' cells differ by at most about 10⁻¹¹; rounding amplified by an ill-conditioned cell
+/// (a girder on vanishing bearings) reaches 2·10⁻⁴ in the transfer rows; a layout that broke the
+/// symmetry would differ at order one. The stored value is the mean of the two halves.
+pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-3;
 
 /// Why a cell matrix could not be stored.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -406,10 +409,10 @@ mod tests {
             CellMatrix::new(bad.as_ref(), 1.0, &s).err(),
             Some(CellMatrixError::NonFinite)
         );
-        let (skew, s) = phased(9, 0.1);
+        let (skew, s) = phased(9, 10.0);
         assert!(matches!(
             CellMatrix::new(skew.as_ref(), 1.0, &s),
-            Err(CellMatrixError::Asymmetric(a)) if a > 1e-5
+            Err(CellMatrixError::Asymmetric(a)) if a > SYMMETRY_TOLERANCE
         ));
         let (round, s) = phased(9, 1e-12);
         assert!(CellMatrix::new(round.as_ref(), 1.0, &s).is_ok());

@@ -206,6 +206,8 @@ struct Dims {
     hist: f64,
     width: f64,
     f0: f64,
+    /// Highest irregularity harmonic order.
+    max_order: f64,
     has_girder: bool,
     /// Support points of all slabs (girder loads under a slab layer).
     n_a: f64,
@@ -314,6 +316,7 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
         hist,
         width,
         f0,
+        max_order,
         has_girder,
         n_a,
         nf,
@@ -416,11 +419,12 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     // separations, the separations' phases at every point, and per thread one window's
     // coupling sums and its matrix; then one factored `J·E × J·E` block per window of harmonics
     // (kept through the solve).
-    let (n_win, e_win) = precond::windows(m.k as usize);
+    let (n_win, e_win, n_single) = precond::windows(m.k as usize, m.max_order as usize);
     let (n_win, dim_win) = (n_win as f64, j * e_win as f64);
     let inv = part(
-        "preconditioner windows (one factored J·E × J·E block per window of harmonics)",
-        n_win * (mat(dim_win, dim_win) + 2.0 * rvec(dim_win)),
+        "preconditioner windows (one factored J·E × J·E block per window of harmonics, J × J above the windows)",
+        n_win * (mat(dim_win, dim_win) + 2.0 * rvec(dim_win))
+            + n_single as f64 * (mat(j, j) + 2.0 * rvec(j)),
     );
     let blocks = 4.0 * t;
     let e2 = (e_win * e_win) as f64;
@@ -558,14 +562,17 @@ fn work(m: &Dims) -> Work {
     let per_point_setup = n.powi(3) + 2.0 * n * n * log_n + lower + m.width;
     // The preconditioner: the self terms of the band and the coupling of the harmonics near
     // β = 0 within each window, over the separations, then the windows' LU factorisations.
-    let (n_win, e_win) = precond::windows(m.k as usize);
-    let (n_win, e_win) = (n_win as f64, e_win as f64);
+    let (n_win, e_win, n_single) = precond::windows(m.k as usize, m.max_order as usize);
+    let (n_win, e_win, n_single) = (n_win as f64, e_win as f64, n_single as f64);
     let near = (2.0 * precond::BETA_FRACTION * n + 1.0).min(m.width);
     let dim_win = m.j * e_win;
-    let precond = m.points * (m.width + near * e_win) * m.nd + n_win * dim_win.powi(3) / 3.0;
+    let precond = m.points * (m.width + near * e_win) * m.nd
+        + n_win * dim_win.powi(3) / 3.0
+        + n_single * m.j.powi(3) / 3.0;
     let setup = sat(m.points * per_point_setup + precond);
-    let per_iteration =
-        sat(m.points * (n * n + 2.0 * m.j * m.width + m.width) + n_win * dim_win * dim_win);
+    let per_iteration = sat(m.points * (n * n + 2.0 * m.j * m.width + m.width)
+        + n_win * dim_win * dim_win
+        + n_single * m.j * m.j);
     let hist = m.hist;
     let passage = sat(m.points * (n * n + 2.0 * n * log_n + N_OBS as f64 * n)
         + (n + 6.0 + PROFILE as f64) * hist * hist.log2());

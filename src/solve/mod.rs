@@ -595,6 +595,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
         omega0,
         d_omega,
         k_max,
+        max_order,
         beta_max,
         n_omega,
         rings: plan.bands.iter().map(|b| b.ring as usize).collect(),

@@ -32,9 +32,26 @@ pub(crate) const OVERLAP: usize = 2;
 /// `|β_k| ≤ BETA_FRACTION·2π/d` at each ω (the self terms over the whole band).
 pub(crate) const BETA_FRACTION: f64 = 0.15;
 
-/// Windows and harmonics per window for `K` harmonics.
-pub(crate) fn windows(k_max: usize) -> (usize, usize) {
-    (k_max.div_ceil(CORE), k_max.min(CORE + 2 * OVERLAP))
+/// The highest harmonic that lies in a window: twice the highest irregularity order plus a
+/// core, at most `K`. The wheel forces and their coupling are strongest around the excited
+/// harmonics; above them each harmonic gets a block of its own (all wheels, one harmonic), as the
+/// plain block preconditioner has. Measured: windows over all 209 harmonics of the DBB preset
+/// take 4 iterations, windows up to 100 Hz (104 harmonics) 5, up to 50 Hz 12 (as without
+/// windows); RPFS and SSFS take 11 and 10 with or without; at 20 km/h (1 253 harmonics) the DBB
+/// and RPFS take 2 and 3 either way, and windows over all harmonics cost 92 MB.
+pub(crate) fn windowed(k_max: usize, max_order: usize) -> usize {
+    (2 * max_order + CORE).clamp(1, k_max.max(1))
+}
+
+/// Windows, harmonics per window and single-harmonic blocks for `K` harmonics and the highest
+/// irregularity order.
+pub(crate) fn windows(k_max: usize, max_order: usize) -> (usize, usize, usize) {
+    let k_win = windowed(k_max, max_order).min(k_max);
+    (
+        k_win.div_ceil(CORE),
+        k_max.min(CORE + 2 * OVERLAP),
+        k_max - k_win,
+    )
 }
 
 /// One window: harmonics `lo..lo + len` (1-based), of which `core` (a range of them) is kept.
@@ -126,15 +143,21 @@ impl BlockPreconditioner {
             }
         }
         // Windows: cores of `core_n` harmonics, extended by `overlap` on each side.
+        let k_win = windowed(kk, grid.max_order).min(kk);
         let mut spans = Vec::new();
         let mut start = 1;
-        while start <= kk {
-            let end = (start + core_n - 1).min(kk);
+        while start <= k_win {
+            let end = (start + core_n - 1).min(k_win);
             let lo = start.saturating_sub(overlap).max(1);
             let hi = (end + overlap).min(kk);
             spans.push((lo, hi - lo + 1, (start - lo)..(end - lo + 1)));
             start = end + 1;
         }
+        spans.extend((k_win + 1..=kk).map(|k| (k, 1, 0..1)));
+        // Only points whose harmonics near β = 0 reach a window's couple harmonics (the points
+        // are in ascending ω).
+        let reach = (k_win + overlap) as f64 + BETA_FRACTION * grid.n as f64 + 1.0;
+        let points = &points[..points.partition_point(|p| p.omega / grid.omega0 <= reach)];
         // Each point's harmonics near β = 0 (signed, inside its band).
         let half = BETA_FRACTION * grid.n as f64;
         let near: Vec<(i64, i64)> = points
@@ -165,7 +188,9 @@ impl BlockPreconditioner {
                 let mut acc = [vec![ZERO; len * len * nd], vec![ZERO; len * len * nd]];
                 let mut ks = Vec::with_capacity(len);
                 let mut terms = vec![ZERO; len * len];
-                for ((pt, &(nlo, nhi)), e) in points.iter().zip(&near).zip(&phases) {
+                // A single harmonic has no coupling to sum.
+                let coupled = if len > 1 { points.len() } else { 0 };
+                for ((pt, &(nlo, nhi)), e) in points.iter().zip(&near).zip(&phases).take(coupled) {
                     if nlo > nhi {
                         continue;
                     }

@@ -232,33 +232,26 @@ fn symmetric_product(
     symmetric_kernel(re, im, n, br, bi, yr, yi);
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn symmetric_avx512(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    br: &[f64],
-    bi: &[f64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    symmetric_kernel(re, im, n, br, bi, yr, yi)
+/// One instruction-set variant of [`symmetric_kernel`]: the same loop compiled with `$features`.
+macro_rules! symmetric_variant {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(
+            re: &[f32],
+            im: &[f32],
+            n: usize,
+            br: &[f64],
+            bi: &[f64],
+            yr: &mut [f64],
+            yi: &mut [f64],
+        ) {
+            symmetric_kernel(re, im, n, br, bi, yr, yi)
+        }
+    };
 }
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn symmetric_avx2(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    br: &[f64],
-    bi: &[f64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    symmetric_kernel(re, im, n, br, bi, yr, yi)
-}
+symmetric_variant!(symmetric_avx512, "avx512f,avx2,fma");
+symmetric_variant!(symmetric_avx2, "avx2,fma");
 
 /// Lanes of the row sums of [`symmetric_kernel`]: independent partial sums that the compiler
 /// keeps in vector registers (a single running sum could not be vectorised without reordering),

@@ -135,16 +135,10 @@ impl Point {
 /// mid-span). The rows are the girder mid-span displacement (its own image), the two bearing
 /// reactions (images of each other) and the girder profile points `q` (image `PROFILE−1−q`).
 pub(crate) fn mirror_rows() -> [(usize, bool); N_OBS] {
-    let image = |o: usize| match o {
-        0 => 0,
-        1 => 2,
-        2 => 1,
-        _ => 3 + (PROFILE - 1 - (o - 3)),
-    };
     let mut out = [(0, false); N_OBS];
     let mut stored = 0;
     for o in 0..N_OBS {
-        let m = image(o);
+        let m = mirror_image(o);
         if m >= o {
             out[o] = (stored, false);
             stored += 1;
@@ -153,6 +147,16 @@ pub(crate) fn mirror_rows() -> [(usize, bool); N_OBS] {
         }
     }
     out
+}
+
+/// The observed quantity that is the mirror image of `o` about mid-span.
+fn mirror_image(o: usize) -> usize {
+    match o {
+        0 => 0,
+        1 => 2,
+        2 => 1,
+        _ => 3 + (PROFILE - 1 - (o - 3)),
+    }
 }
 
 /// Number of stored transfer rows (see [`mirror_rows`]).
@@ -362,39 +366,22 @@ fn stored_transfer(t: &[c64], n: usize) -> Result<Vec<num_complex::Complex32>, f
     if t.is_empty() {
         return Ok(Vec::new());
     }
-    let rows = mirror_rows();
     let largest = t.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max).sqrt();
-    let mut asym = 0.0f64;
-    for (o, &(row, reversed)) in rows.iter().enumerate() {
-        if reversed {
-            let image = rows
-                .iter()
-                .position(|&(r, rev)| r == row && !rev)
-                .expect("an image");
-            for i in 0..n {
-                asym = asym.max((t[o * n + i] - t[image * n + n - 1 - i]).norm_sqr());
-            }
+    // Each stored row (the first of its mirror pair) is the mean of the row and its image's
+    // reversal (its own reversal for the mid-span rows, which are their own images).
+    let (mut asym, mut out) = (0.0f64, Vec::with_capacity(STORED_OBS * n));
+    for o in (0..N_OBS).filter(|&o| mirror_image(o) >= o) {
+        let image = mirror_image(o);
+        for i in 0..n {
+            let (a, b) = (t[o * n + i], t[image * n + n - 1 - i]);
+            asym = asym.max((a - b).norm_sqr());
+            let v = 0.5 * (a + b);
+            out.push(num_complex::Complex32::new(v.re as f32, v.im as f32));
         }
     }
     let asym = asym.sqrt();
     if asym > super::cellmat::SYMMETRY_TOLERANCE * largest {
         return Err(asym / largest);
-    }
-    // Each stored row is the mean of the row and its image's reversal (its own reversal for the
-    // mid-span rows, which are their own images).
-    let mut out = Vec::with_capacity(STORED_OBS * n);
-    for (o, &(row, reversed)) in rows.iter().enumerate() {
-        if reversed {
-            continue;
-        }
-        let image = rows
-            .iter()
-            .position(|&(r, rev)| r == row && rev)
-            .unwrap_or(o);
-        out.extend((0..n).map(|i| {
-            let v = 0.5 * (t[o * n + i] + t[image * n + n - 1 - i]);
-            num_complex::Complex32::new(v.re as f32, v.im as f32)
-        }));
     }
     Ok(out)
 }
@@ -880,7 +867,7 @@ mod tests {
         );
         for design in &designs {
             let law = DampingLaw::new(design);
-            let (grid, _) = super::super::make_grid_for_tests(design, &law);
+            let (grid, _) = super::super::make_grid(design, &law);
             let lower = LowerStructure::new(design, law);
             let offsets: Vec<f64> = design.train.wheels.iter().map(|w| w.offset).collect();
             let tables = Tables::new(&grid, &offsets);

@@ -540,11 +540,6 @@ fn rail_product(
         .collect()
 }
 
-#[cfg(test)]
-pub(crate) fn make_grid_for_tests(design: &Design, law: &DampingLaw) -> (Grid, String) {
-    make_grid(design, law)
-}
-
 /// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the
 /// ring sizes.
 fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {

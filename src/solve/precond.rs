@@ -40,13 +40,13 @@ pub(crate) const BETA_FRACTION: f64 = 0.15;
 /// windows); RPFS and SSFS take 11 and 10 with or without; at 20 km/h (1 253 harmonics) the DBB
 /// and RPFS take 2 and 3 either way, and windows over all harmonics cost 92 MB.
 pub(crate) fn windowed(k_max: usize, max_order: usize) -> usize {
-    (2 * max_order + CORE).clamp(1, k_max.max(1))
+    (2 * max_order + CORE).min(k_max)
 }
 
 /// Windows, harmonics per window and single-harmonic blocks for `K` harmonics and the highest
 /// irregularity order.
 pub(crate) fn windows(k_max: usize, max_order: usize) -> (usize, usize, usize) {
-    let k_win = windowed(k_max, max_order).min(k_max);
+    let k_win = windowed(k_max, max_order);
     (
         k_win.div_ceil(CORE),
         k_max.min(CORE + 2 * OVERLAP),
@@ -143,7 +143,7 @@ impl BlockPreconditioner {
             }
         }
         // Windows: cores of `core_n` harmonics, extended by `overlap` on each side.
-        let k_win = windowed(kk, grid.max_order).min(kk);
+        let k_win = windowed(kk, grid.max_order);
         let mut spans = Vec::new();
         let mut start = 1;
         while start <= k_win {

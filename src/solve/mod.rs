@@ -727,6 +727,9 @@ struct Windows {
     /// Per point: `ψ·e^{iμΔω_b t_b}`, the band's phase at the start of its window.
     factor: Vec<c64>,
     forward: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    /// `e^{−i·½Δω·n·Δt}` at every sample of the window: the half-step shift of the spectra's
+    /// midpoint grid (graded grids only; empty on a single band).
+    shift: Vec<c64>,
 }
 
 struct BandWindow {
@@ -745,6 +748,9 @@ struct BandWindow {
     twiddle: Vec<c64>,
     /// Lagrange weights of the samples `k−1..=k+2` at `k + r/decimate`, `r = 1..decimate`.
     lagrange: Vec<[f64; 4]>,
+    /// The raised-cosine taper of the spectra over the `m/TAPER_PARTS` samples at each end,
+    /// from the end inwards.
+    taper: Vec<f64>,
 }
 
 /// Buffers of [`Windows::overlay`] a worker reuses from history to history.
@@ -752,6 +758,10 @@ struct BandWindow {
 struct OverlayScratch {
     buf: Vec<c64>,
     coarse: Vec<f64>,
+    /// The coarse samples extended periodically, and a band's interpolated share.
+    ext: Vec<f64>,
+    fine: Vec<f64>,
+    fft_scratch: Vec<c64>,
     values: Vec<f64>,
 }
 
@@ -809,6 +819,15 @@ impl Windows {
                             ]
                         })
                         .collect(),
+                    taper: {
+                        let ramp = m / TAPER_PARTS;
+                        (0..ramp)
+                            .map(|edge| {
+                                let x = (edge as f64 + 0.5) / ramp as f64;
+                                0.5 - 0.5 * (PI * x).cos()
+                            })
+                            .collect()
+                    },
                 }
             })
             .collect();
@@ -821,6 +840,14 @@ impl Windows {
             })
             .collect();
         let m = grid.ring * q;
+        let half = 0.5 * grid.d_omega * dt;
+        let shift = if grid.rings.len() > 1 {
+            (0..m)
+                .map(|n| c64::from_polar(1.0, -half * n as f64))
+                .collect()
+        } else {
+            Vec::new()
+        };
         Windows {
             m,
             dt,
@@ -828,6 +855,7 @@ impl Windows {
             bands,
             factor,
             forward: planner.plan_fft_forward(m),
+            shift,
         }
     }
 
@@ -886,32 +914,42 @@ impl Windows {
             for &(i, mu) in &w.members {
                 buf[mu] += x[i] * self.factor[i];
             }
-            w.inverse.process(buf);
+            sc.fft_scratch
+                .resize(w.inverse.get_inplace_scratch_len(), ZERO);
+            w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
             coarse.clear();
             coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
             let d = w.decimate;
-            // Four-point Lagrange interpolation of the periodic coarse samples.
-            let share = |n: usize| -> f64 {
-                let (k, r) = (n / d, n % d);
-                if r == 0 {
-                    return coarse[k];
+            // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
+            // interval at a time over the samples extended periodically by one before and two
+            // after (`ext[k..k + 4]` are the samples k − 1 … k + 2).
+            let fine: &[f64] = if d == 1 {
+                &coarse[..]
+            } else {
+                let (ext, fine) = (&mut sc.ext, &mut sc.fine);
+                ext.clear();
+                ext.push(coarse[mc - 1]);
+                ext.extend_from_slice(coarse);
+                ext.push(coarse[0]);
+                ext.push(coarse[1 % mc]);
+                fine.clear();
+                fine.resize(w.m, 0.0);
+                for (k, out) in fine.chunks_exact_mut(d).enumerate() {
+                    let c = &ext[k..k + 4];
+                    out[0] = c[1];
+                    for (o, l) in out[1..].iter_mut().zip(&w.lagrange) {
+                        *o = l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
+                    }
                 }
-                let at = |i: isize| coarse[(k as isize + i).rem_euclid(mc as isize) as usize];
-                let l = &w.lagrange[r - 1];
-                l[0] * at(-1) + l[1] * at(0) + l[2] * at(1) + l[3] * at(2)
+                fine
             };
-            let ramp = w.m / TAPER_PARTS;
-            for n in 0..w.m {
-                let v = share(n);
-                values[w.offset + n] += v;
-                if let Some(t) = tapered.as_deref_mut() {
+            for (o, v) in values[w.offset..w.offset + w.m].iter_mut().zip(fine) {
+                *o += v;
+            }
+            if let Some(t) = tapered.as_deref_mut() {
+                for (n, v) in fine.iter().enumerate() {
                     let edge = n.min(w.m - 1 - n);
-                    let taper = if edge >= ramp {
-                        1.0
-                    } else {
-                        let x = (edge as f64 + 0.5) / ramp as f64;
-                        0.5 - 0.5 * (PI * x).cos()
-                    };
+                    let taper = w.taper.get(edge).copied().unwrap_or(1.0);
                     t[w.offset + n] += taper * v;
                 }
             }
@@ -944,11 +982,10 @@ impl Windows {
             step: self.dt,
             values,
         };
-        let half = 0.5 * grid.d_omega * self.dt;
         let mut buf: Vec<c64> = tapered
             .iter()
-            .enumerate()
-            .map(|(n, &v)| v * c64::from_polar(1.0, -half * n as f64))
+            .zip(&self.shift)
+            .map(|(&v, e)| v * e)
             .collect();
         self.forward.process(&mut buf);
         let values = buf[..grid.n_omega.min(buf.len())]
@@ -1059,10 +1096,9 @@ fn passage_one(
             }
         })
         .collect();
-    let x: Vec<c64> = responses.iter().map(|r| r.fastener[observed]).collect();
-    let fastener_force = windows.signal(grid, &x);
-    let (slab_displacement, slab_displacement_envelope) = if design.has_slab_layer() {
-        let env = (0..n)
+    let has_slab = design.has_slab_layer();
+    let slab_displacement_envelope = has_slab.then(|| {
+        (0..n)
             .into_par_iter()
             .map_init(OverlayScratch::default, |sc, i| {
                 let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
@@ -1071,26 +1107,49 @@ fn passage_one(
             })
             .collect::<Vec<f64>>()
             .into_iter()
-            .fold(0.0, f64::max);
-        let x: Vec<c64> = responses
-            .iter()
-            .map(|r| r.under_fastener[observed])
-            .collect();
-        (Some(windows.signal(grid, &x)), Some(env))
-    } else {
-        (None, None)
-    };
+            .fold(0.0, f64::max)
+    });
     let obs = |o: usize| -> Vec<c64> { responses.iter().map(|r| r.observed[o]).collect() };
     let has_girder = lower.has_girder();
-    let girder_displacement = has_girder.then(|| windows.signal(grid, &obs(0)));
-    let girder_acceleration = has_girder.then(|| {
-        let a: Vec<c64> = obs(0)
+    // The signals with a spectrum, side by side: the observed fastener's force, the slab under
+    // it, the girder's mid-span displacement and acceleration and the two bearing reactions.
+    let mut inputs: Vec<Vec<c64>> = vec![responses.iter().map(|r| r.fastener[observed]).collect()];
+    if has_slab {
+        inputs.push(
+            responses
+                .iter()
+                .map(|r| r.under_fastener[observed])
+                .collect(),
+        );
+    }
+    if has_girder {
+        let w = obs(0);
+        let a = w
             .iter()
             .zip(&grid.nodes)
             .map(|(w, node)| -w * node.omega.powi(2))
             .collect();
-        windows.signal(grid, &a)
-    });
+        inputs.extend([w, a, obs(1), obs(2)]);
+    }
+    let mut signals = inputs
+        .par_iter()
+        .map(|x| windows.signal(grid, x))
+        .collect::<Vec<_>>()
+        .into_iter();
+    let fastener_force = signals
+        .next()
+        .expect("the fastener force is always computed");
+    let slab_displacement = if has_slab { signals.next() } else { None };
+    let (girder_displacement, girder_acceleration, bearing_left, bearing_right) = if has_girder {
+        (
+            signals.next(),
+            signals.next(),
+            signals.next(),
+            signals.next(),
+        )
+    } else {
+        (None, None, None, None)
+    };
     let profile = has_girder.then(|| {
         (0..lower::PROFILE)
             .into_par_iter()
@@ -1106,8 +1165,8 @@ fn passage_one(
         slab_displacement_envelope,
         girder_displacement,
         girder_acceleration,
-        bearing_left: has_girder.then(|| windows.signal(grid, &obs(1))),
-        bearing_right: has_girder.then(|| windows.signal(grid, &obs(2))),
+        bearing_left,
+        bearing_right,
     };
     Ok((result, profile))
 }

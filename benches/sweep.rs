@@ -27,8 +27,14 @@ fn main() {
     let mut failing = 0;
     for d in &designs {
         let t = Instant::now();
-        let sw = trackcheck::sweep::sweep(std::slice::from_ref(d), &speeds, &rules, &mut |_, _| {})
-            .expect("solves");
+        let sw = trackcheck::sweep::sweep(
+            std::slice::from_ref(d),
+            &speeds,
+            &rules,
+            trackcheck::solve::default_max_memory(),
+            &mut |_, _| {},
+        )
+        .expect("solves");
         failing += sw.points.iter().filter(|p| !p.failed.is_empty()).count();
         println!(
             "{:<5} {:>8.2} s  ({} speeds)",

@@ -110,7 +110,8 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> Result<ExitStatus> {
     super::study::sweep_budget(ui, limit, &loaded.designs, &speeds)?;
     let designs = loaded.into_designs();
     ui.advance(0.0, designs.len() * speeds.len(), Some("sweep: solving"));
-    let result = sweep::sweep(&designs, &speeds, &rules, &mut |done, total| {
+    let max_memory = limit.unwrap_or_else(crate::solve::default_max_memory);
+    let result = sweep::sweep(&designs, &speeds, &rules, max_memory, &mut |done, total| {
         ui.advance(
             done as f64,
             total,

@@ -21,10 +21,12 @@ fn sweep_wheel_force_equals_single_speed_solves() {
     let design = load("presets/sheng2007-ballasted.yaml");
     let speeds = sweep::parse_speeds("72,108,144").unwrap();
     let rules = spec::default_rules();
+    // Any memory: the solves run side by side.
     let sw = sweep::sweep(
         std::slice::from_ref(&design),
         &speeds,
         &rules,
+        u64::MAX,
         &mut |_, _| {},
     )
     .unwrap();

@@ -98,6 +98,45 @@ fn transpose(a: &B2) -> B2 {
     [[a[0][0], a[1][0]], [a[0][1], a[1][1]]]
 }
 
+/// The 2-vectors of the walks of [`BeamLine::receptance`], one per load, split into real and
+/// imaginary parts of each component.
+struct Walk {
+    ar: Vec<f64>,
+    ai: Vec<f64>,
+    br: Vec<f64>,
+    bi: Vec<f64>,
+}
+
+impl Walk {
+    fn new(n: usize) -> Self {
+        Walk {
+            ar: vec![0.0; n],
+            ai: vec![0.0; n],
+            br: vec![0.0; n],
+            bi: vec![0.0; n],
+        }
+    }
+
+    fn set(&mut self, p: usize, v: [c64; 2]) {
+        (self.ar[p], self.ai[p], self.br[p], self.bi[p]) = (v[0].re, v[0].im, v[1].re, v[1].im);
+    }
+
+    /// `v ← m·v` ([`mulv`]) for the walks `range`.
+    fn multiply(&mut self, range: std::ops::Range<usize>, m: &B2) {
+        let (ar, ai) = (&mut self.ar[range.clone()], &mut self.ai[range.clone()]);
+        let (br, bi) = (&mut self.br[range.clone()], &mut self.bi[range]);
+        for (((ar, ai), br), bi) in ar
+            .iter_mut()
+            .zip(ai.iter_mut())
+            .zip(br.iter_mut())
+            .zip(bi.iter_mut())
+        {
+            let [a, b] = mulv(m, [c64::new(*ar, *ai), c64::new(*br, *bi)]);
+            (*ar, *ai, *br, *bi) = (a.re, a.im, b.re, b.im);
+        }
+    }
+}
+
 /// A free beam with nodes at fixed positions.
 #[derive(Debug, Clone)]
 pub(crate) struct BeamLine {
@@ -228,25 +267,58 @@ impl BeamLine {
                 mul2(&mul2(&up[j], &diag[j + 1]), &transpose(&up[j])),
             );
         }
+        // Every load's column at once, the loads in node order (`order`): sweeping the nodes
+        // downwards, the loads at or right of node i carry `u = up_i⋯up_{j−1}·[G_jj]_{·0}` (a
+        // suffix of `order`), sweeping upwards the loads left of it carry
+        // `w = up_{i−1}ᵀ⋯up_jᵀ·e₀` (a prefix). Each load gets the operations of a walk of its
+        // own, in the same order; taking them together makes the node's 2×2 block a scalar
+        // broadcast over a vector of loads.
         let nl = loads.len();
         let mut out = vec![Z; obs.len() * nl];
-        let mut col = vec![Z; n];
-        for (li, &j) in loads.iter().enumerate() {
-            let v = [diag[j][0][0], diag[j][1][0]];
-            col[j] = v[0];
-            let mut u = v;
-            for i in (0..j).rev() {
-                u = mulv(&up[i], u);
-                col[i] = u[0];
+        let mut order: Vec<usize> = (0..nl).collect();
+        order.sort_by_key(|&l| loads[l]);
+        let node_of: Vec<usize> = order.iter().map(|&l| loads[l]).collect();
+        let mut obs_by_node: Vec<(usize, usize)> = obs.iter().copied().zip(0..).collect();
+        obs_by_node.sort_unstable();
+        let mut v = Walk::new(nl);
+        // Downward sweep: loads at or right of node i.
+        let mut start = nl;
+        let mut next_obs = obs_by_node.len();
+        for i in (0..n).rev() {
+            if i + 1 < n {
+                v.multiply(start..nl, &up[i]);
             }
-            // Below the diagonal by symmetry: G_ij = G_jiᵀ = G_ii·up_{i−1}ᵀ⋯up_jᵀ.
-            let mut w = [c64::new(1.0, 0.0), Z];
-            for i in j + 1..n {
-                w = mulv(&transpose(&up[i - 1]), w);
-                col[i] = diag[i][0][0] * w[0] + diag[i][0][1] * w[1];
+            while start > 0 && node_of[start - 1] == i {
+                start -= 1;
+                v.set(start, [diag[i][0][0], diag[i][1][0]]);
             }
-            for (oi, &o) in obs.iter().enumerate() {
-                out[oi * nl + li] = col[o];
+            while next_obs > 0 && obs_by_node[next_obs - 1].0 == i {
+                next_obs -= 1;
+                let row = &mut out[obs_by_node[next_obs].1 * nl..][..nl];
+                for p in start..nl {
+                    row[order[p]] = c64::new(v.ar[p], v.ai[p]);
+                }
+            }
+        }
+        // Upward sweep: loads left of node i, `G_ij = G_ii·w` (first row).
+        let mut end = 0;
+        let mut next_obs = 0;
+        for i in 0..n {
+            if i > 0 {
+                v.multiply(0..end, &transpose(&up[i - 1]));
+            }
+            while next_obs < obs_by_node.len() && obs_by_node[next_obs].0 == i {
+                let row = &mut out[obs_by_node[next_obs].1 * nl..][..nl];
+                let (d0, d1) = (diag[i][0][0], diag[i][0][1]);
+                for p in 0..end {
+                    row[order[p]] =
+                        d0 * c64::new(v.ar[p], v.ai[p]) + d1 * c64::new(v.br[p], v.bi[p]);
+                }
+                next_obs += 1;
+            }
+            while end < nl && node_of[end] == i {
+                v.set(end, [c64::new(1.0, 0.0), Z]);
+                end += 1;
             }
         }
         Some(out)

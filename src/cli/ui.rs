@@ -66,6 +66,9 @@ pub struct Ui {
     stderr_failed: AtomicBool,
     /// The progress bar on stderr while one is shown (only when stderr is a terminal).
     bar: RefCell<Option<ProgressBar>>,
+    /// Solves of the run ended so far (two may run side by side, so they need not end in step
+    /// order).
+    solved: std::cell::Cell<usize>,
 }
 
 /// Progress bar positions per solve: a solve's own progress (the time-domain solver's steps)
@@ -107,6 +110,7 @@ impl Ui {
             verbosity,
             stderr_failed: AtomicBool::new(false),
             bar: RefCell::new(None),
+            solved: std::cell::Cell::new(0),
         }
     }
 
@@ -262,15 +266,21 @@ impl Ui {
                 steps,
                 design,
                 solver,
-            } => self.advance(
-                step as f64,
-                steps,
-                Some(&format!(
-                    "solving {}/{steps}: {design}{}",
-                    step + 1,
-                    what(solver)
-                )),
-            ),
+            } => {
+                if step == 0 {
+                    // A run's first solve (it always starts first).
+                    self.solved.set(0);
+                }
+                self.advance(
+                    step as f64,
+                    steps,
+                    Some(&format!(
+                        "solving {}/{steps}: {design}{}",
+                        step + 1,
+                        what(solver)
+                    )),
+                )
+            }
             Event::Advanced {
                 step,
                 steps,
@@ -286,11 +296,13 @@ impl Ui {
                     what(solver)
                 )),
             ),
-            Event::Solved { step, steps, .. } => {
-                if step + 1 == steps {
+            Event::Solved { steps, .. } => {
+                let solved = self.solved.get() + 1;
+                self.solved.set(solved);
+                if solved >= steps {
                     self.done();
                 } else {
-                    self.advance((step + 1) as f64, steps, None);
+                    self.advance(solved as f64, steps, None);
                 }
             }
         }

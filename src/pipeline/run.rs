@@ -202,17 +202,7 @@ impl RunOptions<'_> {
             solver,
         });
         let clock = Instant::now();
-        let solve_options = solve::SolveOptions {
-            par: solve::Par::Current,
-            progress: self.solver_events,
-        };
-        // The finite-number boundary: no NaN or infinity leaves a solve.
-        let result = self.install(|| {
-            solve::solve_realisations(design, &solve_options).and_then(|all| {
-                all.iter().try_for_each(solve::check_finite)?;
-                Ok(all)
-            })
-        });
+        let result = self.solve_quietly(design);
         self.emit(Event::Solved {
             step,
             steps,
@@ -221,6 +211,91 @@ impl RunOptions<'_> {
             seconds: clock.elapsed().as_secs_f64(),
         });
         result
+    }
+
+    /// [`RunOptions::solve_step`] without its events, callable from any thread: the solver's
+    /// options derived from these options, the pool, and the finite-number boundary.
+    fn solve_quietly(
+        &self,
+        design: &Design,
+    ) -> Result<Result<Vec<Solution>, SolveError>, PipelineError> {
+        let solve_options = solve::SolveOptions {
+            par: solve::Par::Current,
+            progress: self.solver_events,
+        };
+        // The finite-number boundary: no NaN or infinity leaves a solve.
+        self.install(|| {
+            solve::solve_realisations(design, &solve_options).and_then(|all| {
+                all.iter().try_for_each(solve::check_finite)?;
+                Ok(all)
+            })
+        })
+    }
+
+    /// [`RunOptions::solve_step`] of every design of one load case (`first` the step of the
+    /// first), in order. On the global pool (no `threads` set) two designs are solved side by
+    /// side when their estimated peak memories together fit in the memory limit
+    /// ([`solve::side`]); the events are emitted on this thread as each solve starts and ends,
+    /// and the results are in design order either way.
+    pub(super) fn solve_steps(
+        &self,
+        first: usize,
+        steps: usize,
+        designs: &[Design],
+    ) -> Result<Vec<Result<Vec<Solution>, SolveError>>, PipelineError> {
+        if self.threads.is_some() || designs.len() < 2 {
+            return designs
+                .iter()
+                .enumerate()
+                .map(|(d, design)| self.solve_step(first + d, steps, design))
+                .collect();
+        }
+        let solver = Solver::Periodic;
+        let costs: Vec<f64> = designs
+            .iter()
+            .map(|d| self.estimate(d).peak_bytes)
+            .collect();
+        let seconds = std::sync::Mutex::new(vec![0.0; designs.len()]);
+        // The task sees the options without the calling thread's progress callback.
+        let (threads, solver_events) = (self.threads, self.solver_events);
+        let task = |d: usize| {
+            let clock = Instant::now();
+            let quiet = RunOptions {
+                threads,
+                solver_events,
+                ..RunOptions::default()
+            };
+            let result = quiet.solve_quietly(&designs[d]);
+            if let Ok(mut s) = seconds.lock() {
+                s[d] = clock.elapsed().as_secs_f64();
+            }
+            result
+        };
+        let results = solve::side::run(
+            &costs,
+            self.memory_limit() as f64,
+            solve::side::OnFailure::Continue,
+            &task,
+            &mut |e| match e {
+                solve::side::Progress::Started { index } => self.emit(Event::Solving {
+                    step: first + index,
+                    steps,
+                    design: &designs[index].name,
+                    solver,
+                }),
+                solve::side::Progress::Finished { index, .. } => self.emit(Event::Solved {
+                    step: first + index,
+                    steps,
+                    design: &designs[index].name,
+                    solver,
+                    seconds: seconds.lock().map_or(0.0, |s| s[index]),
+                }),
+            },
+        );
+        results
+            .into_iter()
+            .map(|r| r.unwrap_or_else(|| unreachable!("every task runs with OnFailure::Continue")))
+            .collect()
     }
 
     /// [`RunOptions::solve_step`] of the design's own irregularity only (the first
@@ -287,8 +362,9 @@ impl Outcome {
     }
 }
 
-/// Runs a plan: solves every design under every load case (one solve after the other, each
-/// on every thread of the pool; all realisations of a spectrum or profile design together),
+/// Runs a plan: solves every design under every load case (each solve on every thread of the
+/// pool, two designs of a load case side by side when their memories fit together
+/// ([`RunOptions::solve_steps`]); all realisations of a spectrum or profile design together),
 /// then judges the solutions as [`judge_realisations`] does. Under a load-case file the designs
 /// are solved load case by load case and only the solutions of the case the report shows are
 /// kept (memory stays that of one case).
@@ -318,13 +394,16 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
     }
     let mut failures = Vec::new();
     let mut judged = Judged::new(plan);
-    // One design at a time: each solve already runs its frequency sweep on every core, and
-    // solving designs side by side would multiply the peak memory.
+    // The designs of a load case side by side, two at a time, when their memories fit
+    // together (`solve_steps`); load case after load case.
     for k in 0..count {
         let designs = plan.load_case.designs_of_case(plan, k);
         let mut solutions = Vec::with_capacity(n);
-        for (d, design) in designs.iter().enumerate() {
-            match options.solve_step(k * n + d, steps, design)? {
+        for (design, result) in designs
+            .iter()
+            .zip(options.solve_steps(k * n, steps, &designs)?)
+        {
+            match result {
                 Ok(s) => solutions.push(s),
                 Err(source) => failures.push(SolveFailure {
                     design: case_name(plan, k, &design.name),

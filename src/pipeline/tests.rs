@@ -157,6 +157,32 @@ fn a_plan_read_back_runs_to_the_same_report_on_any_thread_count() {
     )
     .unwrap();
     assert_eq!(json(&one), json(&two));
+    // On the global pool the two designs are solved side by side: the same report, and each
+    // solve's events in order.
+    let side_events = std::cell::RefCell::new(Vec::new());
+    let record_side = |e: &Event<'_>| match e {
+        Event::Solving { step, .. } => side_events.borrow_mut().push((*step, "start")),
+        Event::Solved { step, .. } => side_events.borrow_mut().push((*step, "end")),
+        _ => {}
+    };
+    let side = run(
+        &plan,
+        &RunOptions {
+            progress: Some(&record_side),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(json(&one), json(&side));
+    let side_events = side_events.into_inner();
+    assert_eq!(side_events.len(), 4);
+    for step in 0..2 {
+        let at = |what| side_events.iter().position(|e| *e == (step, what));
+        assert!(
+            at("start").is_some() && at("start") < at("end"),
+            "{side_events:?}"
+        );
+    }
     assert_eq!(
         events.into_inner(),
         [

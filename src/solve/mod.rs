@@ -22,6 +22,7 @@ mod gmres;
 mod lower;
 mod precond;
 mod rail;
+pub(crate) mod side;
 mod solution;
 mod wheels;
 

@@ -182,7 +182,17 @@ pub fn sweep(
             failed,
         })
     };
-    let results = side_by_side(&costs, max_memory as f64, &point, progress);
+    let results = solve::side::run(
+        &costs,
+        max_memory as f64,
+        solve::side::OnFailure::Stop,
+        &point,
+        &mut |e| {
+            if let solve::side::Progress::Finished { done, total, .. } = e {
+                progress(done, total);
+            }
+        },
+    );
     let mut points = Vec::with_capacity(results.len());
     for r in results {
         match r {
@@ -198,171 +208,9 @@ pub fn sweep(
     })
 }
 
-/// Runs `task(i)` for every `i < costs.len()` on at most [`SIDE_BY_SIDE`] threads, starting a
-/// task only when the costs of the running tasks and its own fit in `budget` (a task always
-/// starts when nothing else runs), in index order; after a task fails no further task is
-/// started. Returns each task's result by index (`None`: not started). `progress(done, total)`
-/// is called on the caller's thread after each task.
-fn side_by_side<T: Send, E: Send>(
-    costs: &[f64],
-    budget: f64,
-    task: &(dyn Fn(usize) -> Result<T, E> + Sync),
-    progress: &mut dyn FnMut(usize, usize),
-) -> Vec<Option<Result<T, E>>> {
-    use std::sync::{Condvar, Mutex, PoisonError, mpsc};
-    struct State {
-        next: usize,
-        running: usize,
-        in_use: f64,
-        stop: bool,
-    }
-    let total = costs.len();
-    let mut results: Vec<Option<Result<T, E>>> = (0..total).map(|_| None).collect();
-    let state = Mutex::new(State {
-        next: 0,
-        running: 0,
-        in_use: 0.0,
-        stop: false,
-    });
-    let freed = Condvar::new();
-    let (state, freed) = (&state, &freed);
-    let (tx, rx) = mpsc::channel::<(usize, Result<T, E>)>();
-    std::thread::scope(|scope| {
-        let mut workers = 0;
-        for _ in 0..SIDE_BY_SIDE.min(total) {
-            let tx = tx.clone();
-            let worker = move || {
-                loop {
-                    let i = {
-                        let mut st = state.lock().unwrap_or_else(PoisonError::into_inner);
-                        loop {
-                            if st.stop || st.next == total {
-                                return;
-                            }
-                            let i = st.next;
-                            if st.running == 0 || st.in_use + costs[i] <= budget {
-                                st.next += 1;
-                                st.running += 1;
-                                st.in_use += costs[i];
-                                break i;
-                            }
-                            st = freed.wait(st).unwrap_or_else(PoisonError::into_inner);
-                        }
-                    };
-                    let r = task(i);
-                    {
-                        let mut st = state.lock().unwrap_or_else(PoisonError::into_inner);
-                        st.running -= 1;
-                        st.in_use -= costs[i];
-                        st.stop |= r.is_err();
-                    }
-                    freed.notify_all();
-                    if tx.send((i, r)).is_err() {
-                        return;
-                    }
-                }
-            };
-            if std::thread::Builder::new()
-                .name("trackcheck-sweep".into())
-                .spawn_scoped(scope, worker)
-                .is_ok()
-            {
-                workers += 1;
-            }
-        }
-        drop(tx);
-        if workers == 0 {
-            // No thread could be started: one task after the other on this thread.
-            for (i, slot) in results.iter_mut().enumerate() {
-                let r = task(i);
-                let failed = r.is_err();
-                *slot = Some(r);
-                progress(i + 1, total);
-                if failed {
-                    break;
-                }
-            }
-            return;
-        }
-        for (done, (i, r)) in rx.into_iter().enumerate() {
-            results[i] = Some(r);
-            progress(done + 1, total);
-        }
-    });
-    results
-}
-
-/// Solves a sweep runs at once, at most (memory permitting): two keep both cores of a 2-core
-/// machine busy through each other's serial parts (the sweep benchmark: 13.4 s → 11.8 s for
-/// 39 solves, 2026-12-24).
-const SIDE_BY_SIDE: usize = 2;
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Side by side: every task runs once and its result lands at its index, whatever order
-    /// they finish in; two run at once when both fit in the budget, never when they do not;
-    /// after a failure no further task starts, and every task before it has run.
-    #[test]
-    fn side_by_side_keeps_order_budget_and_failures() {
-        use std::sync::atomic::{AtomicUsize, Ordering};
-        let run = |costs: &[f64], budget: f64, fail: Option<usize>| {
-            let (now, most, started) = (
-                AtomicUsize::new(0),
-                AtomicUsize::new(0),
-                AtomicUsize::new(0),
-            );
-            let task = |i: usize| -> Result<usize, usize> {
-                started.fetch_add(1, Ordering::SeqCst);
-                let k = now.fetch_add(1, Ordering::SeqCst) + 1;
-                most.fetch_max(k, Ordering::SeqCst);
-                // Later tasks finish sooner, so completions come out of order; a failing task
-                // fails at once.
-                let ms = if Some(i) == fail {
-                    0
-                } else {
-                    2 * (8 - i as u64 % 8)
-                };
-                std::thread::sleep(std::time::Duration::from_millis(ms));
-                now.fetch_sub(1, Ordering::SeqCst);
-                if Some(i) == fail { Err(i) } else { Ok(i * i) }
-            };
-            let mut calls = Vec::new();
-            let out = side_by_side(costs, budget, &task, &mut |done, total| {
-                calls.push((done, total))
-            });
-            (out, most.into_inner(), started.into_inner(), calls)
-        };
-        let costs = [1.0; 8];
-        let (out, most, started, calls) = run(&costs, 2.0, None);
-        assert_eq!(started, 8);
-        assert_eq!(most, 2, "two fit: two at once");
-        assert_eq!(calls, (1..=8).map(|d| (d, 8)).collect::<Vec<_>>());
-        for (i, r) in out.iter().enumerate() {
-            assert_eq!(
-                r.as_ref().map(|r| r.as_ref().ok().copied()),
-                Some(Some(i * i))
-            );
-        }
-        let (_, most, started, _) = run(&costs, 1.5, None);
-        assert_eq!((most, started), (1, 8), "two do not fit: one at a time");
-        // A task larger than the budget still runs, alone.
-        let (out, most, _, _) = run(&[5.0, 1.0, 1.0], 2.0, None);
-        assert!(out.iter().all(|r| matches!(r, Some(Ok(_)))));
-        assert!(most <= 2);
-        let (out, _, started, _) = run(&costs, 2.0, Some(3));
-        assert!(
-            out[..3].iter().all(|r| matches!(r, Some(Ok(_)))),
-            "every task before the failure ran"
-        );
-        assert!(matches!(out[3], Some(Err(3))));
-        assert!(
-            started <= 5,
-            "at most the one running beside it started after: {started}"
-        );
-        assert!(out[5..].iter().all(Option::is_none));
-    }
 
     /// Ranges include both ends and lists keep their order; speeds are converted from km/h.
     #[test]

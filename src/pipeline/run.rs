@@ -234,7 +234,7 @@ impl RunOptions<'_> {
 
     /// [`RunOptions::solve_step`] of every design of one load case (`first` the step of the
     /// first), in order. On the global pool (no `threads` set) two designs are solved side by
-    /// side when their estimated peak memories together fit in the memory limit
+    /// side when their estimated peak memories together fit in the memory limit and in 512 MiB
     /// ([`solve::side`]); the events are emitted on this thread as each solve starts and ends,
     /// and the results are in design order either way.
     pub(super) fn solve_steps(

@@ -12,6 +12,14 @@ use std::sync::{Condvar, Mutex, PoisonError, mpsc};
 /// busy through each other's serial parts (README "Performance": the speed sweep benchmark).
 pub(crate) const SIDE_BY_SIDE: usize = 2;
 
+/// Largest estimated memory, bytes, of two solves run side by side, whatever the limit: large
+/// solves (realisations at low speed) run alone, so a study's peak stays that of its largest
+/// solve or about this much. Every preset solve at 40–160 km/h pairs (each at most 244 MiB);
+/// the 20 realisations of a spectrum case at 40 km/h (435 MiB) do not (measured: the load-case
+/// example of the README peaked at 1.05 GB with every pair allowed, against 0.88 GB one at a
+/// time).
+pub(crate) const PAIR_BUDGET: f64 = 512.0 * 1024.0 * 1024.0;
+
 /// What to do after a task fails.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum OnFailure {
@@ -36,7 +44,7 @@ pub(crate) enum Progress {
 
 /// Runs `task(i)` for every `i < costs.len()` on at most [`SIDE_BY_SIDE`] threads, in index
 /// order, starting a task only when the costs of the running tasks and its own fit in
-/// `budget` (a task always starts when nothing else runs). With [`OnFailure::Stop`] no task
+/// `budget` and in [`PAIR_BUDGET`] (a task always starts when nothing else runs). With [`OnFailure::Stop`] no task
 /// starts once one has failed; every task before it has then run. Returns each task's result by
 /// index (`None`: not started). `progress` is called on the caller's thread.
 pub(crate) fn run<T: Send, E: Send>(
@@ -56,6 +64,7 @@ pub(crate) fn run<T: Send, E: Send>(
         Started(usize),
         Finished(usize, Result<T, E>),
     }
+    let budget = budget.min(PAIR_BUDGET);
     let total = costs.len();
     let mut results: Vec<Option<Result<T, E>>> = (0..total).map(|_| None).collect();
     let state = Mutex::new(State {

@@ -4,7 +4,7 @@
 //! Both solve a design many times with one value changed on the validated [`Design`] (SI), then
 //! measure every metric and evaluate the rules at each point. Each solve runs its frequency
 //! sweep on every core (rayon); a speed sweep also runs two solves side by side when their
-//! estimated memories together fit in the limit, which fills the cores through each solve's
+//! estimated memories together fit in the limit and in 512 MiB, which fills the cores through each solve's
 //! serial parts. Results are collected in input order (designs, then speeds), and each solve's
 //! output does not depend on the threads, so the same input gives byte-identical output.
 
@@ -124,8 +124,8 @@ pub fn judge(
 /// Solves every design at every speed and evaluates the rules at each point; the points are
 /// in input order (designs, then speeds) whatever order the solves finish in. Two solves run
 /// side by side when their estimated peak memories ([`solve::estimate`]) together fit in
-/// `max_memory` (each alone was checked against it before the sweep), else one at a time: a
-/// solve's serial parts (grid, preconditioner factors, window plans, the passage's
+/// `max_memory` and in 512 MiB (each alone was checked against `max_memory` before the
+/// sweep), else one at a time: a solve's serial parts (grid, preconditioner factors, window plans, the passage's
 /// per-quantity loops) leave a core idle that the other solve's frequency sweep fills.
 /// `progress` is called after each solve with (done, total).
 ///

@@ -21,6 +21,7 @@ use super::cellmat::{ApplyBuffers, CellMatrix, CellMatrixError};
 use super::damping::{DampingLaw, Part};
 use super::lower::{LowerStructure, N_OBS, PROFILE};
 use super::rail::FreeRail;
+use super::syminv::SymmetricInverse;
 use crate::model::Design;
 
 const ZERO: c64 = c64::new(0.0, 0.0);
@@ -299,42 +300,19 @@ pub(crate) fn setup_point(
         freq_hz,
     })?;
     dft_basis(&resp.r, beta_star, step, grid, tables, sc);
-    for r in 0..n {
-        sc.a[(r, r)] += 1.0 / kf + lambda[r];
-    }
-    // LU in place and the inverse from its packed factors, in the worker's buffers.
-    {
-        use faer::linalg::lu::partial_pivoting::{factor, inverse};
-        let par = faer::Par::Seq;
-        let (_, p) = factor::lu_in_place(
-            sc.a.as_mut(),
-            &mut sc.perm,
-            &mut sc.perm_inv,
-            par,
-            faer::dyn_stack::MemStack::new(&mut sc.mem),
-            Default::default(),
-        );
-        inverse::inverse(
-            sc.inv.as_mut(),
-            sc.a.as_ref(),
-            sc.a.as_ref(),
-            p,
-            par,
-            faer::dyn_stack::MemStack::new(&mut sc.mem),
-        );
-    }
-    let a_tilde =
-        CellMatrix::new(sc.inv.as_ref(), n as f64, &tables.sym_phase).map_err(|e| match e {
-            CellMatrixError::NonFinite => SolveError::Singular {
-                what: "cell",
-                freq_hz,
-            },
-            CellMatrixError::Asymmetric(asymmetry) => SolveError::Asymmetric {
-                what: "cell matrix",
-                freq_hz,
-                asymmetry,
-            },
-        })?;
+    sc.shift.clear();
+    sc.shift.extend(lambda.iter().map(|l| 1.0 / kf + l));
+    let a_tilde = cell_matrix(sc, &tables.sym_phase).map_err(|e| match e {
+        CellMatrixError::NonFinite => SolveError::Singular {
+            what: "cell",
+            freq_hz,
+        },
+        CellMatrixError::Asymmetric(asymmetry) => SolveError::Asymmetric {
+            what: "cell matrix",
+            freq_hz,
+            asymmetry,
+        },
+    })?;
     let k = grid.k_max as i64;
     let span_w = grid.c * grid.beta_max / grid.omega0;
     let m_lo = (((omega / grid.omega0) - span_w).ceil() as i64).max(-k);
@@ -357,6 +335,49 @@ pub(crate) fn setup_point(
         m_lo,
         m_hi,
     })
+}
+
+/// `Ã = N·Â⁻¹` in half storage from `R̂` in `sc.a` and the diagonal `1/k* + Λ` in `sc.shift`
+/// (`s` the symmetrising phases). The symmetry of `B = Sᴴ·Â·S` is checked first (a difference
+/// of its halves above [`super::cellmat::SYMMETRY_TOLERANCE`] of the largest entry of `R̂` is
+/// refused); `C = B⁻¹` is then formed by the pivoted `L·D·Lᵀ` factorisation of
+/// [`super::syminv`], or, where that declines (a zero pivot or too much element growth), from
+/// the LU factorisation of `Â` with partial pivoting and its full inverse (counted in
+/// `sc.fallbacks`; `sc.a` then holds the factors).
+fn cell_matrix(sc: &mut SetupScratch, s: &[c64]) -> Result<CellMatrix, CellMatrixError> {
+    let n = sc.a.nrows();
+    let asymmetry = sc.sym.load(sc.a.as_ref(), &sc.shift, s);
+    if !(asymmetry <= super::cellmat::SYMMETRY_TOLERANCE) {
+        return Err(CellMatrixError::Asymmetric(asymmetry));
+    }
+    if sc.sym.invert().is_ok() {
+        let sym = &sc.sym;
+        return CellMatrix::from_lower(n, n as f64, asymmetry, |i, j| sym.entry(i, j));
+    }
+    sc.fallbacks += 1;
+    for (r, v) in sc.shift.iter().enumerate() {
+        sc.a[(r, r)] += v;
+    }
+    // LU in place and the inverse from its packed factors, in the worker's buffers.
+    use faer::linalg::lu::partial_pivoting::{factor, inverse};
+    let par = faer::Par::Seq;
+    let (_, p) = factor::lu_in_place(
+        sc.a.as_mut(),
+        &mut sc.perm,
+        &mut sc.perm_inv,
+        par,
+        faer::dyn_stack::MemStack::new(&mut sc.mem),
+        Default::default(),
+    );
+    inverse::inverse(
+        sc.inv.as_mut(),
+        sc.a.as_ref(),
+        sc.a.as_ref(),
+        p,
+        par,
+        faer::dyn_stack::MemStack::new(&mut sc.mem),
+    );
+    CellMatrix::new(sc.inv.as_ref(), n as f64, s)
 }
 
 /// The stored rows of the `N_OBS×N` transfer receptances `t` (row-major; empty on rigid
@@ -450,6 +471,13 @@ pub(crate) struct SetupScratch {
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
     mem: faer::dyn_stack::MemBuffer,
+    /// The diagonal `1/k* + Λ` of `Â` added to `R̂`.
+    shift: Vec<c64>,
+    /// The factorisation and inverse of `B = Sᴴ·Â·S`.
+    sym: SymmetricInverse,
+    /// Points whose cell was inverted by LU because the `L·D·Lᵀ` factorisation declined.
+    #[cfg_attr(not(test), allow(dead_code))]
+    fallbacks: usize,
 }
 
 impl SetupScratch {
@@ -474,6 +502,9 @@ impl SetupScratch {
                 factor::lu_in_place_scratch::<usize, c64>(n, n, par, Default::default())
                     .or(inverse::inverse_scratch::<usize, c64>(n, par)),
             ),
+            shift: Vec::with_capacity(n),
+            sym: SymmetricInverse::new(n),
+            fallbacks: 0,
         }
     }
 }
@@ -843,6 +874,7 @@ fn respond_point(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::linalg::solvers::DenseSolveCore;
 
     /// Reciprocity and mirror symmetry: for every layout (direct fixation on a girder, floating
     /// slabs on pads and on steel springs, sleepers on ballast) and both damping models, the two
@@ -873,18 +905,120 @@ mod tests {
             let tables = Tables::new(&grid, &offsets);
             let mut sc = SetupScratch::new(&grid, &tables);
             let step = (grid.nodes.len() / 40).max(1);
+            let (mut worst, mut growth, mut asym, mut points) = (0.0f64, 0.0f64, 0.0f64, 0);
             for idx in (0..grid.nodes.len()).step_by(step) {
                 let pt = setup_point(design, &grid, &law, &lower, &tables, idx, &mut sc)
                     .expect("the cell is symmetric");
                 assert!(
-                    pt.a_tilde.asymmetry() <= 1e-9,
+                    pt.a_tilde.asymmetry() <= 1e-7,
                     "{}: {:.1e} at {} rad/s",
                     design.name,
                     pt.a_tilde.asymmetry(),
                     pt.omega
                 );
+                asym = asym.max(pt.a_tilde.asymmetry());
+                // The L·D·Lᵀ inverse against the LU inverse of the same Â (sc.a holds R̂).
+                let n = grid.n;
+                let s = &tables.sym_phase;
+                let a = Mat::from_fn(n, n, |i, j| {
+                    sc.a[(i, j)] + if i == j { sc.shift[i] } else { ZERO }
+                });
+                let inv = a.partial_piv_lu().inverse();
+                let (mut diff, mut largest) = (0.0f64, 0.0f64);
+                for j in 0..n {
+                    for i in j..n {
+                        let lower = s[i].conj() * inv[(i, j)] * s[j];
+                        let upper = s[j].conj() * inv[(j, i)] * s[i];
+                        let reference = 0.5 * (lower + upper);
+                        largest = largest.max(reference.norm());
+                        diff = diff.max((sc.sym.entry(i, j) - reference).norm());
+                    }
+                }
+                worst = worst.max(diff / largest);
+                growth = growth.max(sc.sym.growth());
+                points += 1;
+            }
+            eprintln!(
+                "{}: {points} points, asymmetry {asym:.1e}, L·D·Lᵀ against LU {worst:.1e}, \
+                 growth ≤ {growth:.2}, {} fallbacks",
+                design.name, sc.fallbacks
+            );
+            assert!(worst <= 1e-10, "{}: {worst:.1e}", design.name);
+            assert_eq!(sc.fallbacks, 0, "{}", design.name);
+        }
+    }
+
+    /// A cell whose symmetric factorisation declines (zero diagonal: `[[0, 1], [1, 0]]`
+    /// blocks) is inverted by LU instead, and counted; an asymmetric `R̂` is refused.
+    #[test]
+    fn cell_matrix_falls_back_to_lu() {
+        let n = 8;
+        let s = super::super::cellmat::symmetrising_phases(n);
+        let c = |i: usize, j: usize| {
+            if i / 2 == j / 2 && i != j {
+                c64::new(1.0, 0.25 * (i / 2) as f64)
+            } else if i != j {
+                c64::new(1e-3 / (1.0 + (i + j) as f64), 1e-4)
+            } else {
+                ZERO
+            }
+        };
+        // R̂ = S·C·Sᴴ (C complex symmetric) and a zero diagonal shift.
+        let r_hat = Mat::from_fn(n, n, |i, j| s[i] * c(i, j) * s[j].conj());
+        let mut sc = SetupScratch {
+            a: r_hat.clone(),
+            inv: Mat::zeros(n, n),
+            rows: Vec::new(),
+            cols: Vec::new(),
+            ph: Vec::new(),
+            fft_scratch: Vec::new(),
+            perm: vec![0; n],
+            perm_inv: vec![0; n],
+            mem: faer::dyn_stack::MemBuffer::new(
+                faer::linalg::lu::partial_pivoting::factor::lu_in_place_scratch::<usize, c64>(
+                    n,
+                    n,
+                    faer::Par::Seq,
+                    Default::default(),
+                )
+                .or(
+                    faer::linalg::lu::partial_pivoting::inverse::inverse_scratch::<usize, c64>(
+                        n,
+                        faer::Par::Seq,
+                    ),
+                ),
+            ),
+            shift: vec![ZERO; n],
+            sym: SymmetricInverse::new(n),
+            fallbacks: 0,
+        };
+        let m = cell_matrix(&mut sc, &s).expect("invertible");
+        assert_eq!(sc.fallbacks, 1);
+        let inv = Mat::from_fn(n, n, |i, j| c(i, j))
+            .partial_piv_lu()
+            .inverse();
+        for i in 0..n {
+            let d = inv[(i, i)] * n as f64;
+            assert!(
+                (m.diagonal(i) - d).norm() <= 1e-12 * d.norm().max(1.0),
+                "{i}"
+            );
+            for j in 0..n {
+                // Ã_ij = N·s_i·C_ij·s̄_j, the off-diagonal in single precision.
+                let e = s[i] * inv[(i, j)] * s[j].conj() * n as f64;
+                assert!(
+                    (m.entry(i, j) - e).norm() <= 1e-6 * e.norm().max(1.0),
+                    "{i},{j}"
+                );
             }
         }
+        let mut skew = r_hat;
+        skew[(3, 0)] += c64::new(0.5, 0.0);
+        sc.a = skew;
+        assert!(matches!(
+            cell_matrix(&mut sc, &s),
+            Err(CellMatrixError::Asymmetric(a)) if a > 0.1
+        ));
     }
 
     /// The mirror map pairs the bearings and the profile points `q ↔ PROFILE−1−q`, keeps the

@@ -103,8 +103,45 @@ impl CellMatrix {
         })
     }
 
+    /// `scale·C` from the lower triangle of an already symmetric `C` (`c(i, j)` for `i ≥ j`),
+    /// as [`super::syminv`] computes it: nothing to average or check here, `asymmetry` is that
+    /// of the matrix that was inverted (checked by the caller).
+    pub(crate) fn from_lower(
+        n: usize,
+        scale: f64,
+        asymmetry: f64,
+        c: impl Fn(usize, usize) -> c64,
+    ) -> Result<Self, CellMatrixError> {
+        let packed = row_offset(n);
+        let (mut re, mut im) = (vec![0f32; packed], vec![0f32; packed]);
+        let mut diag = Vec::with_capacity(n);
+        for i in 0..n {
+            let v = c(i, i) * scale;
+            if !v.is_finite() {
+                return Err(CellMatrixError::NonFinite);
+            }
+            diag.push(v);
+            let off = row_offset(i);
+            for j in 0..i {
+                let v = c(i, j) * scale;
+                re[off + j] = v.re as f32;
+                im[off + j] = v.im as f32;
+            }
+        }
+        if re.iter().chain(&im).any(|v| !v.is_finite()) {
+            return Err(CellMatrixError::NonFinite);
+        }
+        Ok(CellMatrix {
+            n,
+            re,
+            im,
+            diag,
+            asymmetry: asymmetry as f32,
+        })
+    }
+
     /// The largest difference of the two halves of the computed inverse, relative to its
-    /// largest entry (rounding).
+    /// largest entry (rounding); for [`Self::from_lower`], that of the inverted matrix.
     #[cfg(test)]
     pub(crate) fn asymmetry(&self) -> f64 {
         self.asymmetry as f64

@@ -23,6 +23,7 @@ mod lower;
 mod precond;
 mod rail;
 mod solution;
+mod syminv;
 mod wheels;
 
 use std::f64::consts::PI;

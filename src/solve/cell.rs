@@ -346,7 +346,7 @@ pub(crate) fn setup_point(
 /// `sc.fallbacks`; `sc.a` then holds the factors).
 fn cell_matrix(sc: &mut SetupScratch, s: &[c64]) -> Result<CellMatrix, CellMatrixError> {
     let n = sc.a.nrows();
-    let asymmetry = sc.sym.load(sc.a.as_ref(), &sc.shift, s);
+    let asymmetry = sc.sym.load(&sc.a, &sc.shift, s);
     if !(asymmetry <= super::cellmat::SYMMETRY_TOLERANCE) {
         return Err(CellMatrixError::Asymmetric(asymmetry));
     }

@@ -398,11 +398,16 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     };
     let transfer = cvec(N_OBS as f64 * n);
     let response = sum(&[girder_h, slab, nn, transfer]);
+    // The split buffers of the symmetric factorisation (super::syminv) and its diagonal shift.
+    let symmetric = super::syminv::SymmetricInverse::bytes(m.n as usize)
+        + super::syminv::SymmetricInverse::BUFFERS as f64 * ALLOC_OVERHEAD
+        + cvec(n);
     let buffers = sum(&[
         2.0 * nn,
         2.0 * cvec(n * n),
         4.0 * cvec(n),
         16.0 * n + 16.0 * n * 128.0,
+        symmetric,
     ]);
     let gemm = (2.0 * nn).min(256.0 * MIB);
     let setup_thread = sat(buffers + response + point + gemm + 4.0 * cvec(n + 1.0));

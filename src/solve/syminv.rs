@@ -22,13 +22,18 @@
 //! caller then inverts the cell by LU with partial pivoting instead. The cells of the presets
 //! are dominated by their diagonal `1/k_f + Λ_k`, and `ρ` stays close to 1 on them.
 
-use faer::MatRef;
+use faer::Mat;
 use num_complex::Complex64 as c64;
 
 /// Largest element growth `ρ` (module documentation) accepted from the diagonally pivoted
 /// factorisation: a backward error at most this many times that of a stable factorisation,
 /// about 10⁻¹³ of the largest entry for `N = 60`.
 pub(crate) const GROWTH_LIMIT: f64 = 64.0;
+
+/// Width of the whole-chunk column updates: every update runs over rows rounded out to
+/// multiples of `CHUNK` (no scalar remainder loops), on columns padded to a multiple of it; the
+/// extra rows either hold zeros (adding nothing) or lie in the unused triangle.
+const CHUNK: usize = 8;
 
 /// Why [`SymmetricInverse::invert`] declined (the caller falls back to LU).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,23 +48,28 @@ pub(crate) enum Declined {
 /// point.
 pub(crate) struct SymmetricInverse {
     n: usize,
-    /// Column-major `N × N`, lower triangle used: `B` (permuted in place), then `L` (strictly
-    /// below the diagonal), then `P·C·Pᵀ`.
+    /// Column stride: `N` rounded up to a multiple of [`CHUNK`] (the padding rows stay zero).
+    np: usize,
+    /// Column-major `N` columns of `np` rows, lower triangle used: `B` (permuted in place), then
+    /// `L` (strictly below the diagonal), then `P·C·Pᵀ`.
     ar: Vec<f64>,
     ai: Vec<f64>,
-    /// Column-major `N × N`, upper triangle used: `V = L⁻ᵀ`.
+    /// Column-major, upper triangle used (zeros below it): `V = L⁻ᵀ`; the strict upper
+    /// triangle of `R̂` transposed while loading.
     vr: Vec<f64>,
     vi: Vec<f64>,
-    /// The pivots `D`.
+    /// The pivots `D` and their inverses.
+    pivots: Vec<c64>,
     d: Vec<c64>,
     /// `perm[k]`: the row of `B` at position `k`; `pos` its inverse.
     perm: Vec<usize>,
     pos: Vec<usize>,
     /// `(|L|·|D|·|L|ᵀ)_ii` accumulated, in the permuted order.
     growth: Vec<f64>,
-    /// The pivot column of the current step.
+    /// The reduced diagonal during the factorisation.
+    diag: Vec<c64>,
+    /// The multipliers `−d_q·L_kq` of the current step, real and imaginary interleaved.
     xr: Vec<f64>,
-    xi: Vec<f64>,
     /// `max |B_ij|` of the loaded matrix.
     largest: f64,
     /// The element growth `ρ` of the last factorisation.
@@ -67,53 +77,108 @@ pub(crate) struct SymmetricInverse {
     rho: f64,
 }
 
+/// `n` rounded up to a multiple of [`CHUNK`].
+fn round_up(n: usize) -> usize {
+    n.div_ceil(CHUNK) * CHUNK
+}
+
+/// `n` rounded down to a multiple of [`CHUNK`].
+fn round_down(n: usize) -> usize {
+    n / CHUNK * CHUNK
+}
+
 impl SymmetricInverse {
     pub(crate) fn new(n: usize) -> Self {
+        let np = round_up(n);
         SymmetricInverse {
             n,
-            ar: vec![0.0; n * n],
-            ai: vec![0.0; n * n],
-            vr: vec![0.0; n * n],
-            vi: vec![0.0; n * n],
+            np,
+            ar: vec![0.0; np * n],
+            ai: vec![0.0; np * n],
+            vr: vec![0.0; np * n],
+            vi: vec![0.0; np * n],
+            pivots: vec![c64::new(0.0, 0.0); n],
             d: vec![c64::new(0.0, 0.0); n],
             perm: (0..n).collect(),
             pos: (0..n).collect(),
             growth: vec![0.0; n],
-            xr: vec![0.0; n],
-            xi: vec![0.0; n],
+            diag: vec![c64::new(0.0, 0.0); n],
+            xr: vec![0.0; 2 * n],
             largest: 0.0,
             rho: 0.0,
         }
     }
+
+    /// Bytes of the buffers for an `n × n` matrix (the memory model of [`super::cost`]): four
+    /// split `np × n` arrays, three complex and four real vectors of `n` (the multipliers
+    /// `2n`), in [`Self::BUFFERS`] allocations.
+    pub(crate) fn bytes(n: usize) -> f64 {
+        let (n, np) = (n as f64, round_up(n) as f64);
+        4.0 * 8.0 * np * n + 3.0 * 16.0 * n + 3.0 * 8.0 * n + 16.0 * n
+    }
+
+    /// The allocations of [`Self::bytes`].
+    pub(crate) const BUFFERS: usize = 11;
 
     /// Loads `B = Sᴴ·R̂·S + diag(shift)` with `s` the phases `s_k = e^{iπk/N}` of
     /// [`super::cellmat::symmetrising_phases`] (`s̄_i·s_j = s̄_{i−j}` for `i ≥ j`): the mean of
     /// the two halves of `Sᴴ·R̂·S`. Returns the largest difference of the two halves relative to
     /// the largest entry of `R̂` (the symmetry that the factorisation relies on: the diagonal
     /// shift is symmetric by itself).
-    pub(crate) fn load(&mut self, r_hat: MatRef<c64>, shift: &[c64], s: &[c64]) -> f64 {
-        let n = self.n;
-        let (mut largest_r, mut asym, mut largest_b) = (0.0f64, 0.0f64, 0.0f64);
-        for j in 0..n {
-            let v = r_hat[(j, j)];
-            largest_r = largest_r.max(v.norm_sqr());
-            let v = v + shift[j];
-            largest_b = largest_b.max(v.norm_sqr());
-            self.ar[j * n + j] = v.re;
-            self.ai[j * n + j] = v.im;
-            for i in j + 1..n {
-                let p = s[i - j];
-                let (lower, upper) = (r_hat[(i, j)] * p.conj(), r_hat[(j, i)] * p);
-                largest_r = largest_r.max(lower.norm_sqr()).max(upper.norm_sqr());
-                asym = asym.max((lower - upper).norm_sqr());
-                let v = 0.5 * (lower + upper);
-                largest_b = largest_b.max(v.norm_sqr());
-                self.ar[j * n + i] = v.re;
-                self.ai[j * n + i] = v.im;
+    pub(crate) fn load(&mut self, r_hat: &Mat<c64>, shift: &[c64], s: &[c64]) -> f64 {
+        let (n, np) = (self.n, self.np);
+        // The strict upper triangle transposed (v[j·np + i] = R̂_ji for i > j), as scratch.
+        for i in 0..n {
+            for (j, v) in r_hat.col_as_slice(i)[..i].iter().enumerate() {
+                self.vr[j * np + i] = v.re;
+                self.vi[j * np + i] = v.im;
             }
         }
-        self.largest = largest_b.sqrt();
-        asym.sqrt() / largest_r.sqrt().max(f64::MIN_POSITIVE)
+        // The lower half of B into a; the scales: the largest entry of the lower half (the two
+        // halves agree to the asymmetry measured).
+        let (mut lr, mut asym, mut lb) = (0.0f64, 0.0f64, 0.0f64);
+        for j in 0..n {
+            let col = r_hat.col_as_slice(j);
+            let v = col[j];
+            lr = lr.max(v.norm_sqr());
+            let v = v + shift[j];
+            lb = lb.max(v.norm_sqr());
+            let (br, bi) = (
+                &mut self.ar[j * np..(j + 1) * np],
+                &mut self.ai[j * np..(j + 1) * np],
+            );
+            // The rows of the upper triangle that the chunked updates touch (left from the
+            // last point, unused).
+            br[round_down(j)..j].fill(0.0);
+            bi[round_down(j)..j].fill(0.0);
+            br[j] = v.re;
+            bi[j] = v.im;
+            let (ur, ui) = (
+                &self.vr[j * np + j + 1..j * np + n],
+                &self.vi[j * np + j + 1..j * np + n],
+            );
+            let (mut col_lr, mut col_asym) = (0.0f64, 0.0f64);
+            for (((((yr, yi), &l), &p), &ur), &ui) in br[j + 1..n]
+                .iter_mut()
+                .zip(bi[j + 1..n].iter_mut())
+                .zip(&col[j + 1..n])
+                .zip(&s[1..n - j])
+                .zip(ur)
+                .zip(ui)
+            {
+                let lower = l * p.conj();
+                let upper = c64::new(ur, ui) * p;
+                col_lr = col_lr.max(lower.norm_sqr());
+                col_asym = col_asym.max((lower - upper).norm_sqr());
+                (*yr, *yi) = (0.5 * (lower.re + upper.re), 0.5 * (lower.im + upper.im));
+            }
+            lr = lr.max(col_lr);
+            asym = asym.max(col_asym);
+        }
+        lb = lb.max(lr);
+        let top = |m: f64| m.sqrt();
+        self.largest = top(lb);
+        top(asym) / top(lr).max(f64::MIN_POSITIVE)
     }
 
     /// Factors the loaded matrix and forms the lower half of its inverse, or declines (the
@@ -132,7 +197,7 @@ impl SymmetricInverse {
                 return unsafe { invert_avx2(self) };
             }
         }
-        invert_kernel(self)
+        invert_kernel::<false>(self)
     }
 
     /// The element growth `ρ` of the last factorisation (module documentation).
@@ -144,18 +209,19 @@ impl SymmetricInverse {
     /// `C_ij = (B⁻¹)_ij` after a successful [`Self::invert`].
     pub(crate) fn entry(&self, i: usize, j: usize) -> c64 {
         let (p, q) = (self.pos[i], self.pos[j]);
-        let at = p.min(q) * self.n + p.max(q);
+        let at = p.min(q) * self.np + p.max(q);
         c64::new(self.ar[at], self.ai[at])
     }
 }
 
-/// One instruction-set variant of [`invert_kernel`]: the same code compiled with `$features`.
+/// One instruction-set variant of [`invert_kernel`]: the same code compiled with `$features`,
+/// using fused multiply-adds.
 macro_rules! invert_variant {
     ($name:ident, $features:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         unsafe fn $name(m: &mut SymmetricInverse) -> Result<(), Declined> {
-            invert_kernel(m)
+            invert_kernel::<true>(m)
         }
     };
 }
@@ -164,80 +230,154 @@ invert_variant!(invert_avx2, "avx2,fma");
 
 /// The factorisation, `V` and `P·C·Pᵀ` (module documentation), inlined into each variant.
 #[inline(always)]
-fn invert_kernel(m: &mut SymmetricInverse) -> Result<(), Declined> {
-    factor(m)?;
-    lower_inverse_transposed(m);
-    inverse_lower_half(m);
+fn invert_kernel<const FMA: bool>(m: &mut SymmetricInverse) -> Result<(), Declined> {
+    factor::<FMA>(m)?;
+    lower_inverse_transposed::<FMA>(m);
+    inverse_lower_half::<FMA>(m);
     Ok(())
 }
 
-/// `P·B·Pᵀ = L·D·Lᵀ` in place with diagonal pivoting, and the growth check.
+/// Columns per grouped update: `y += Σ_q x_q·t_q` for up to `GROUP` columns `x_q` loads and
+/// stores `y` once.
+const GROUP: usize = 4;
+
+/// `y += Σ_q x_q·t_q` over whole [`CHUNK`]s for the `x_q` of `xs` (`y`, `x_q` split into real
+/// and imaginary parts, all of the same length, a multiple of `CHUNK`), with fused
+/// multiply-adds if `FMA`.
 #[inline(always)]
-fn factor(m: &mut SymmetricInverse) -> Result<(), Declined> {
-    let n = m.n;
-    for (k, (p, q)) in m.perm.iter_mut().zip(m.pos.iter_mut()).enumerate() {
-        (*p, *q) = (k, k);
+fn axpy<const FMA: bool, const Q: usize>(
+    yr: &mut [f64],
+    yi: &mut [f64],
+    xs: [(&[f64], &[f64]); Q],
+    t: [c64; Q],
+) {
+    let madd = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let (yr, yi) = (yr.as_chunks_mut::<CHUNK>().0, yi.as_chunks_mut::<CHUNK>().0);
+    let xs = xs.map(|(r, i)| (r.as_chunks::<CHUNK>().0, i.as_chunks::<CHUNK>().0));
+    for (c, (yr, yi)) in yr.iter_mut().zip(yi.iter_mut()).enumerate() {
+        // All loads before the stores (the compiler cannot tell that the arrays are disjoint).
+        let (mut ar, mut ai) = (*yr, *yi);
+        for q in 0..Q {
+            let (br, bi) = (xs[q].0[c], xs[q].1[c]);
+            let t = t[q];
+            for l in 0..CHUNK {
+                ar[l] = madd(-bi[l], t.im, madd(br[l], t.re, ar[l]));
+                ai[l] = madd(bi[l], t.re, madd(br[l], t.im, ai[l]));
+            }
+        }
+        (*yr, *yi) = (ar, ai);
+    }
+}
+
+/// `y += Σ_{q ∈ qs} x(q)·t(q)` in groups of [`GROUP`] columns, `x(q)` the real and imaginary
+/// parts over the rows `rows(q_last)` of the group (`y` covering the same rows: `rows` gives
+/// the end, a multiple of [`CHUNK`], for the group's last column).
+#[inline(always)]
+fn grouped_axpy<'a, const FMA: bool>(
+    yr: &mut [f64],
+    yi: &mut [f64],
+    qs: std::ops::Range<usize>,
+    x: impl Fn(usize, usize) -> (&'a [f64], &'a [f64]),
+    t: impl Fn(usize) -> c64,
+    len: impl Fn(usize) -> usize,
+) {
+    let mut q = qs.start;
+    while q + GROUP <= qs.end {
+        let l = len(q + GROUP - 1);
+        axpy::<FMA, GROUP>(
+            &mut yr[..l],
+            &mut yi[..l],
+            std::array::from_fn(|g| x(q + g, l)),
+            std::array::from_fn(|g| t(q + g)),
+        );
+        q += GROUP;
+    }
+    while q < qs.end {
+        let l = len(q);
+        axpy::<FMA, 1>(&mut yr[..l], &mut yi[..l], [x(q, l)], [t(q)]);
+        q += 1;
+    }
+}
+
+/// `P·B·Pᵀ = L·D·Lᵀ` in place with diagonal pivoting, and the growth check. Left-looking:
+/// column `k` of the reduced matrix is `B_{:,k} − Σ_{q<k} L_{:,q}·(d_q·L_kq)` (one grouped
+/// update), and the reduced diagonal, which chooses the pivots, is kept up to date at `O(N)`
+/// a step.
+#[inline(always)]
+fn factor<const FMA: bool>(m: &mut SymmetricInverse) -> Result<(), Declined> {
+    let (n, np) = (m.n, m.np);
+    for (k, p) in m.perm.iter_mut().enumerate() {
+        *p = k;
     }
     m.growth.fill(0.0);
     let (ar, ai) = (&mut m.ar, &mut m.ai);
+    // The reduced diagonal.
+    let diag = &mut m.diag;
+    for (k, v) in diag.iter_mut().enumerate() {
+        *v = c64::new(ar[k * np + k], ai[k * np + k]);
+    }
     for k in 0..n {
         // The remaining diagonal entry of largest modulus.
         let mut p = k;
         let mut best = -1.0;
-        for i in k..n {
-            let v = ar[i * n + i] * ar[i * n + i] + ai[i * n + i] * ai[i * n + i];
+        for (i, v) in diag.iter().enumerate().skip(k) {
+            let v = v.norm_sqr();
             if v > best {
                 (p, best) = (i, v);
             }
         }
         if p != k {
-            swap_symmetric(ar, n, k, p);
-            swap_symmetric(ai, n, k, p);
+            swap_symmetric(ar, n, np, k, p);
+            swap_symmetric(ai, n, np, k, p);
             m.perm.swap(k, p);
             m.growth.swap(k, p);
+            diag.swap(k, p);
         }
-        let d = c64::new(ar[k * n + k], ai[k * n + k]);
-        let d_abs = d.norm();
+        // Column k of the reduced matrix (rows from k rounded down: those above k are the
+        // unused upper triangle).
+        let r0 = round_down(k);
+        {
+            let (done_r, col_r) = ar.split_at_mut(k * np);
+            let (done_i, col_i) = ai.split_at_mut(k * np);
+            let (done_r, done_i) = (&*done_r, &*done_i);
+            let w = &mut m.xr;
+            // w_q = −d_q·L_kq.
+            for q in 0..k {
+                let l = c64::new(done_r[q * np + k], done_i[q * np + k]);
+                let w_q = -(l * m.pivots[q]);
+                (w[2 * q], w[2 * q + 1]) = (w_q.re, w_q.im);
+            }
+            let w = &*w;
+            grouped_axpy::<FMA>(
+                &mut col_r[r0..np],
+                &mut col_i[r0..np],
+                0..k,
+                |q, l| {
+                    (
+                        &done_r[q * np + r0..q * np + r0 + l],
+                        &done_i[q * np + r0..q * np + r0 + l],
+                    )
+                },
+                |q| c64::new(w[2 * q], w[2 * q + 1]),
+                |_| np - r0,
+            );
+        }
+        let col = k * np;
+        let d = c64::new(ar[col + k], ai[col + k]);
+        let d_abs = d.norm_sqr().sqrt();
         if !(d_abs.is_finite() && d_abs > 0.0) {
             return Err(Declined::Pivot);
         }
-        m.d[k] = d;
+        let (dinv, d_abs_inv) = (d.inv(), 1.0 / d_abs);
+        m.d[k] = dinv;
+        m.pivots[k] = d;
         m.growth[k] += d_abs;
-        let dinv = d.inv();
-        let len = n - k - 1;
-        let (xr, xi) = (&mut m.xr[..len], &mut m.xi[..len]);
-        xr.copy_from_slice(&ar[k * n + k + 1..(k + 1) * n]);
-        xi.copy_from_slice(&ai[k * n + k + 1..(k + 1) * n]);
-        for (g, (x, y)) in m.growth[k + 1..].iter_mut().zip(xr.iter().zip(xi.iter())) {
-            *g += (x * x + y * y) / d_abs;
-        }
-        // a_ij −= x_i·l_j for k < j ≤ i, l_j = x_j/d.
-        for (c, j) in (k + 1..n).enumerate() {
-            let (lr, li) = (
-                xr[c] * dinv.re - xi[c] * dinv.im,
-                xr[c] * dinv.im + xi[c] * dinv.re,
-            );
-            let col_r = &mut ar[j * n + j..(j + 1) * n];
-            let col_i = &mut ai[j * n + j..(j + 1) * n];
-            for (((yr, yi), &x), &z) in col_r
-                .iter_mut()
-                .zip(col_i.iter_mut())
-                .zip(&xr[c..])
-                .zip(&xi[c..])
-            {
-                *yr -= x * lr - z * li;
-                *yi -= x * li + z * lr;
-            }
-        }
-        // Column k of L.
-        for (((yr, yi), &x), &z) in ar[k * n + k + 1..(k + 1) * n]
-            .iter_mut()
-            .zip(ai[k * n + k + 1..(k + 1) * n].iter_mut())
-            .zip(xr.iter())
-            .zip(xi.iter())
-        {
-            *yr = x * dinv.re - z * dinv.im;
-            *yi = x * dinv.im + z * dinv.re;
+        for i in k + 1..n {
+            let x = c64::new(ar[col + i], ai[col + i]);
+            m.growth[i] += x.norm_sqr() * d_abs_inv;
+            let l = x * dinv;
+            diag[i] -= l * x;
+            (ar[col + i], ai[col + i]) = (l.re, l.im);
         }
     }
     for (k, &p) in m.perm.iter().enumerate() {
@@ -252,71 +392,74 @@ fn factor(m: &mut SymmetricInverse) -> Result<(), Declined> {
 }
 
 /// Swaps rows and columns `k < p` of the symmetric matrix whose lower triangle is stored in
-/// `a` (column-major, `n × n`), including the rows of the factored columns `j < k`.
+/// `a` (column-major, stride `np`), including the rows of the factored columns `j < k`.
 #[inline(always)]
-fn swap_symmetric(a: &mut [f64], n: usize, k: usize, p: usize) {
+fn swap_symmetric(a: &mut [f64], n: usize, np: usize, k: usize, p: usize) {
     for j in 0..k {
-        a.swap(j * n + k, j * n + p);
+        a.swap(j * np + k, j * np + p);
     }
-    a.swap(k * n + k, p * n + p);
+    a.swap(k * np + k, p * np + p);
     for i in k + 1..p {
-        a.swap(k * n + i, i * n + p);
+        a.swap(k * np + i, i * np + p);
     }
     for i in p + 1..n {
-        a.swap(k * n + i, p * n + i);
+        a.swap(k * np + i, p * np + i);
     }
 }
 
-/// `V = L⁻ᵀ` (upper triangular, unit diagonal): column `i` of `V` is row `i` of `L⁻¹`,
-/// `V_{:,i} = e_i − Σ_{k<i} L_ik·V_{:,k}` (from `L·L⁻¹ = I`), each `V_{:,k}` nonzero in rows
-/// `0..=k` only.
+/// `V = L⁻ᵀ` (upper triangular, unit diagonal, zeros below): column `i` of `V` is row `i` of
+/// `L⁻¹`, `V_{:,i} = e_i − Σ_{k<i} L_ik·V_{:,k}` (from `L·L⁻¹ = I`), each `V_{:,k}` nonzero in
+/// rows `0..=k` only (the update runs over those rounded up: the rows below are zeros).
 #[inline(always)]
-fn lower_inverse_transposed(m: &mut SymmetricInverse) {
-    let n = m.n;
+fn lower_inverse_transposed<const FMA: bool>(m: &mut SymmetricInverse) {
+    let (n, np) = (m.n, m.np);
     let (vr, vi) = (&mut m.vr, &mut m.vi);
+    let (ar, ai) = (&m.ar, &m.ai);
     for i in 0..n {
-        let (done_r, col_r) = vr.split_at_mut(i * n);
-        let (done_i, col_i) = vi.split_at_mut(i * n);
-        let (col_r, col_i) = (&mut col_r[..n], &mut col_i[..n]);
-        col_r[..i].fill(0.0);
-        col_i[..i].fill(0.0);
+        let (done_r, col_r) = vr.split_at_mut(i * np);
+        let (done_i, col_i) = vi.split_at_mut(i * np);
+        let (done_r, done_i) = (&*done_r, &*done_i);
+        let (col_r, col_i) = (&mut col_r[..np], &mut col_i[..np]);
+        col_r.fill(0.0);
+        col_i.fill(0.0);
         col_r[i] = 1.0;
-        col_i[i] = 0.0;
-        for k in 0..i {
-            let (tr, ti) = (m.ar[k * n + i], m.ai[k * n + i]);
-            let (xr, xi) = (&done_r[k * n..k * n + k + 1], &done_i[k * n..k * n + k + 1]);
-            for (((yr, yi), &x), &z) in col_r[..=k]
-                .iter_mut()
-                .zip(col_i[..=k].iter_mut())
-                .zip(xr)
-                .zip(xi)
-            {
-                *yr -= x * tr - z * ti;
-                *yi -= x * ti + z * tr;
-            }
-        }
+        grouped_axpy::<FMA>(
+            col_r,
+            col_i,
+            0..i,
+            |k, l| (&done_r[k * np..k * np + l], &done_i[k * np..k * np + l]),
+            |k| -c64::new(ar[k * np + i], ai[k * np + i]),
+            |k| round_up(k + 1),
+        );
     }
 }
 
 /// The lower half of `P·C·Pᵀ = V·D⁻¹·Vᵀ` into `ar`, `ai` (overwriting `L`): column `j`, rows
-/// `i ≥ j`, is `Σ_{k ≥ j} (V_jk/d_k)·V_{j..=k, k}`.
+/// `i ≥ j`, is `Σ_{k ≥ j} (V_jk/d_k)·V_{j..=k, k}` (over rows rounded out to whole chunks:
+/// those below `k` are zeros of `V`, those above `j` land in the unused upper triangle).
 #[inline(always)]
-fn inverse_lower_half(m: &mut SymmetricInverse) {
-    let n = m.n;
-    let (vr, vi) = (&m.vr, &m.vi);
+fn inverse_lower_half<const FMA: bool>(m: &mut SymmetricInverse) {
+    let (n, np) = (m.n, m.np);
+    let (vr, vi, d) = (&m.vr, &m.vi, &m.d);
     for j in 0..n {
-        let col_r = &mut m.ar[j * n + j..(j + 1) * n];
-        let col_i = &mut m.ai[j * n + j..(j + 1) * n];
+        let r0 = round_down(j);
+        let col_r = &mut m.ar[j * np + r0..(j + 1) * np];
+        let col_i = &mut m.ai[j * np + r0..(j + 1) * np];
         col_r.fill(0.0);
         col_i.fill(0.0);
-        for k in j..n {
-            let t = c64::new(vr[k * n + j], vi[k * n + j]) / m.d[k];
-            let (xr, xi) = (&vr[k * n + j..=k * n + k], &vi[k * n + j..=k * n + k]);
-            for (((yr, yi), &x), &z) in col_r.iter_mut().zip(col_i.iter_mut()).zip(xr).zip(xi) {
-                *yr += x * t.re - z * t.im;
-                *yi += x * t.im + z * t.re;
-            }
-        }
+        grouped_axpy::<FMA>(
+            col_r,
+            col_i,
+            j..n,
+            |k, l| {
+                (
+                    &vr[k * np + r0..k * np + r0 + l],
+                    &vi[k * np + r0..k * np + r0 + l],
+                )
+            },
+            |k| c64::new(vr[k * np + j], vi[k * np + j]) * d[k],
+            |k| round_up(k + 1) - r0,
+        );
     }
 }
 
@@ -342,7 +485,7 @@ mod tests {
         let n = b.nrows();
         let mut m = SymmetricInverse::new(n);
         let ones = vec![c64::new(1.0, 0.0); n];
-        let asym = m.load(b.as_ref(), &vec![ZERO; n], &ones);
+        let asym = m.load(b, &vec![ZERO; n], &ones);
         assert!(asym <= 1e-15, "{asym}");
         m.invert()?;
         Ok(Mat::from_fn(n, n, |i, j| m.entry(i, j)))
@@ -435,17 +578,17 @@ mod tests {
         let r = Mat::<c64>::from_fn(n, n, |i, j| s[i] * c[(i, j)] * s[j].conj());
         let shift: Vec<c64> = (0..n).map(|k| c64::new(k as f64, 1.0)).collect();
         let mut m = SymmetricInverse::new(n);
-        assert!(m.load(r.as_ref(), &shift, &s) <= 1e-15);
+        assert!(m.load(&r, &shift, &s) <= 1e-15);
         for j in 0..n {
             for i in j..n {
                 let expect = c[(i, j)] + if i == j { shift[i] } else { ZERO };
-                let got = c64::new(m.ar[j * n + i], m.ai[j * n + i]);
+                let got = c64::new(m.ar[j * m.np + i], m.ai[j * m.np + i]);
                 assert!((got - expect).norm() <= 1e-13 * expect.norm(), "{i},{j}");
             }
         }
         let mut skew = r.clone();
         skew[(5, 1)] *= 1.1;
-        let a = m.load(skew.as_ref(), &shift, &s);
+        let a = m.load(&skew, &shift, &s);
         assert!(a > 0.01 && a < 0.1, "{a}");
     }
 }

@@ -347,7 +347,7 @@ pub(crate) fn setup_point(
 fn cell_matrix(sc: &mut SetupScratch, s: &[c64]) -> Result<CellMatrix, CellMatrixError> {
     let n = sc.a.nrows();
     let asymmetry = sc.sym.load(&sc.a, &sc.shift, s);
-    if !(asymmetry <= super::cellmat::SYMMETRY_TOLERANCE) {
+    if asymmetry.is_nan() || asymmetry > super::cellmat::SYMMETRY_TOLERANCE {
         return Err(CellMatrixError::Asymmetric(asymmetry));
     }
     if sc.sym.invert().is_ok() {
@@ -994,9 +994,7 @@ mod tests {
         };
         let m = cell_matrix(&mut sc, &s).expect("invertible");
         assert_eq!(sc.fallbacks, 1);
-        let inv = Mat::from_fn(n, n, |i, j| c(i, j))
-            .partial_piv_lu()
-            .inverse();
+        let inv = Mat::from_fn(n, n, c).partial_piv_lu().inverse();
         for i in 0..n {
             let d = inv[(i, i)] * n as f64;
             assert!(

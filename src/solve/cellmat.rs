@@ -10,19 +10,23 @@
 //! (`s̄_k² = Φ_k`), the matrix `B = Sᴴ·Â·S` is complex symmetric, `Bᵀ = B`, and so is its inverse
 //! `C = B⁻¹ = Sᴴ·Â⁻¹·S`: `Ã = N·S·C·Sᴴ` is stored as `C`'s strict lower triangle (single
 //! precision, split into real and imaginary parts) and its diagonal (double precision; the
-//! diagonal of `C` is that of `Â⁻¹`). The two halves of the computed inverse agree to rounding;
-//! [`CellMatrix::new`] stores their mean and refuses a matrix whose halves differ by more than
-//! [`SYMMETRY_TOLERANCE`] (a layout that broke the symmetry would be caught here, not answered
-//! wrongly).
+//! diagonal of `C` is that of `Â⁻¹`). The set-up checks the symmetry of `B` itself (its halves
+//! must agree to [`SYMMETRY_TOLERANCE`] of the largest entry of the lower structure's `R̂`: a
+//! layout that broke the symmetry would be caught there, not answered wrongly) and computes
+//! only the lower half of `C`, by the pivoted `L·D·Lᵀ` factorisation of [`super::syminv`]
+//! ([`CellMatrix::from_lower`]). Where that factorisation declines, the full inverse comes from
+//! an LU factorisation instead: its two halves agree to rounding, and [`CellMatrix::new`]
+//! stores their mean and refuses a matrix whose halves differ by more than the tolerance.
 
 use faer::MatRef;
 use num_complex::Complex64 as c64;
 
-/// Largest difference of the two halves of `C` (and of mirrored transfer rows), relative to the
-/// largest entry, that [`CellMatrix::new`] accepts as rounding. The computed inverses of the
-/// presets' cells differ by at most about 10⁻¹¹; rounding amplified by an ill-conditioned cell
-/// (a girder on vanishing bearings) reaches 2·10⁻⁴ in the transfer rows; a layout that broke the
-/// symmetry would differ at order one. The stored value is the mean of the two halves.
+/// Largest difference of the two halves of `B = Sᴴ·Â·S` (relative to the largest entry of `R̂`),
+/// of `C` (relative to its largest entry, on the LU path) and of mirrored transfer rows,
+/// accepted as rounding. The halves of `B` differ by at most 1.2·10⁻⁹ on the presets, those of
+/// the LU inverses by about 10⁻¹¹; rounding amplified by an ill-conditioned cell (a girder on
+/// vanishing bearings) reaches 2·10⁻⁴ in the transfer rows; a layout that broke the symmetry
+/// would differ at order one. The stored value is the mean of the two halves.
 pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-3;
 
 /// Why a cell matrix could not be stored.

@@ -1,5 +1,5 @@
 //! The inverse of the complex symmetric cell matrix `B = Sᴴ·Â·S` by a pivoted `L·D·Lᵀ`
-//! factorisation (method.md §3, "Half storage by symmetry").
+//! factorisation (method.md §3, "Symmetric factorisation").
 //!
 //! `B` is complex symmetric (`Bᵀ = B`, not Hermitian: see [`super::cellmat`]), so its inverse
 //! `C = B⁻¹` is too and only its lower triangle is needed. With the symmetric permutation `P`
@@ -7,9 +7,12 @@
 //! conjugation), and `P·C·Pᵀ = V·D⁻¹·Vᵀ` with `V = L⁻ᵀ`. The three steps (the factorisation,
 //! `V`, the lower half of `V·D⁻¹·Vᵀ`) cost `N³/6` complex multiply-adds each, `N³/2` in all
 //! against `N³` for an LU factorisation and the full inverse from it. Every step is a column
-//! update (`y += t·x` over contiguous columns) on split real and imaginary arrays, which the
-//! compiler vectorises; the loops are compiled for the widest vector instructions the processor
-//! has (chosen at run time, as in [`super::cellmat`]).
+//! update (`y += Σ_q t_q·x_q`, four contiguous columns at a time, over whole chunks of
+//! [`CHUNK`] rows: the extra rows hold zeros or lie in the unused triangle) on split real and
+//! imaginary arrays, which the compiler vectorises; the loops are compiled for the widest vector
+//! instructions the processor has (chosen at run time, as in [`super::cellmat`]). On the cells
+//! of RPFS at 40 km/h (`N = 60`) the three steps take 44 µs a point against 61 µs for LU and
+//! the inverse from it (method.md §3).
 //!
 //! **Stability.** A symmetric factorisation without pivoting has no stability guarantee for a
 //! complex symmetric matrix. Each step therefore takes the remaining diagonal entry of largest
@@ -385,7 +388,7 @@ fn factor<const FMA: bool>(m: &mut SymmetricInverse) -> Result<(), Declined> {
     }
     let rho = m.growth.iter().fold(0.0f64, |a, &g| a.max(g)) / m.largest.max(f64::MIN_POSITIVE);
     m.rho = rho;
-    if !(rho <= GROWTH_LIMIT) {
+    if rho.is_nan() || rho > GROWTH_LIMIT {
         return Err(Declined::Growth(rho));
     }
     Ok(())

@@ -24,6 +24,7 @@ mod precond;
 mod rail;
 pub(crate) mod side;
 mod solution;
+mod syminv;
 mod wheels;
 
 use std::f64::consts::PI;

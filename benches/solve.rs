@@ -1,7 +1,7 @@
 //! Benchmark: the three presets with the full 16-wheel train at default accuracy, run through
-//! the pipeline `trackcheck compare` runs (solved one after another, then the built-in rules
-//! and the report). Prints wall time per solve, the total, and the peak resident memory of the
-//! process.
+//! the pipeline `trackcheck compare` runs (two solved side by side when their memories fit,
+//! method.md §7, then the built-in rules and the report). Prints each solve's own wall time
+//! (overlapping for two side by side), the total, and the peak resident memory of the process.
 //!
 //! ```text
 //! cargo bench --bench solve
@@ -54,10 +54,10 @@ fn main() {
     println!("threads: {}", rayon::current_num_threads());
     let mut best_total = f64::INFINITY;
     for run in 0..repeats {
-        let times = RefCell::new(Vec::new());
+        let times = RefCell::new(vec![0.0; plan.designs.len()]);
         let record = |e: &Event<'_>| {
-            if let Event::Solved { seconds, .. } = e {
-                times.borrow_mut().push(*seconds);
+            if let Event::Solved { step, seconds, .. } = e {
+                times.borrow_mut()[*step] = *seconds;
             }
         };
         let options = RunOptions {

@@ -268,11 +268,12 @@ impl Ui {
                 solver,
             } => {
                 if step == 0 {
-                    // A run's first solve (it always starts first).
+                    // A run's first solve (solves are reported started in step order).
                     self.solved.set(0);
                 }
+                // The bar shows the solves ended; the text the one starting.
                 self.advance(
-                    step as f64,
+                    self.solved.get() as f64,
                     steps,
                     Some(&format!(
                         "solving {}/{steps}: {design}{}",

@@ -292,9 +292,17 @@ impl RunOptions<'_> {
                 }),
             },
         );
+        // Every task runs with `OnFailure::Continue`; a missing result would be a scheduler
+        // fault, reported rather than hidden.
         results
             .into_iter()
-            .map(|r| r.unwrap_or_else(|| unreachable!("every task runs with OnFailure::Continue")))
+            .map(|r| {
+                r.unwrap_or_else(|| {
+                    Err(PipelineError::Plan(
+                        "a solve of the load case was not run".into(),
+                    ))
+                })
+            })
             .collect()
     }
 

@@ -347,7 +347,11 @@ pub(crate) fn setup_point(
 fn cell_matrix(sc: &mut SetupScratch, s: &[c64]) -> Result<CellMatrix, CellMatrixError> {
     let n = sc.a.nrows();
     let asymmetry = sc.sym.load(&sc.a, &sc.shift, s);
-    if asymmetry.is_nan() || asymmetry > super::cellmat::SYMMETRY_TOLERANCE {
+    if !asymmetry.is_finite() {
+        // A NaN or infinite entry of `B`: no matrix to judge the symmetry of.
+        return Err(CellMatrixError::NonFinite);
+    }
+    if asymmetry > super::cellmat::SYMMETRY_TOLERANCE {
         return Err(CellMatrixError::Asymmetric(asymmetry));
     }
     if sc.sym.invert().is_ok() {

@@ -1115,7 +1115,7 @@ fn passage_one(
     let has_girder = lower.has_girder();
     // The signals with a spectrum, side by side: the observed fastener's force, the slab under
     // it, the girder's mid-span displacement and acceleration and the two bearing reactions.
-    let mut inputs: Vec<Vec<c64>> = vec![responses.iter().map(|r| r.fastener[observed]).collect()];
+    let mut inputs: Vec<Vec<c64>> = Vec::new();
     if has_slab {
         inputs.push(
             responses
@@ -1133,14 +1133,17 @@ fn passage_one(
             .collect();
         inputs.extend([w, a, obs(1), obs(2)]);
     }
-    let mut signals = inputs
-        .par_iter()
-        .map(|x| windows.signal(grid, x))
-        .collect::<Vec<_>>()
-        .into_iter();
-    let fastener_force = signals
-        .next()
-        .expect("the fastener force is always computed");
+    let fastener_input: Vec<c64> = responses.iter().map(|r| r.fastener[observed]).collect();
+    let (fastener_force, signals) = rayon::join(
+        || windows.signal(grid, &fastener_input),
+        || {
+            inputs
+                .par_iter()
+                .map(|x| windows.signal(grid, x))
+                .collect::<Vec<_>>()
+        },
+    );
+    let mut signals = signals.into_iter();
     let slab_displacement = if has_slab { signals.next() } else { None };
     let (girder_displacement, girder_acceleration, bearing_left, bearing_right) = if has_girder {
         (

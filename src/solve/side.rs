@@ -42,6 +42,41 @@ pub(crate) enum Progress {
     },
 }
 
+/// The scheduler's shared state.
+struct State {
+    next: usize,
+    running: usize,
+    /// Estimated bytes of the running tasks (zero whenever none runs).
+    in_use: f64,
+    stop: bool,
+}
+
+/// A running task's claim on the budget, given back when dropped (also when the task panics,
+/// which then stops the run).
+struct Slot<'a> {
+    state: &'a Mutex<State>,
+    freed: &'a Condvar,
+    cost: f64,
+    failed: bool,
+    stop_on_failure: bool,
+}
+
+impl Drop for Slot<'_> {
+    fn drop(&mut self) {
+        let mut st = self.state.lock().unwrap_or_else(PoisonError::into_inner);
+        st.running -= 1;
+        // Back to exactly zero when nothing runs: no rounding left over from the sums.
+        st.in_use = if st.running == 0 {
+            0.0
+        } else {
+            st.in_use - self.cost
+        };
+        st.stop |= std::thread::panicking() || (self.failed && self.stop_on_failure);
+        drop(st);
+        self.freed.notify_all();
+    }
+}
+
 /// Runs `task(i)` for every `i < costs.len()` on at most [`SIDE_BY_SIDE`] threads, in index
 /// order, starting a task only when the costs of the running tasks and its own fit in
 /// `budget` and in [`PAIR_BUDGET`] (a task always starts when nothing else runs). With [`OnFailure::Stop`] no task
@@ -54,12 +89,6 @@ pub(crate) fn run<T: Send, E: Send>(
     task: &(dyn Fn(usize) -> Result<T, E> + Sync),
     progress: &mut dyn FnMut(Progress),
 ) -> Vec<Option<Result<T, E>>> {
-    struct State {
-        next: usize,
-        running: usize,
-        in_use: f64,
-        stop: bool,
-    }
     enum Message<T, E> {
         Started(usize),
         Finished(usize, Result<T, E>),
@@ -93,22 +122,30 @@ pub(crate) fn run<T: Send, E: Send>(
                                 st.next += 1;
                                 st.running += 1;
                                 st.in_use += costs[i];
+                                // Under the lock, so that tasks are reported started in index
+                                // order (an unbounded send never blocks).
+                                if tx.send(Message::Started(i)).is_err() {
+                                    st.stop = true;
+                                    return;
+                                }
                                 break i;
                             }
                             st = freed.wait(st).unwrap_or_else(PoisonError::into_inner);
                         }
                     };
-                    if tx.send(Message::Started(i)).is_err() {
-                        return;
-                    }
+                    // The slot is given back however the task ends: a panicking task stops the
+                    // run (no waiting worker is left behind) and its panic is raised by the
+                    // scope.
+                    let mut slot = Slot {
+                        state,
+                        freed,
+                        cost: costs[i],
+                        failed: false,
+                        stop_on_failure: on_failure == OnFailure::Stop,
+                    };
                     let r = task(i);
-                    {
-                        let mut st = state.lock().unwrap_or_else(PoisonError::into_inner);
-                        st.running -= 1;
-                        st.in_use -= costs[i];
-                        st.stop |= r.is_err() && on_failure == OnFailure::Stop;
-                    }
-                    freed.notify_all();
+                    slot.failed = r.is_err();
+                    drop(slot);
                     if tx.send(Message::Finished(i, r)).is_err() {
                         return;
                     }
@@ -251,5 +288,23 @@ mod tests {
                 .enumerate()
                 .all(|(i, r)| i == 3 || matches!(r, Some(Ok(_))))
         );
+    }
+
+    /// A panicking task ends the run with its panic, also while the other worker waits for
+    /// budget (it does not hang), and no later task starts.
+    #[test]
+    fn a_panicking_task_ends_the_run() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let started = AtomicUsize::new(0);
+        let task = |i: usize| -> Result<(), ()> {
+            started.fetch_add(1, Ordering::SeqCst);
+            assert!(i != 1, "task 1 panics");
+            Ok(())
+        };
+        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run(&[1.0; 6], 1.5, OnFailure::Continue, &task, &mut |_| {})
+        }));
+        assert!(out.is_err(), "the panic reaches the caller");
+        assert_eq!(started.into_inner(), 2, "nothing starts after the panic");
     }
 }

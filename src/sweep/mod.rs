@@ -124,8 +124,8 @@ pub fn judge(
 /// Solves every design at every speed and evaluates the rules at each point; the points are
 /// in input order (designs, then speeds) whatever order the solves finish in. Two solves run
 /// side by side when their estimated peak memories ([`solve::estimate`]) together fit in
-/// `max_memory` and in 512 MiB (each alone was checked against `max_memory` before the
-/// sweep), else one at a time: a solve's serial parts (grid, preconditioner factors, window plans, the passage's
+/// `max_memory` and in 512 MiB, else one at a time (checking each point alone against
+/// `max_memory` before the sweep is the caller's: the CLI does, `sweep_budget`): a solve's serial parts (grid, preconditioner factors, window plans, the passage's
 /// per-quantity loops) leave a core idle that the other solve's frequency sweep fills.
 /// `progress` is called after each solve with (done, total).
 ///

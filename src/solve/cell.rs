@@ -486,20 +486,24 @@ pub(crate) struct SetupScratch {
 
 impl SetupScratch {
     pub(crate) fn new(grid: &Grid, tables: &Tables) -> Self {
-        use faer::linalg::lu::partial_pivoting::{factor, inverse};
-        let n = grid.n;
-        let par = faer::Par::Seq;
         let scratch = tables
             .fft_fwd
             .get_inplace_scratch_len()
             .max(tables.fft_inv.get_inplace_scratch_len());
+        Self::sized(grid.n, scratch)
+    }
+
+    /// The buffers of an `n × n` cell with `fft_scratch` entries of FFT scratch.
+    fn sized(n: usize, fft_scratch: usize) -> Self {
+        use faer::linalg::lu::partial_pivoting::{factor, inverse};
+        let par = faer::Par::Seq;
         SetupScratch {
             a: Mat::zeros(n, n),
             inv: Mat::zeros(n, n),
             rows: vec![ZERO; n * n],
             cols: vec![ZERO; n * n],
             ph: Vec::with_capacity(n),
-            fft_scratch: vec![ZERO; scratch],
+            fft_scratch: vec![ZERO; fft_scratch],
             perm: vec![0; n],
             perm_inv: vec![0; n],
             mem: faer::dyn_stack::MemBuffer::new(
@@ -969,33 +973,9 @@ mod tests {
         };
         // R̂ = S·C·Sᴴ (C complex symmetric) and a zero diagonal shift.
         let r_hat = Mat::from_fn(n, n, |i, j| s[i] * c(i, j) * s[j].conj());
-        let mut sc = SetupScratch {
-            a: r_hat.clone(),
-            inv: Mat::zeros(n, n),
-            rows: Vec::new(),
-            cols: Vec::new(),
-            ph: Vec::new(),
-            fft_scratch: Vec::new(),
-            perm: vec![0; n],
-            perm_inv: vec![0; n],
-            mem: faer::dyn_stack::MemBuffer::new(
-                faer::linalg::lu::partial_pivoting::factor::lu_in_place_scratch::<usize, c64>(
-                    n,
-                    n,
-                    faer::Par::Seq,
-                    Default::default(),
-                )
-                .or(
-                    faer::linalg::lu::partial_pivoting::inverse::inverse_scratch::<usize, c64>(
-                        n,
-                        faer::Par::Seq,
-                    ),
-                ),
-            ),
-            shift: vec![ZERO; n],
-            sym: SymmetricInverse::new(n),
-            fallbacks: 0,
-        };
+        let mut sc = SetupScratch::sized(n, 0);
+        sc.a = r_hat.clone();
+        sc.shift = vec![ZERO; n];
         let m = cell_matrix(&mut sc, &s).expect("invertible");
         assert_eq!(sc.fallbacks, 1);
         let inv = Mat::from_fn(n, n, c).partial_piv_lu().inverse();

@@ -208,6 +208,8 @@ struct Dims {
     f0: f64,
     /// Highest irregularity harmonic order.
     max_order: f64,
+    /// Spacing of the preconditioner's comb windows (floating slabs per span).
+    comb: Option<usize>,
     has_girder: bool,
     /// Support points of all slabs (girder loads under a slab layer).
     n_a: f64,
@@ -317,6 +319,7 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
         width,
         f0,
         max_order,
+        comb: precond::comb(super::slabs_per_span(design), design.fasteners_per_cell()),
         has_girder,
         n_a,
         nf,
@@ -426,10 +429,13 @@ fn phases(m: &Dims) -> Vec<(&'static str, Vec<MemoryPart>)> {
     // (kept through the solve).
     let (n_win, e_win, n_single) = precond::windows(m.k as usize, m.max_order as usize);
     let (n_win, dim_win) = (n_win as f64, j * e_win as f64);
+    let (n_comb, e_comb, n_sub) = precond::comb_windows(m.k as usize, m.max_order as usize, m.comb);
+    let dim_comb = j * e_comb as f64;
     let inv = part(
-        "preconditioner windows (one factored J·E × J·E block per window of harmonics, J × J above the windows)",
+        "preconditioner windows (one factored J·E × J·E block per window of harmonics, J × J above the windows; the comb windows of a floating-slab track)",
         n_win * (mat(dim_win, dim_win) + 2.0 * rvec(dim_win))
-            + n_single as f64 * (mat(j, j) + 2.0 * rvec(j)),
+            + n_comb as f64 * (mat(dim_comb, dim_comb) + 2.0 * rvec(dim_comb))
+            + (n_single + n_sub) as f64 * (mat(j, j) + 2.0 * rvec(j)),
     );
     let blocks = 4.0 * t;
     let e2 = (e_win * e_win) as f64;
@@ -571,13 +577,25 @@ fn work(m: &Dims) -> Work {
     let (n_win, e_win, n_single) = (n_win as f64, e_win as f64, n_single as f64);
     let near = (2.0 * precond::BETA_FRACTION * n + 1.0).min(m.width);
     let dim_win = m.j * e_win;
-    let precond = m.points * (m.width + near * e_win) * m.nd
+    // The comb windows: per point the teeth of each residue near β = 0, a window of `E_c`
+    // teeth each, and the subtracted single-harmonic blocks.
+    let (n_comb, e_comb, n_sub) = precond::comb_windows(m.k as usize, m.max_order as usize, m.comb);
+    let (n_comb, e_comb, n_sub) = (n_comb as f64, e_comb as f64, n_sub as f64);
+    let near_comb = if m.comb.is_some() {
+        (2.0 * precond::COMB_BETA * n + 1.0).min(m.width)
+    } else {
+        0.0
+    };
+    let dim_comb = m.j * e_comb;
+    let precond = m.points * (m.width + near * e_win + near_comb * e_comb) * m.nd
         + n_win * dim_win.powi(3) / 3.0
-        + n_single * m.j.powi(3) / 3.0;
+        + n_comb * dim_comb.powi(3) / 3.0
+        + (n_single + n_sub) * m.j.powi(3) / 3.0;
     let setup = sat(m.points * per_point_setup + precond);
     let per_iteration = sat(m.points * (n * n + 2.0 * m.j * m.width + m.width)
         + n_win * dim_win * dim_win
-        + n_single * m.j * m.j);
+        + n_comb * dim_comb * dim_comb
+        + (n_single + n_sub) * m.j * m.j);
     let hist = m.hist;
     let passage = sat(m.points * (n * n + 2.0 * n * log_n + N_OBS as f64 * n)
         + (n + 6.0 + PROFILE as f64) * hist * hist.log2());

@@ -194,6 +194,14 @@ fn in_pool<T: Send>(par: Par, f: impl FnOnce() -> T + Send) -> T {
     }
 }
 
+/// The floating slabs per span of a design with a slab layer.
+pub(crate) fn slabs_per_span(design: &Design) -> Option<usize> {
+    design
+        .slab
+        .filter(|_| design.has_slab_layer())
+        .map(|s| s.count)
+}
+
 /// Everything the irregularity cases of one design share.
 struct Setup<'d> {
     design: &'d Design,
@@ -242,7 +250,8 @@ impl<'d> Setup<'d> {
             elapsed: clock.elapsed().as_secs_f64(),
         });
         let compliance = wheels::WheelCompliance::new(design, grid.omega0, grid.k_max)?;
-        let pre = precond::BlockPreconditioner::new(&grid, &tables, &points, &|k, j, l| {
+        let comb = precond::comb(slabs_per_span(design), grid.n);
+        let pre = precond::BlockPreconditioner::new(&grid, &tables, &points, comb, &|k, j, l| {
             compliance.get(k, j, l)
         });
         emit(SolveEvent::Preconditioner {

@@ -1,16 +1,29 @@
-//! Preconditioner of the wheel-force system: overlapping windows of consecutive harmonics, each
-//! a dense block over all wheels and the window's harmonics (restricted additive Schwarz).
+//! Preconditioner of the wheel-force system: overlapping windows of harmonics, each a dense
+//! block over all wheels and the window's harmonics (restricted additive Schwarz).
 //!
 //! Block `(k, m)` of a window holds the mean receptances between harmonics `k` and `m` of all
 //! wheel pairs, `Σ_ω c_km(ω)·e^{iω(s_l − s_j)/c}·e^{i2π(k·s_j − m·s_l)/L}` (and the mirrored
 //! `−k, −m` term), plus the wheel and contact compliance on `k = m` (for sprung cars the 4×4
 //! car blocks). It carries the full wheel–wheel dynamic coupling of each harmonic and the
-//! parametric coupling between neighbouring harmonics (span and slab passing, which couple `k`
-//! with `k ± 1, ±2, …`); the coupling beyond a window and the mirror coupling between `k` and
-//! `−m` are left to the Krylov iteration. The self terms `k = m` are summed over the whole band,
-//! as the operator has them; the coupling between different harmonics only over the harmonics
-//! within `|β_k| ≤` [`BETA_FRACTION`]`·2π/d` of each ω: the free-rail receptance `Ĝ_k` falls as
-//! `β⁻⁴`, so the rest adds little to the blocks (method.md §4).
+//! parametric coupling between the window's harmonics; the coupling beyond a window and the
+//! mirror coupling between `k` and `−m` are left to the Krylov iteration. The self terms
+//! `k = m` are summed over the whole band, as the operator has them; the coupling between
+//! different harmonics only over the harmonics within `|β_k| ≤ β_f·2π/d` of each ω: the
+//! free-rail receptance `Ĝ_k` falls as `β⁻⁴`, so the rest adds little to the blocks
+//! (method.md §4).
+//!
+//! Two families of windows:
+//!
+//! - **Contiguous** windows of consecutive harmonics carry the span passing, which couples `k`
+//!   with `k ± 1, ±2, …` (the girder and bearings vary along the span).
+//! - **Comb** windows, for a track of `n_s` floating slabs per span, carry the slab passing,
+//!   which couples `k` with `k ± n_s, ±2n_s, …`: each window holds harmonics of one residue
+//!   modulo `n_s`.
+//!
+//! With both, the preconditioner is `M⁻¹ = M_c⁻¹ + M_s⁻¹ − D⁻¹` on the harmonics the comb
+//! windows keep, `D` the single-harmonic `J×J` blocks: inclusion–exclusion, which is exact when
+//! the operator's coupling lies within either family's windows alone, and right to first order
+//! in the coupling when it lies in both.
 
 use std::f64::consts::PI;
 
@@ -54,32 +67,147 @@ pub(crate) fn windows(k_max: usize, max_order: usize) -> (usize, usize, usize) {
     )
 }
 
-/// One window: harmonics `lo..lo + len` (1-based), of which `core` (a range of them) is kept.
+/// Harmonics of one residue (teeth) each comb window keeps.
+pub(crate) const COMB_CORE: usize = 4;
+/// Teeth a comb window adds on each side of its core.
+pub(crate) const COMB_OVERLAP: usize = 2;
+/// The comb windows' coupling is summed over the harmonics with `|β_k| ≤ COMB_BETA·2π/d`:
+/// wider than the contiguous windows' band, since their harmonics lie `n_s` apart.
+pub(crate) const COMB_BETA: f64 = 0.25;
+
+/// The spacing `n_s` of the comb windows for a track of `slabs` floating slabs per span and `n`
+/// fasteners per span: `None` without a slab layer, for one slab per span (the span passing
+/// is then the slab passing), and for slabs so short that two harmonics `n_s` apart never lie in
+/// the coupling band together (sleepers: the slab passing is the fastener passing, whose
+/// coupling is weak, method.md §4).
+pub(crate) fn comb(slabs: Option<usize>, n: usize) -> Option<usize> {
+    slabs.filter(|&n_s| n_s >= 2 && n_s as f64 <= COMB_BETA * n as f64)
+}
+
+/// Comb windows, teeth per window (at most) and single-harmonic blocks subtracted, for `K`
+/// harmonics, the highest irregularity order and the comb spacing (the cost model's count of
+/// what [`BlockPreconditioner::new`] builds).
+pub(crate) fn comb_windows(
+    k_max: usize,
+    max_order: usize,
+    n_s: Option<usize>,
+) -> (usize, usize, usize) {
+    let Some(n_s) = n_s else {
+        return (0, 0, 0);
+    };
+    let k_win = windowed(k_max, max_order);
+    let cores: usize = (1..=n_s.min(k_win))
+        .map(|r| ((k_win - r) / n_s + 1).div_ceil(COMB_CORE))
+        .sum();
+    let teeth = (k_max / n_s + 1).min(COMB_CORE + 2 * COMB_OVERLAP);
+    (cores, teeth, k_win)
+}
+
+/// A window's harmonics (1-based, ascending) and the positions among them it keeps.
+struct Span {
+    hs: Vec<usize>,
+    core: Vec<usize>,
+}
+
+/// Contiguous windows: cores of [`CORE`] harmonics up to `k_win`, each extended by
+/// [`OVERLAP`] on each side, then one single-harmonic block per harmonic above.
+fn contiguous_spans(k_max: usize, k_win: usize) -> Vec<Span> {
+    let mut spans = Vec::new();
+    let mut start = 1;
+    while start <= k_win {
+        let end = (start + CORE - 1).min(k_win);
+        let lo = start.saturating_sub(OVERLAP).max(1);
+        let hi = (end + OVERLAP).min(k_max);
+        spans.push(Span {
+            hs: (lo..=hi).collect(),
+            core: (start - lo..end - lo + 1).collect(),
+        });
+        start = end + 1;
+    }
+    spans.extend(single_spans(k_win + 1..=k_max));
+    spans
+}
+
+/// Comb windows: for every residue `r` modulo `n_s`, the teeth `r, r + n_s, …` up to `k_win`
+/// in cores of [`COMB_CORE`], each extended by [`COMB_OVERLAP`] teeth (up to `K`) on each side.
+fn comb_spans(k_max: usize, k_win: usize, n_s: usize) -> Vec<Span> {
+    let mut spans = Vec::new();
+    for r in 1..=n_s.min(k_win) {
+        let teeth: Vec<usize> = (r..=k_max).step_by(n_s).collect();
+        let kept = teeth.partition_point(|&t| t <= k_win);
+        let mut start = 0;
+        while start < kept {
+            let end = (start + COMB_CORE).min(kept);
+            let lo = start.saturating_sub(COMB_OVERLAP);
+            let hi = (end + COMB_OVERLAP).min(teeth.len());
+            spans.push(Span {
+                hs: teeth[lo..hi].to_vec(),
+                core: (start - lo..end - lo).collect(),
+            });
+            start = end;
+        }
+    }
+    spans
+}
+
+fn single_spans(ks: std::ops::RangeInclusive<usize>) -> impl Iterator<Item = Span> {
+    ks.map(|k| Span {
+        hs: vec![k],
+        core: vec![0],
+    })
+}
+
+/// One factored window.
 struct Window {
-    lo: usize,
-    len: usize,
-    core: std::ops::Range<usize>,
+    /// The window's harmonics (1-based, ascending).
+    hs: Vec<usize>,
+    /// Positions in `hs` of the harmonics the window keeps.
+    core: Vec<usize>,
     lu: Lu,
+}
+
+impl Window {
+    /// Solves the window's block for the residual `x` (layout `x[j·K + k − 1]`) on its
+    /// harmonics: the solution on its core, `a·J + j` for the `a`-th kept harmonic.
+    fn solve(&self, x: &[c64], j_n: usize, k_n: usize) -> Vec<c64> {
+        let rhs = Mat::<c64>::from_fn(self.hs.len() * j_n, 1, |i, _| {
+            let (a, j) = (i / j_n, i % j_n);
+            x[j * k_n + self.hs[a] - 1]
+        });
+        let y = self.lu.solve(&rhs);
+        self.core
+            .iter()
+            .flat_map(|&a| (0..j_n).map(move |j| (a, j)))
+            .map(|(a, j)| y[(a * j_n + j, 0)])
+            .collect()
+    }
 }
 
 /// The factored windows.
 pub(crate) struct BlockPreconditioner {
     wheels: usize,
     k_max: usize,
+    /// The contiguous windows, whose cores cover every harmonic once.
     windows: Vec<Window>,
+    /// The comb windows, whose cores cover the harmonics up to `k_win` once (empty without a
+    /// comb).
+    comb: Vec<Window>,
+    /// The single-harmonic blocks of the harmonics the comb windows keep, subtracted.
+    singles: Vec<Window>,
 }
 
 impl BlockPreconditioner {
     /// Builds the windows; `compliance(k, j, l)` is the wheel side's compliance between wheels
     /// `j` and `l` at harmonic `k` (`g_k + 1/k_H` on the diagonal for unsprung wheels, a car's
-    /// 4×4 receptance plus `1/k_H` for sprung ones), `None` where it is zero.
+    /// 4×4 receptance plus `1/k_H` for sprung ones), `None` where it is zero; `comb` is the
+    /// spacing `n_s` of the comb windows ([`comb`]).
     pub(crate) fn new(
         grid: &Grid,
         tables: &Tables,
         points: &[Point],
+        comb: Option<usize>,
         compliance: &(dyn Fn(usize, usize, usize) -> Option<c64> + Sync),
     ) -> Self {
-        let (core_n, overlap) = (CORE, OVERLAP);
         let s = &tables.offsets;
         let j_n = s.len();
         // Distinct separations Δ = s_l − s_j.
@@ -142,34 +270,40 @@ impl BlockPreconditioner {
                 *a += v;
             }
         }
-        // Windows: cores of `core_n` harmonics, extended by `overlap` on each side.
         let k_win = windowed(kk, grid.max_order);
-        let mut spans = Vec::new();
-        let mut start = 1;
-        while start <= k_win {
-            let end = (start + core_n - 1).min(k_win);
-            let lo = start.saturating_sub(overlap).max(1);
-            let hi = (end + overlap).min(kk);
-            spans.push((lo, hi - lo + 1, (start - lo)..(end - lo + 1)));
-            start = end + 1;
-        }
-        spans.extend((k_win + 1..=kk).map(|k| (k, 1, 0..1)));
-        // Only points whose harmonics near β = 0 reach a window's couple harmonics (the points
-        // are in ascending ω).
-        let reach = (k_win + overlap) as f64 + BETA_FRACTION * grid.n as f64 + 1.0;
-        let points = &points[..points.partition_point(|p| p.omega / grid.omega0 <= reach)];
-        // Each point's harmonics near β = 0 (signed, inside its band).
-        let half = BETA_FRACTION * grid.n as f64;
-        let near: Vec<(i64, i64)> = points
+        let families = [
+            (contiguous_spans(kk, k_win), BETA_FRACTION),
+            match comb {
+                Some(n_s) => (comb_spans(kk, k_win, n_s), COMB_BETA),
+                None => (Vec::new(), COMB_BETA),
+            },
+            match comb {
+                Some(_) => (single_spans(1..=k_win).collect(), 0.0),
+                None => (Vec::new(), 0.0),
+            },
+        ];
+        // The highest harmonic any window couples: only points whose harmonics near β = 0
+        // reach it take part in the coupling sums (the points are in ascending ω).
+        let reach = |spans: &[Span], beta: f64| {
+            let top = spans
+                .iter()
+                .filter(|w| w.hs.len() > 1)
+                .filter_map(|w| w.hs.last())
+                .max()
+                .copied()
+                .unwrap_or(0);
+            top as f64 + beta * grid.n as f64 + 1.0
+        };
+        let reached = |spans: &[Span], beta: f64| {
+            let r = reach(spans, beta);
+            points.partition_point(|p| p.omega / grid.omega0 <= r)
+        };
+        let n_phase = families
             .iter()
-            .map(|pt| {
-                let centre = pt.omega / grid.omega0;
-                let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
-                let hi = ((centre + half).floor() as i64).min(pt.m_hi);
-                (lo, hi)
-            })
-            .collect();
-        let phases: Vec<Vec<c64>> = points
+            .map(|(spans, beta)| reached(spans, *beta))
+            .max()
+            .unwrap_or(0);
+        let phases: Vec<Vec<c64>> = points[..n_phase]
             .par_iter()
             .map(|pt| {
                 deltas
@@ -178,117 +312,220 @@ impl BlockPreconditioner {
                     .collect()
             })
             .collect();
-        // One work item per window, each summing over all points in order: the blocks do not
-        // depend on the thread count.
-        let windows = spans
-            .into_par_iter()
-            .map(|(lo, len, core)| {
-                let (lo_i, hi_i) = (lo as i64, (lo + len - 1) as i64);
-                // acc[sign][(a·len + b)·nd + Δ] for the slot pairs (±k, ±m).
-                let mut acc = [vec![ZERO; len * len * nd], vec![ZERO; len * len * nd]];
-                let mut ks = Vec::with_capacity(len);
-                let mut terms = vec![ZERO; len * len];
-                // A single harmonic has no coupling to sum.
-                let coupled = if len > 1 { points.len() } else { 0 };
-                for ((pt, &(nlo, nhi)), e) in points.iter().zip(&near).zip(&phases).take(coupled) {
-                    if nlo > nhi {
-                        continue;
-                    }
-                    for (sign, acc) in [1i64, -1].into_iter().zip(acc.iter_mut()) {
-                        // The window's harmonics whose slot `sign·k` lies near β = 0 here.
-                        let clip = |lo: i64, hi: i64| {
-                            if sign > 0 {
-                                (lo.max(lo_i), hi.min(hi_i))
-                            } else {
-                                ((-hi).max(lo_i), (-lo).min(hi_i))
-                            }
-                        };
-                        let (n0, n1) = clip(nlo, nhi);
-                        if n0 > n1 {
-                            continue;
-                        }
-                        ks.clear();
-                        ks.extend((n0..=n1).map(|k| sign * k));
-                        let m = ks.len();
-                        coupling_terms(grid, pt, &ks, &mut terms[..m * m]);
-                        let off = (n0 - lo_i) as usize;
-                        for a in 0..m {
-                            for b in 0..m {
-                                if a != b {
-                                    let at = ((off + a) * len + off + b) * nd;
-                                    let t = terms[a * m + b];
-                                    for (v, ed) in acc[at..at + nd].iter_mut().zip(e) {
-                                        *v += t * ed;
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
-                let dim = len * j_n;
-                // e^{i2πk·s_j/L} for the window's harmonics, `a·J + j`.
-                let wheel: Vec<c64> = (0..len)
-                    .flat_map(|a| {
-                        s.iter().map(move |&sj| {
-                            c64::from_polar(1.0, 2.0 * PI * (lo + a) as f64 * sj / grid.span)
+        let [windows, comb, singles] = families.map(|(spans, beta)| {
+            let points = &points[..reached(&spans, beta)];
+            // Each point's harmonics near β = 0 (signed, inside its band).
+            let half = beta * grid.n as f64;
+            let near: Vec<(i64, i64)> = points
+                .iter()
+                .map(|pt| {
+                    let centre = pt.omega / grid.omega0;
+                    let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
+                    let hi = ((centre + half).floor() as i64).min(pt.m_hi);
+                    (lo, hi)
+                })
+                .collect();
+            // One work item per window, each summing over all points in order: the blocks do
+            // not depend on the thread count.
+            spans
+                .into_par_iter()
+                .map(|span| {
+                    let acc = coupling_sums(grid, points, &near, &phases, &span.hs, nd);
+                    let len = span.hs.len();
+                    let dim = len * j_n;
+                    // e^{i2πk·s_j/L} for the window's harmonics, `a·J + j`.
+                    let wheel: Vec<c64> = span
+                        .hs
+                        .iter()
+                        .flat_map(|&h| {
+                            s.iter().map(move |&sj| {
+                                c64::from_polar(1.0, 2.0 * PI * h as f64 * sj / grid.span)
+                            })
                         })
-                    })
-                    .collect();
-                let mut c = Mat::<c64>::zeros(dim, dim);
-                for a in 0..len {
-                    for b in 0..len {
-                        let at = (a * len + b) * nd;
-                        for j in 0..j_n {
-                            for l in 0..j_n {
-                                let di = index[j * j_n + l];
-                                let ph = wheel[a * j_n + j] * wheel[b * j_n + l].conj();
-                                let mut v =
-                                    acc[0][at + di] * ph + (acc[1][at + di] * ph.conj()).conj();
-                                if a == b {
-                                    let k = lo + a;
-                                    v += diag[(kk + k) * nd + di] * ph
-                                        + (diag[(kk - k) * nd + di] * ph.conj()).conj();
-                                    if let Some(w) = compliance(lo + a, j, l) {
-                                        v += w;
+                        .collect();
+                    let mut c = Mat::<c64>::zeros(dim, dim);
+                    for a in 0..len {
+                        for b in 0..len {
+                            let at = (a * len + b) * nd;
+                            for j in 0..j_n {
+                                for l in 0..j_n {
+                                    let di = index[j * j_n + l];
+                                    let ph = wheel[a * j_n + j] * wheel[b * j_n + l].conj();
+                                    let mut v =
+                                        acc[0][at + di] * ph + (acc[1][at + di] * ph.conj()).conj();
+                                    if a == b {
+                                        let k = span.hs[a];
+                                        v += diag[(kk + k) * nd + di] * ph
+                                            + (diag[(kk - k) * nd + di] * ph.conj()).conj();
+                                        if let Some(w) = compliance(k, j, l) {
+                                            v += w;
+                                        }
                                     }
+                                    c[(a * j_n + j, b * j_n + l)] = v;
                                 }
-                                c[(a * j_n + j, b * j_n + l)] = v;
                             }
                         }
                     }
-                }
-                Window {
-                    lo,
-                    len,
-                    core,
-                    lu: Lu::new(c),
-                }
-            })
-            .collect();
+                    Window {
+                        hs: span.hs,
+                        core: span.core,
+                        lu: Lu::new(c),
+                    }
+                })
+                .collect::<Vec<_>>()
+        });
         BlockPreconditioner {
             wheels: j_n,
             k_max: kk,
             windows,
+            comb,
+            singles,
         }
     }
 
     /// Applies the windows to `x` (layout `x[j·K + k − 1]`): each window solves its block for
-    /// the residual on its harmonics and keeps the result on its core.
+    /// the residual on its harmonics and keeps the result on its core; with a comb, the comb
+    /// windows' results are added and the single-harmonic blocks' subtracted.
     pub(crate) fn apply(&self, x: &[c64]) -> Vec<c64> {
         let (j_n, k_n) = (self.wheels, self.k_max);
+        let families = [
+            (&self.windows, 1.0),
+            (&self.comb, 1.0),
+            (&self.singles, -1.0),
+        ];
+        // The windows are solved side by side and their results added in a fixed order, so the
+        // sum does not depend on the thread count.
+        let solved: Vec<(&Window, f64, Vec<c64>)> = families
+            .into_iter()
+            .flat_map(|(ws, sign)| ws.iter().map(move |w| (w, sign)))
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|(w, sign)| (w, sign, w.solve(x, j_n, k_n)))
+            .collect();
         let mut out = vec![ZERO; x.len()];
-        for w in &self.windows {
-            let rhs = Mat::<c64>::from_fn(w.len * j_n, 1, |i, _| {
-                let (a, j) = (i / j_n, i % j_n);
-                x[j * k_n + w.lo + a - 1]
-            });
-            let y = w.lu.solve(&rhs);
-            for a in w.core.clone() {
+        for (w, sign, y) in solved {
+            for (i, &a) in w.core.iter().enumerate() {
                 for j in 0..j_n {
-                    out[j * k_n + w.lo + a - 1] = y[(a * j_n + j, 0)];
+                    out[j * k_n + w.hs[a] - 1] += sign * y[i * j_n + j];
                 }
             }
         }
         out
+    }
+}
+
+/// The coupling sums of one window: `acc[sign][(a·len + b)·nd + Δ]` for the slot pairs
+/// `(±k, ±m)`, `k = hs[a] ≠ m = hs[b]`, over the points where both lie near β = 0.
+fn coupling_sums(
+    grid: &Grid,
+    points: &[Point],
+    near: &[(i64, i64)],
+    phases: &[Vec<c64>],
+    hs: &[usize],
+    nd: usize,
+) -> [Vec<c64>; 2] {
+    let len = hs.len();
+    let mut acc = [vec![ZERO; len * len * nd], vec![ZERO; len * len * nd]];
+    // A single harmonic has no coupling to sum.
+    if len < 2 {
+        return acc;
+    }
+    let mut ks = Vec::with_capacity(len);
+    let mut at_k = Vec::with_capacity(len);
+    let mut terms = vec![ZERO; len * len];
+    for ((pt, &(nlo, nhi)), e) in points.iter().zip(near).zip(phases) {
+        if nlo > nhi {
+            continue;
+        }
+        for (sign, acc) in [1i64, -1].into_iter().zip(acc.iter_mut()) {
+            // The window's harmonics whose slot `sign·k` lies near β = 0 here.
+            ks.clear();
+            at_k.clear();
+            for (a, &h) in hs.iter().enumerate() {
+                let k = sign * h as i64;
+                if (nlo..=nhi).contains(&k) {
+                    ks.push(k);
+                    at_k.push(a);
+                }
+            }
+            let m = ks.len();
+            if m < 2 {
+                continue;
+            }
+            coupling_terms(grid, pt, &ks, &mut terms[..m * m]);
+            for a in 0..m {
+                for b in 0..m {
+                    if a != b {
+                        let at = (at_k[a] * len + at_k[b]) * nd;
+                        let t = terms[a * m + b];
+                        for (v, ed) in acc[at..at + nd].iter_mut().zip(e) {
+                            *v += t * ed;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The harmonics each family keeps, with multiplicity.
+    fn kept(spans: &[Span]) -> Vec<usize> {
+        let mut k: Vec<usize> = spans
+            .iter()
+            .flat_map(|s| s.core.iter().map(|&a| s.hs[a]))
+            .collect();
+        k.sort_unstable();
+        k
+    }
+
+    /// The contiguous cores cover every harmonic once and the comb cores every harmonic up to
+    /// `k_win` once; a comb window is one residue in steps of `n_s` and holds its core's
+    /// neighbouring teeth; the cost model counts what is built.
+    #[test]
+    fn window_families_cover_each_harmonic_once() {
+        for (k_max, max_order, n_s) in [
+            (209, 63, 6),
+            (209, 63, 7),
+            (1253, 63, 6),
+            (30, 40, 7),
+            (5, 1, 6),
+        ] {
+            let k_win = windowed(k_max, max_order);
+            let contiguous = contiguous_spans(k_max, k_win);
+            assert_eq!(kept(&contiguous), (1..=k_max).collect::<Vec<_>>());
+            for s in &contiguous {
+                assert!(s.hs.windows(2).all(|w| w[1] == w[0] + 1));
+                assert!(s.hs.len() <= CORE + 2 * OVERLAP);
+            }
+            let comb = comb_spans(k_max, k_win, n_s);
+            assert_eq!(kept(&comb), (1..=k_win).collect::<Vec<_>>());
+            for s in &comb {
+                assert!(s.hs.windows(2).all(|w| w[1] == w[0] + n_s));
+                assert!(*s.hs.last().unwrap() <= k_max);
+                let (first, last) = (s.core[0], *s.core.last().unwrap());
+                assert_eq!(first, COMB_OVERLAP.min(s.hs[first].div_ceil(n_s) - 1));
+                assert!(s.hs.len() - 1 - last <= COMB_OVERLAP);
+            }
+            let (n_comb, teeth, subtracted) = comb_windows(k_max, max_order, Some(n_s));
+            assert_eq!(n_comb, comb.len());
+            assert_eq!(teeth, comb.iter().map(|s| s.hs.len()).max().unwrap());
+            assert_eq!(subtracted, k_win);
+            assert_eq!(comb_windows(k_max, max_order, None), (0, 0, 0));
+        }
+    }
+
+    /// Comb windows only where the slab passing couples harmonics inside the coupling band.
+    #[test]
+    fn comb_only_for_several_slabs_a_span() {
+        assert_eq!(comb(Some(6), 60), Some(6));
+        assert_eq!(comb(Some(7), 56), Some(7));
+        assert_eq!(comb(Some(1), 60), None, "one slab a span: the span passing");
+        assert_eq!(comb(Some(60), 60), None, "sleepers: the fastener passing");
+        assert_eq!(comb(None, 60), None, "no slab layer");
     }
 }

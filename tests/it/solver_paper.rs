@@ -367,18 +367,30 @@ fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
     }
 }
 
-/// The windowed preconditioner carries the coupling between neighbouring harmonics (method.md
-/// §4): the paper's DBB reaches the true relative residual 10⁻⁷ in at most 6 directions (4
-/// measured; 12 with per-harmonic blocks alone), and the floating-slab presets in no more than
-/// the 11 and 10 they took with per-harmonic blocks.
+/// The windowed preconditioner carries the coupling between neighbouring harmonics and, with
+/// its comb windows, the slab passing (method.md §4): the paper's DBB reaches the true relative
+/// residual 10⁻⁷ in at most 6 directions (5 measured; 12 with per-harmonic blocks alone), and
+/// the floating-slab presets at 120 and 80 km/h in at most 7 (5–6 measured; 10–13 with
+/// contiguous windows alone).
 #[test]
 fn wheel_solve_directions() {
-    for (name, most) in [("dbb", 6), ("rpfs", 11), ("ssfs", 10)] {
+    for (name, most) in [("dbb", 6), ("rpfs", 7), ("ssfs", 7)] {
         let info = &solved(name).info;
         assert!(info.residual <= 1e-7, "{name}: residual {}", info.residual);
         assert!(
             info.iterations <= most,
             "{name}: {} directions, expected at most {most}",
+            info.iterations
+        );
+    }
+    for name in ["rpfs", "ssfs"] {
+        let mut d = preset(name);
+        d.train.speed = 80.0 / 3.6;
+        let info = solve(&d).unwrap().info;
+        assert!(info.residual <= 1e-7, "{name}: residual {}", info.residual);
+        assert!(
+            info.iterations <= 7,
+            "{name} at 80 km/h: {} directions, expected at most 7",
             info.iterations
         );
     }

@@ -587,7 +587,8 @@ fn work(m: &Dims) -> Work {
         0.0
     };
     let dim_comb = m.j * e_comb;
-    let precond = m.points * (m.width + near * e_win + near_comb * e_comb) * m.nd
+    let near_self = (2.0 * precond::SELF_BETA * n + 1.0).min(m.width);
+    let precond = m.points * (near_self + near * e_win + near_comb * e_comb) * m.nd
         + n_win * dim_win.powi(3) / 3.0
         + n_comb * dim_comb.powi(3) / 3.0
         + (n_single + n_sub) * m.j.powi(3) / 3.0;

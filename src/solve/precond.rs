@@ -7,10 +7,9 @@
 //! car blocks). It carries the full wheel–wheel dynamic coupling of each harmonic and the
 //! parametric coupling between the window's harmonics; the coupling beyond a window and the
 //! mirror coupling between `k` and `−m` are left to the Krylov iteration. The self terms
-//! `k = m` are summed over the whole band, as the operator has them; the coupling between
-//! different harmonics only over the harmonics within `|β_k| ≤ β_f·2π/d` of each ω: the
-//! free-rail receptance `Ĝ_k` falls as `β⁻⁴`, so the rest adds little to the blocks
-//! (method.md §4).
+//! `k = m` are summed over the harmonics within `|β_k| ≤` [`SELF_BETA`]`·2π/d` of each ω, the
+//! coupling between different harmonics over those within `|β_k| ≤ β_f·2π/d`: the free-rail
+//! receptance `Ĝ_k` falls as `β⁻⁴`, so the rest adds little to the blocks (method.md §4).
 //!
 //! Two families of windows:
 //!
@@ -42,8 +41,11 @@ pub(crate) const CORE: usize = 8;
 /// Harmonics a window adds on each side of its core.
 pub(crate) const OVERLAP: usize = 2;
 /// The coupling between different harmonics is summed over the harmonics with
-/// `|β_k| ≤ BETA_FRACTION·2π/d` at each ω (the self terms over the whole band).
+/// `|β_k| ≤ BETA_FRACTION·2π/d` at each ω.
 pub(crate) const BETA_FRACTION: f64 = 0.15;
+/// The self terms are summed over the harmonics with `|β_k| ≤ SELF_BETA·2π/d` at each ω (a
+/// third of the default band `3·2π/d`).
+pub(crate) const SELF_BETA: f64 = 1.0;
 
 /// The highest harmonic that lies in a window: twice the highest irregularity order plus a
 /// core, at most `K`. The wheel forces and their coupling are strongest around the excited
@@ -226,7 +228,7 @@ impl BlockPreconditioner {
         let nd = deltas.len();
         let kk = grid.k_max;
         let slots = grid.slots();
-        // The self terms of every harmonic slot over the whole band, as the operator has them:
+        // The self terms of every harmonic slot over the harmonics near β = 0 of each point:
         // fixed chunks of points reduced in order, so the sums do not depend on the thread
         // count.
         // Each chunk's partial sums cover only the slots of its points' bands.
@@ -251,7 +253,12 @@ impl BlockPreconditioner {
                         *ed = c64::from_polar(1.0, pt.omega * d / grid.c);
                     }
                     self_receptance_terms(grid, pt, &mut g, &mut rho);
-                    for k in pt.m_lo..=pt.m_hi {
+                    // The slots near β = 0 (the rest of the band adds `Ĝ_k/c ∝ β⁻⁴`).
+                    let centre = pt.omega / grid.omega0;
+                    let half = SELF_BETA * grid.n as f64;
+                    let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
+                    let hi = ((centre + half).floor() as i64).min(pt.m_hi);
+                    for k in lo..=hi {
                         let slot = (k + kk) as usize;
                         let r = rho[slot];
                         let at = slot - first;

@@ -57,14 +57,14 @@ pub(crate) struct SymmetricInverse {
     /// `L` (strictly below the diagonal), then `P·C·Pᵀ`.
     ar: Vec<f64>,
     ai: Vec<f64>,
-    /// Column-major, upper triangle used (zeros below it): `V = L⁻ᵀ`; the strict upper
-    /// triangle of `R̂` transposed while loading.
+    /// Column-major, upper triangle used (zeros below it): `V = L⁻ᵀ`.
     vr: Vec<f64>,
     vi: Vec<f64>,
     /// The pivots `D` and their inverses.
     pivots: Vec<c64>,
     d: Vec<c64>,
-    /// `perm[k]`: the row of `B` at position `k`; `pos` its inverse.
+    /// `perm[k]`: the row of `B` at position `k` (set by [`Self::load`], then by the pivoting);
+    /// `pos` its inverse.
     perm: Vec<usize>,
     pos: Vec<usize>,
     /// `(|L|·|D|·|L|ᵀ)_ii` accumulated, in the permuted order.
@@ -125,27 +125,36 @@ impl SymmetricInverse {
 
     /// Loads `B = Sᴴ·R̂·S + diag(shift)` with `s` the phases `s_k = e^{iπk/N}` of
     /// [`super::cellmat::symmetrising_phases`] (`s̄_i·s_j = s̄_{i−j}` for `i ≥ j`): the mean of
-    /// the two halves of `Sᴴ·R̂·S`. Returns the largest difference of the two halves relative to
-    /// the largest entry of `R̂` (the symmetry that the factorisation relies on: the diagonal
-    /// shift is symmetric by itself).
+    /// the two halves of `Sᴴ·R̂·S`, stored in the order of decreasing modulus of the diagonal.
+    /// Returns the largest difference of the two halves relative to the largest entry of `R̂`
+    /// (the symmetry that the factorisation relies on: the diagonal shift is symmetric by
+    /// itself).
+    ///
+    /// The order is the one the diagonal pivoting would choose if the elimination left the
+    /// diagonal's order unchanged, which it nearly does on a diagonally dominant cell, so the
+    /// factorisation rarely swaps. It chooses the same pivots in any storage order (the largest
+    /// remaining modulus, unless two are exactly equal) and computes every entry by the same
+    /// operations, so the order changes no result.
     pub(crate) fn load(&mut self, r_hat: &Mat<c64>, shift: &[c64], s: &[c64]) -> f64 {
         let (n, np) = (self.n, self.np);
-        // The strict upper triangle transposed (v[j·np + i] = R̂_ji for i > j), as scratch.
-        for i in 0..n {
-            for (j, v) in r_hat.col_as_slice(i)[..i].iter().enumerate() {
-                self.vr[j * np + i] = v.re;
-                self.vi[j * np + i] = v.im;
-            }
+        for (k, v) in self.diag.iter_mut().enumerate() {
+            *v = r_hat.col_as_slice(k)[k] + shift[k];
         }
+        let diag = &self.diag;
+        self.perm.sort_unstable_by(|&a, &b| {
+            diag[b]
+                .norm_sqr()
+                .total_cmp(&diag[a].norm_sqr())
+                .then(a.cmp(&b))
+        });
         // The lower half of B into a; the scales: the largest entry of the lower half (the two
         // halves agree to the asymmetry measured).
         let (mut lr, mut asym, mut lb) = (0.0f64, 0.0f64, 0.0f64);
         for j in 0..n {
-            let col = r_hat.col_as_slice(j);
-            let v = col[j];
+            let b = self.perm[j];
+            let v = r_hat.col_as_slice(b)[b];
             lr = lr.max(v.norm_sqr());
-            let v = v + shift[j];
-            lb = lb.max(v.norm_sqr());
+            lb = lb.max(self.diag[b].norm_sqr());
             let (br, bi) = (
                 &mut self.ar[j * np..(j + 1) * np],
                 &mut self.ai[j * np..(j + 1) * np],
@@ -154,23 +163,17 @@ impl SymmetricInverse {
             // last point, unused).
             br[round_down(j)..j].fill(0.0);
             bi[round_down(j)..j].fill(0.0);
-            br[j] = v.re;
-            bi[j] = v.im;
-            let (ur, ui) = (
-                &self.vr[j * np + j + 1..j * np + n],
-                &self.vi[j * np + j + 1..j * np + n],
-            );
+            (br[j], bi[j]) = (self.diag[b].re, self.diag[b].im);
             let (mut col_lr, mut col_asym) = (0.0f64, 0.0f64);
-            for (((((yr, yi), &l), &p), &ur), &ui) in br[j + 1..n]
+            for ((yr, yi), &a) in br[j + 1..n]
                 .iter_mut()
                 .zip(bi[j + 1..n].iter_mut())
-                .zip(&col[j + 1..n])
-                .zip(&s[1..n - j])
-                .zip(ur)
-                .zip(ui)
+                .zip(&self.perm[j + 1..n])
             {
-                let lower = l * p.conj();
-                let upper = c64::new(ur, ui) * p;
+                let (hi, lo) = if a > b { (a, b) } else { (b, a) };
+                let p = s[hi - lo];
+                let lower = r_hat.col_as_slice(lo)[hi] * p.conj();
+                let upper = r_hat.col_as_slice(hi)[lo] * p;
                 col_lr = col_lr.max(lower.norm_sqr());
                 col_asym = col_asym.max((lower - upper).norm_sqr());
                 (*yr, *yi) = (0.5 * (lower.re + upper.re), 0.5 * (lower.im + upper.im));
@@ -309,9 +312,6 @@ fn grouped_axpy<'a, const FMA: bool>(
 #[inline(always)]
 fn factor<const FMA: bool>(m: &mut SymmetricInverse) -> Result<(), Declined> {
     let (n, np) = (m.n, m.np);
-    for (k, p) in m.perm.iter_mut().enumerate() {
-        *p = k;
-    }
     m.growth.fill(0.0);
     let (ar, ai) = (&mut m.ar, &mut m.ai);
     // The reduced diagonal.
@@ -568,8 +568,9 @@ mod tests {
         assert!(matches!(invert(&tiny), Err(Declined::Growth(g)) if g > GROWTH_LIMIT));
     }
 
-    /// Loading measures the asymmetry of `Sᴴ·R̂·S` relative to the largest entry of `R̂`, and
-    /// applies the phases: `B_ij = s̄_i·R̂_ij·s_j`.
+    /// Loading measures the asymmetry of `Sᴴ·R̂·S` relative to the largest entry of `R̂`,
+    /// applies the phases, `B_ij = s̄_i·R̂_ij·s_j`, and stores `B` in the order of decreasing
+    /// modulus of its diagonal.
     #[test]
     fn load_applies_the_phases_and_measures_the_asymmetry() {
         let n = 7;
@@ -582,9 +583,13 @@ mod tests {
         let shift: Vec<c64> = (0..n).map(|k| c64::new(k as f64, 1.0)).collect();
         let mut m = SymmetricInverse::new(n);
         assert!(m.load(&r, &shift, &s) <= 1e-15);
+        let b = |i: usize, j: usize| c[(i, j)] + if i == j { shift[i] } else { ZERO };
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&p, &q| b(q, q).norm().total_cmp(&b(p, p).norm()));
+        assert_eq!(m.perm, order);
         for j in 0..n {
             for i in j..n {
-                let expect = c[(i, j)] + if i == j { shift[i] } else { ZERO };
+                let expect = b(order[i], order[j]);
                 let got = c64::new(m.ar[j * m.np + i], m.ai[j * m.np + i]);
                 assert!((got - expect).norm() <= 1e-13 * expect.norm(), "{i},{j}");
             }

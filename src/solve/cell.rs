@@ -747,27 +747,35 @@ pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, g: &mut Vec<c64>, o
 /// of this ω between the harmonic slots `k` and `m` of its band: a load at harmonic `m` seen at
 /// harmonic `k`, before the wheel phases. `ks` lists the harmonics (inside `m_lo..=m_hi`); `out`
 /// gets `c_km` at `a·ks.len() + b` for `k = ks[a]`, `m = ks[b]`. For `k = m` it is the
-/// [`self_receptance_terms`] value.
-pub(crate) fn coupling_terms(grid: &Grid, pt: &Point, ks: &[i64], out: &mut [c64]) {
+/// [`self_receptance_terms`] value. `cols` is scratch, reused from call to call.
+pub(crate) fn coupling_terms(
+    grid: &Grid,
+    pt: &Point,
+    ks: &[i64],
+    cols: &mut Vec<CouplingColumn>,
+    out: &mut [c64],
+) {
     let n = grid.n as i64;
     let len = ks.len();
     let scale = pt.weight / grid.c;
-    // Ĝ_m·e^{iπm/N} and the DFT bin of every harmonic.
-    let mut g_band = Vec::new();
-    pt.g_band(grid, &mut g_band);
-    let cols: Vec<(c64, usize, c64)> = ks
-        .iter()
-        .map(|&m| {
-            let g = g_band[(m - pt.m_lo) as usize];
-            let h = c64::from_polar(1.0, PI * m as f64 / grid.n as f64);
-            (g * h, m.rem_euclid(n) as usize, h)
-        })
-        .collect();
-    for (a, &k) in ks.iter().enumerate() {
-        let gk = g_band[(k - pt.m_lo) as usize];
-        let (_, rk, hk) = cols[a];
+    let beta_star = pt.omega / grid.c;
+    // Ĝ_m (of these harmonics only), Ĝ_m·e^{iπm/N} and the DFT bin of every harmonic.
+    cols.clear();
+    cols.extend(ks.iter().map(|&m| {
+        let g = pt.rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span);
+        let h = c64::from_polar(1.0, PI * m as f64 / grid.n as f64);
+        CouplingColumn {
+            g,
+            gh: g * h,
+            bin: m.rem_euclid(n) as usize,
+            h,
+        }
+    }));
+    for (a, ca) in cols.iter().enumerate() {
+        let (gk, rk, hk) = (ca.g, ca.bin, ca.h);
         let row = scale * gk * hk.conj() / grid.span;
-        for (b, &(gm, rm, _)) in cols.iter().enumerate() {
+        for (b, cb) in cols.iter().enumerate() {
+            let (gm, rm) = (cb.gh, cb.bin);
             out[a * len + b] = if a == b {
                 scale * gk * (1.0 - gk * pt.a_tilde.diagonal(rk) / grid.span)
             } else {
@@ -775,6 +783,15 @@ pub(crate) fn coupling_terms(grid: &Grid, pt: &Point, ks: &[i64], out: &mut [c64
             };
         }
     }
+}
+
+/// One harmonic `m` of [`coupling_terms`]: `Ĝ_m`, `Ĝ_m·e^{iπm/N}`, its DFT bin and
+/// `e^{iπm/N}`.
+pub(crate) struct CouplingColumn {
+    g: c64,
+    gh: c64,
+    bin: usize,
+    h: c64,
 }
 
 /// Responses of the lower structure at this ω to the loads `p`.

@@ -30,7 +30,7 @@ use faer::Mat;
 use num_complex::Complex64 as c64;
 use rayon::prelude::*;
 
-use super::cell::{Grid, Point, Tables, coupling_terms, self_receptance_terms};
+use super::cell::{CouplingColumn, Grid, Point, Tables, coupling_terms, self_receptance_terms};
 use super::dense::Lu;
 
 const ZERO: c64 = c64::new(0.0, 0.0);
@@ -440,6 +440,7 @@ fn coupling_sums(
     let mut ks = Vec::with_capacity(len);
     let mut at_k = Vec::with_capacity(len);
     let mut terms = vec![ZERO; len * len];
+    let mut cols: Vec<CouplingColumn> = Vec::with_capacity(len);
     for ((pt, &(nlo, nhi)), e) in points.iter().zip(near).zip(phases) {
         if nlo > nhi {
             continue;
@@ -459,7 +460,7 @@ fn coupling_sums(
             if m < 2 {
                 continue;
             }
-            coupling_terms(grid, pt, &ks, &mut terms[..m * m]);
+            coupling_terms(grid, pt, &ks, &mut cols, &mut terms[..m * m]);
             for a in 0..m {
                 for b in 0..m {
                     if a != b {

@@ -2,7 +2,7 @@
 //! for every design, with the line utilisation = 1 (above it the rule fails).
 
 use super::Figure;
-use super::svg::{Chart, Crosses, Curve, LimitLine, PALETTE};
+use super::svg::{Chart, LimitLine, PALETTE};
 use crate::fmt::slug;
 use crate::rules::Rule;
 
@@ -52,20 +52,12 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
             continue;
         }
         let over: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > 1.0).collect();
-        c.curves.push(Curve {
-            label: s.design.clone(),
-            points,
+        c.add_series(
+            s.design.clone(),
             color,
-            dashed: false,
-            markers: true,
-        });
-        if !over.is_empty() {
-            c.crosses.push(Crosses {
-                label: format!("{}: above the limit", s.design),
-                points: over,
-                color,
-            });
-        }
+            points,
+            (format!("{}: above the limit", s.design), over),
+        );
     }
     if c.curves.is_empty() {
         return None;

@@ -376,6 +376,32 @@ fn ticks(a: f64, b: f64, step: f64) -> Vec<f64> {
 }
 
 impl Chart {
+    /// Adds one design's solid curve with a marker at each point and, unless `crossed` is
+    /// empty, its crossed points (`crossed.0` names them in the legend).
+    pub fn add_series(
+        &mut self,
+        label: String,
+        color: &'static str,
+        points: Vec<(f64, f64)>,
+        crossed: (String, Vec<(f64, f64)>),
+    ) {
+        self.curves.push(Curve {
+            label,
+            points,
+            color,
+            dashed: false,
+            markers: true,
+        });
+        let (label, points) = crossed;
+        if !points.is_empty() {
+            self.crosses.push(Crosses {
+                label,
+                points,
+                color,
+            });
+        }
+    }
+
     /// The chart as a standalone SVG document (no XML declaration, so it can be inlined).
     pub fn to_svg(&self) -> String {
         self.render().0

@@ -9,7 +9,7 @@
 use super::Sweep;
 use super::tune::Tune;
 use crate::figures::Figure;
-use crate::figures::svg::{Chart, Crosses, Curve, LimitLine, PALETTE, Shade};
+use crate::figures::svg::{Chart, Curve, LimitLine, PALETTE, Shade};
 use crate::fmt::slug;
 use crate::metrics;
 use crate::model::Design;
@@ -68,20 +68,15 @@ pub fn metric_vs_speed(
             })
             .filter_map(at)
             .collect();
-        c.curves.push(Curve {
-            label: design.name.clone(),
-            points,
+        c.add_series(
+            design.name.clone(),
             color,
-            dashed: false,
-            markers: true,
-        });
-        if !failing.is_empty() {
-            c.crosses.push(Crosses {
-                label: format!("{}: a deny rule on this metric fails", design.name),
-                points: failing,
-                color,
-            });
-        }
+            points,
+            (
+                format!("{}: a deny rule on this metric fails", design.name),
+                failing,
+            ),
+        );
     }
     if c.curves.is_empty() {
         return None;

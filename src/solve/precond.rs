@@ -232,26 +232,39 @@ impl BlockPreconditioner {
         // fixed chunks of points reduced in order, so the sums do not depend on the thread
         // count.
         // Each chunk's partial sums cover only the slots of its points' bands.
+        // The separations' phases e^{iωΔ/c} at every point, for the self terms and the
+        // coupling sums.
+        let phases: Vec<Vec<c64>> = points
+            .par_iter()
+            .map(|pt| {
+                deltas
+                    .iter()
+                    .map(|&d| c64::from_polar(1.0, pt.omega * d / grid.c))
+                    .collect()
+            })
+            .collect();
         let partial: Vec<(usize, Vec<c64>)> = points
             .par_chunks(PRECOND_CHUNK)
-            .map(|chunk| {
+            .zip(phases.par_chunks(PRECOND_CHUNK))
+            .map(|(chunk, chunk_phases)| {
                 let kk = grid.k_max as i64;
-                let active = || chunk.iter().filter(|p| p.m_lo <= p.m_hi);
+                let active = || {
+                    chunk
+                        .iter()
+                        .zip(chunk_phases)
+                        .filter(|(p, _)| p.m_lo <= p.m_hi)
+                };
                 let (Some(lo), Some(hi)) = (
-                    active().map(|p| p.m_lo).min(),
-                    active().map(|p| p.m_hi).max(),
+                    active().map(|(p, _)| p.m_lo).min(),
+                    active().map(|(p, _)| p.m_hi).max(),
                 ) else {
                     return (0, Vec::new());
                 };
                 let first = (lo + kk) as usize;
                 let mut acc = vec![ZERO; (hi - lo + 1) as usize * nd];
                 let mut rho = vec![ZERO; slots];
-                let mut e = vec![ZERO; nd];
                 let mut g = Vec::new();
-                for pt in active() {
-                    for (ed, &d) in e.iter_mut().zip(&deltas) {
-                        *ed = c64::from_polar(1.0, pt.omega * d / grid.c);
-                    }
+                for (pt, e) in active() {
                     self_receptance_terms(grid, pt, &mut g, &mut rho);
                     // The slots near β = 0 (the rest of the band adds `Ĝ_k/c ∝ β⁻⁴`).
                     let centre = pt.omega / grid.omega0;
@@ -263,7 +276,7 @@ impl BlockPreconditioner {
                         let r = rho[slot];
                         let at = slot - first;
                         let row = &mut acc[at * nd..(at + 1) * nd];
-                        for (a, ed) in row.iter_mut().zip(&e) {
+                        for (a, ed) in row.iter_mut().zip(e) {
                             *a += r * ed;
                         }
                     }
@@ -305,20 +318,6 @@ impl BlockPreconditioner {
             let r = reach(spans, beta);
             points.partition_point(|p| p.omega / grid.omega0 <= r)
         };
-        let n_phase = families
-            .iter()
-            .map(|(spans, beta)| reached(spans, *beta))
-            .max()
-            .unwrap_or(0);
-        let phases: Vec<Vec<c64>> = points[..n_phase]
-            .par_iter()
-            .map(|pt| {
-                deltas
-                    .iter()
-                    .map(|&d| c64::from_polar(1.0, pt.omega * d / grid.c))
-                    .collect()
-            })
-            .collect();
         let [windows, comb, singles] = families.map(|(spans, beta)| {
             let points = &points[..reached(&spans, beta)];
             // Each point's harmonics near β = 0 (signed, inside its band).

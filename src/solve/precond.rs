@@ -52,7 +52,7 @@ pub(crate) const SELF_BETA: f64 = 1.0;
 /// harmonics; above them each harmonic gets a block of its own (all wheels, one harmonic), as the
 /// plain block preconditioner has. Measured: windows over all 209 harmonics of the DBB preset
 /// take 4 iterations, windows up to 100 Hz (104 harmonics) 5, up to 50 Hz 12 (as without
-/// windows); RPFS and SSFS take 11 and 10 with or without; at 20 km/h (1 253 harmonics) the DBB
+/// windows); RPFS and SSFS took 11 and 10 with or without (before the comb windows); at 20 km/h (1 253 harmonics) the DBB
 /// and RPFS take 2 and 3 either way, and windows over all harmonics cost 92 MB.
 pub(crate) fn windowed(k_max: usize, max_order: usize) -> usize {
     (2 * max_order + CORE).min(k_max)

@@ -145,8 +145,11 @@ pub(crate) fn run<T: Send, E: Send>(
                     };
                     let r = task(i);
                     slot.failed = r.is_err();
+                    // Reported before the budget is given back, so that a task that the freed
+                    // budget lets start is reported after this one finished.
+                    let sent = tx.send(Message::Finished(i, r)).is_ok();
                     drop(slot);
-                    if tx.send(Message::Finished(i, r)).is_err() {
+                    if !sent {
                         return;
                     }
                 }

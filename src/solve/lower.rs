@@ -297,9 +297,62 @@ mod tests {
     use super::*;
     use crate::model::*;
 
-    /// The paper's RPFS structure (the train plays no part in the lower structure).
     fn floating() -> Design {
-        crate::metrics::synthetic::rpfs_design("t")
+        let beam = |ei, m, eta| Beam {
+            bending_stiffness: ei,
+            mass_per_length: m,
+            loss_factor: eta,
+        };
+        Design {
+            name: "t".into(),
+            description: None,
+            kind: TrackKind::FloatingSlab,
+            span: 34.8,
+            rail: beam(1.3247e7, 120.0, 0.001),
+            fastener: Fastener {
+                stiffness: 9e7,
+                loss_factor: 0.2,
+                spacing: 0.58,
+                per_slab: 10,
+                type_name: "x".into(),
+                clip_force_per_seat: None,
+            },
+            slab: Some(Slab {
+                beam: beam(2.34e8, 2323.2, 0.05),
+                length: 5.8,
+                count: 6,
+            }),
+            support: Some(SlabSupport {
+                stiffness: 1.74e8,
+                loss_factor: 0.25,
+                spacing: 1.45,
+                per_slab: 4,
+            }),
+            girder: Some(Girder {
+                beam: beam(1.533e11, 2.0163e4, 0.05),
+                bearing: Bearing {
+                    stiffness: 1e13,
+                    loss_factor: 0.01,
+                    offset: 0.65,
+                },
+            }),
+            train: Train {
+                name: None,
+                wheels: vec![Wheel {
+                    offset: 0.0,
+                    load: 1e5,
+                }],
+                wheel_mass: 1350.0,
+                contact_stiffness: 2.8e9,
+                speed: 33.3,
+                vehicle: None,
+            },
+            irregularity: Irregularity::default(),
+            realisations: None,
+            damping: Damping::Hysteretic,
+            observe: Observe::default(),
+            solver: SolverSettings::default(),
+        }
     }
 
     fn designs() -> Vec<Design> {

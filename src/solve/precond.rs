@@ -98,11 +98,11 @@ pub(crate) fn comb_windows(
         return (0, 0, 0);
     };
     let k_win = windowed(k_max, max_order);
-    let cores: usize = (1..=n_s.min(k_win))
+    let windows: usize = (1..=n_s.min(k_win))
         .map(|r| ((k_win - r) / n_s + 1).div_ceil(COMB_CORE))
         .sum();
     let teeth = (k_max / n_s + 1).min(COMB_CORE + 2 * COMB_OVERLAP);
-    (cores, teeth, k_win)
+    (windows, teeth, k_win)
 }
 
 /// A window's harmonics (1-based, ascending) and the positions among them it keeps.
@@ -111,21 +111,30 @@ struct Span {
     core: Vec<usize>,
 }
 
+/// Windows over `teeth` (ascending harmonics): cores of `core` consecutive teeth up to the
+/// harmonic `k_win`, each extended by `overlap` teeth on each side (up to the last tooth).
+fn spans_over(teeth: &[usize], k_win: usize, core: usize, overlap: usize) -> Vec<Span> {
+    let kept = teeth.partition_point(|&t| t <= k_win);
+    let mut spans = Vec::new();
+    let mut start = 0;
+    while start < kept {
+        let end = (start + core).min(kept);
+        let lo = start.saturating_sub(overlap);
+        let hi = (end + overlap).min(teeth.len());
+        spans.push(Span {
+            hs: teeth[lo..hi].to_vec(),
+            core: (start - lo..end - lo).collect(),
+        });
+        start = end;
+    }
+    spans
+}
+
 /// Contiguous windows: cores of [`CORE`] harmonics up to `k_win`, each extended by
 /// [`OVERLAP`] on each side, then one single-harmonic block per harmonic above.
 fn contiguous_spans(k_max: usize, k_win: usize) -> Vec<Span> {
-    let mut spans = Vec::new();
-    let mut start = 1;
-    while start <= k_win {
-        let end = (start + CORE - 1).min(k_win);
-        let lo = start.saturating_sub(OVERLAP).max(1);
-        let hi = (end + OVERLAP).min(k_max);
-        spans.push(Span {
-            hs: (lo..=hi).collect(),
-            core: (start - lo..end - lo + 1).collect(),
-        });
-        start = end + 1;
-    }
+    let harmonics: Vec<usize> = (1..=k_max).collect();
+    let mut spans = spans_over(&harmonics, k_win, CORE, OVERLAP);
     spans.extend(single_spans(k_win + 1..=k_max));
     spans
 }
@@ -133,23 +142,12 @@ fn contiguous_spans(k_max: usize, k_win: usize) -> Vec<Span> {
 /// Comb windows: for every residue `r` modulo `n_s`, the teeth `r, r + n_s, …` up to `k_win`
 /// in cores of [`COMB_CORE`], each extended by [`COMB_OVERLAP`] teeth (up to `K`) on each side.
 fn comb_spans(k_max: usize, k_win: usize, n_s: usize) -> Vec<Span> {
-    let mut spans = Vec::new();
-    for r in 1..=n_s.min(k_win) {
-        let teeth: Vec<usize> = (r..=k_max).step_by(n_s).collect();
-        let kept = teeth.partition_point(|&t| t <= k_win);
-        let mut start = 0;
-        while start < kept {
-            let end = (start + COMB_CORE).min(kept);
-            let lo = start.saturating_sub(COMB_OVERLAP);
-            let hi = (end + COMB_OVERLAP).min(teeth.len());
-            spans.push(Span {
-                hs: teeth[lo..hi].to_vec(),
-                core: (start - lo..end - lo).collect(),
-            });
-            start = end;
-        }
-    }
-    spans
+    (1..=n_s.min(k_win))
+        .flat_map(|r| {
+            let teeth: Vec<usize> = (r..=k_max).step_by(n_s).collect();
+            spans_over(&teeth, k_win, COMB_CORE, COMB_OVERLAP)
+        })
+        .collect()
 }
 
 fn single_spans(ks: std::ops::RangeInclusive<usize>) -> impl Iterator<Item = Span> {

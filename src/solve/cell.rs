@@ -120,14 +120,16 @@ pub(crate) struct Point {
 }
 
 impl Point {
+    /// `Ĝ(β_m, ω)`, `β_m = ω/c − 2πm/L`.
+    fn g_hat(&self, grid: &Grid, m: i64) -> c64 {
+        self.rail
+            .g_hat(self.omega / grid.c - 2.0 * PI * m as f64 / grid.span)
+    }
+
     /// `Ĝ(β_m, ω)` for `m = m_lo..=m_hi` into `out`.
     fn g_band(&self, grid: &Grid, out: &mut Vec<c64>) {
-        let beta_star = self.omega / grid.c;
         out.clear();
-        out.extend(
-            (self.m_lo..=self.m_hi)
-                .map(|m| self.rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span)),
-        );
+        out.extend((self.m_lo..=self.m_hi).map(|m| self.g_hat(grid, m)));
     }
 }
 
@@ -730,14 +732,19 @@ pub(crate) fn apply_group(
     );
 }
 
-/// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for every
-/// harmonic slot in its band: a load at harmonic `k` seen at its own harmonic, before the wheel
+/// The self-receptance terms `ρ_k(ω) = (Δω/2π)·(Ĝ_k/c)·(1 − Ĝ_k·Ã_rr/L)` of this ω for the
+/// harmonic slots `ks` of its band: a load at harmonic `k` seen at its own harmonic, before the wheel
 /// phases `e^{iβ_k(s_l − s_j)}`.
-pub(crate) fn self_receptance_terms(grid: &Grid, pt: &Point, g: &mut Vec<c64>, out: &mut [c64]) {
+pub(crate) fn self_receptance_terms(
+    grid: &Grid,
+    pt: &Point,
+    ks: std::ops::RangeInclusive<i64>,
+    out: &mut [c64],
+) {
     let (kk, n) = (grid.k_max as i64, grid.n as i64);
     let w = pt.weight;
-    pt.g_band(grid, g);
-    for (k, &g) in (pt.m_lo..=pt.m_hi).zip(g.iter()) {
+    for k in ks {
+        let g = pt.g_hat(grid, k);
         let r = k.rem_euclid(n) as usize;
         out[(k + kk) as usize] = w * g / grid.c * (1.0 - g * pt.a_tilde.diagonal(r) / grid.span);
     }
@@ -758,11 +765,10 @@ pub(crate) fn coupling_terms(
     let n = grid.n as i64;
     let len = ks.len();
     let scale = pt.weight / grid.c;
-    let beta_star = pt.omega / grid.c;
     // Ĝ_m (of these harmonics only), Ĝ_m·e^{iπm/N} and the DFT bin of every harmonic.
     cols.clear();
     cols.extend(ks.iter().map(|&m| {
-        let g = pt.rail.g_hat(beta_star - 2.0 * PI * m as f64 / grid.span);
+        let g = pt.g_hat(grid, m);
         let h = c64::from_polar(1.0, PI * m as f64 / grid.n as f64);
         CouplingColumn {
             g,

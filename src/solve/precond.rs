@@ -261,14 +261,10 @@ impl BlockPreconditioner {
                 let first = (lo + kk) as usize;
                 let mut acc = vec![ZERO; (hi - lo + 1) as usize * nd];
                 let mut rho = vec![ZERO; slots];
-                let mut g = Vec::new();
                 for (pt, e) in active() {
-                    self_receptance_terms(grid, pt, &mut g, &mut rho);
                     // The slots near β = 0 (the rest of the band adds `Ĝ_k/c ∝ β⁻⁴`).
-                    let centre = pt.omega / grid.omega0;
-                    let half = SELF_BETA * grid.n as f64;
-                    let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
-                    let hi = ((centre + half).floor() as i64).min(pt.m_hi);
+                    let (lo, hi) = near_beta_zero(grid, pt, SELF_BETA);
+                    self_receptance_terms(grid, pt, lo..=hi, &mut rho);
                     for k in lo..=hi {
                         let slot = (k + kk) as usize;
                         let r = rho[slot];
@@ -319,15 +315,9 @@ impl BlockPreconditioner {
         let [windows, comb, singles] = families.map(|(spans, beta)| {
             let points = &points[..reached(&spans, beta)];
             // Each point's harmonics near β = 0 (signed, inside its band).
-            let half = beta * grid.n as f64;
             let near: Vec<(i64, i64)> = points
                 .iter()
-                .map(|pt| {
-                    let centre = pt.omega / grid.omega0;
-                    let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
-                    let hi = ((centre + half).floor() as i64).min(pt.m_hi);
-                    (lo, hi)
-                })
+                .map(|pt| near_beta_zero(grid, pt, beta))
                 .collect();
             // One work item per window, each summing over all points in order: the blocks do
             // not depend on the thread count.
@@ -416,6 +406,16 @@ impl BlockPreconditioner {
         }
         out
     }
+}
+
+/// The harmonics `lo..=hi` of `pt`'s band with `|β_k| ≤ fraction·2π/d` (signed; empty when
+/// `lo > hi`).
+fn near_beta_zero(grid: &Grid, pt: &Point, fraction: f64) -> (i64, i64) {
+    let centre = pt.omega / grid.omega0;
+    let half = fraction * grid.n as f64;
+    let lo = ((centre - half).ceil() as i64).max(pt.m_lo);
+    let hi = ((centre + half).floor() as i64).min(pt.m_hi);
+    (lo, hi)
 }
 
 /// The coupling sums of one window: `acc[sign][(a·len + b)·nd + Δ]` for the slot pairs

@@ -119,6 +119,58 @@ pub static METRICS: &[&dyn Metric] = &[
     &comfort::BogieAccelerationMax,
 ];
 
+/// Every metric of one design measured on each of its realisations, and the levels of the mean
+/// band energy of each insertion-loss quantity: what a report states about the realisations
+/// of a design, so that their solutions need not be kept for it (a load-case run keeps the
+/// solution of the first realisation only, for the figures and time histories).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    /// Realisations measured (one for a deterministic irregularity).
+    pub count: usize,
+    /// Per entry of [`METRICS`], in order: its value on each realisation, or why the design
+    /// has none (the reason at the first realisation without one).
+    pub metrics: Vec<Result<Vec<Measurement>, Unavailable>>,
+    /// Per entry of [`insertion::IlQuantity::ALL`], in order:
+    /// [`insertion::IlQuantity::mean_band_levels`] over the realisations.
+    pub band_levels: Vec<Option<Vec<signal::BandLevel>>>,
+}
+
+impl Measured {
+    /// Measures every metric and band level of `design` on each of `solutions` (its
+    /// realisations, in order).
+    pub fn of(design: &Design, solutions: &[Solution]) -> Measured {
+        Measured {
+            count: solutions.len(),
+            metrics: METRICS
+                .iter()
+                .map(|m| solutions.iter().map(|s| m.measure(design, s)).collect())
+                .collect(),
+            band_levels: insertion::IlQuantity::ALL
+                .iter()
+                .map(|q| q.mean_band_levels(design, solutions))
+                .collect(),
+        }
+    }
+
+    /// The values of `metric` (an entry of [`METRICS`]) on each realisation.
+    pub fn metric(&self, metric: &dyn Metric) -> Result<&[Measurement], Unavailable> {
+        let i = METRICS
+            .iter()
+            .position(|m| m.id() == metric.id())
+            .expect("a registered metric");
+        self.metrics[i].as_ref().map(Vec::as_slice).map_err(Clone::clone)
+    }
+
+    /// The mean band levels of `quantity`.
+    pub fn band_levels(&self, quantity: insertion::IlQuantity) -> Option<&[signal::BandLevel]> {
+        let i = insertion::IlQuantity::ALL
+            .iter()
+            .position(|&q| q == quantity)
+            .expect("every quantity is listed");
+        self.band_levels[i].as_deref()
+    }
+}
+
 /// The first metric (in registry order) that measures `solution` as a NaN or an infinity,
 /// with the value it gave: the finite-number boundary of the metrics, which every front end
 /// (the pipeline, sweeps, tuning) applies before a number reaches a report.

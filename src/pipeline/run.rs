@@ -11,6 +11,7 @@ use crate::figures::{self, Figure};
 use crate::fmt;
 use crate::input::cases::Cases;
 use crate::model::Design;
+use crate::metrics::Measured;
 use crate::report::{self, BuildInput, Report};
 use crate::rules::eval::{self, Evaluation, Finding, Status};
 use crate::solve::{self, Solution, SolveError};
@@ -338,11 +339,12 @@ pub struct Outcome {
     /// Their solutions, plan order: of each design's own irregularity (the first realisation
     /// of a spectrum or profile), which the figures and time histories show.
     pub solutions: Vec<Solution>,
-    /// Every irregularity case of each design, plan order: the solutions of all realisations
-    /// of a spectrum or profile, in realisation order (`realisations[d][0]` is
-    /// `solutions[d]`); one solution for a deterministic irregularity. The rules judge the
-    /// statistics over these.
-    pub realisations: Vec<Vec<Solution>>,
+    /// Every metric of each design, plan order, measured on each of its irregularity cases:
+    /// all realisations of a spectrum or profile, in realisation order (the first is
+    /// `solutions[d]`), one case for a deterministic irregularity. The rules judged the
+    /// statistics over the same realisations; their solutions other than the first are not
+    /// kept.
+    pub measured: Vec<Measured>,
     /// The rules evaluated on them.
     pub evaluation: Evaluation,
     /// The report data every format emits.
@@ -374,8 +376,9 @@ impl Outcome {
 /// pool, two designs of a load case side by side when their memories fit together
 /// ([`RunOptions::solve_steps`]); all realisations of a spectrum or profile design together),
 /// then judges the solutions as [`judge_realisations`] does. Under a load-case file the designs
-/// are solved load case by load case and only the solutions of the case the report shows are
-/// kept (memory stays that of one case).
+/// are solved load case by load case, and of the case the report shows only the metrics of
+/// every realisation and the first realisation's solution are kept (memory stays that of one
+/// case).
 ///
 /// # Errors
 /// An inconsistent plan, or the failed solves (every solve is attempted, and every failure
@@ -517,13 +520,23 @@ pub fn judge_realisations(
     judged.finish(plan)
 }
 
+/// The load case a report shows.
+struct Shown {
+    case: usize,
+    designs: Vec<Design>,
+    solutions: Vec<Solution>,
+    measured: Vec<Measured>,
+}
+
 /// The evaluations of the load cases so far, and the solutions of the case shown.
 struct Judged {
     /// One evaluation per load case.
     per_case: Vec<Evaluation>,
-    /// The case shown in the report's metric tables and figures, its designs and the
-    /// solutions of every realisation.
-    shown: Option<(usize, Vec<Design>, Vec<Vec<Solution>>)>,
+    /// The case shown in the report's metric tables and figures: its index, its designs, the
+    /// solution of each design's first realisation and the metrics of all its realisations
+    /// (their solutions are dropped once measured: they would hold the memory of a whole
+    /// load case, about 330 MB for 3 designs × 20 realisations at 40 km/h).
+    shown: Option<Shown>,
     /// Its highest utilisation.
     shown_utilisation: f64,
 }
@@ -558,17 +571,35 @@ impl Judged {
             .fold(f64::NEG_INFINITY, f64::max);
         let k = self.per_case.len();
         if self.shown.is_none() || u > self.shown_utilisation {
-            self.shown = Some((k, designs, realisations));
+            let measured = designs
+                .iter()
+                .zip(&realisations)
+                .map(|(d, s)| Measured::of(d, s))
+                .collect();
+            let solutions = realisations
+                .into_iter()
+                .map(|r| r.into_iter().next().expect("at least one realisation"))
+                .collect();
+            self.shown = Some(Shown {
+                case: k,
+                designs,
+                solutions,
+                measured,
+            });
             self.shown_utilisation = u;
         }
         self.per_case.push(ev);
     }
 
     fn finish(self, plan: &Plan) -> Result<Outcome, PipelineError> {
-        let (shown, designs, realisations) = self
+        let Shown {
+            case: shown,
+            designs,
+            solutions,
+            measured,
+        } = self
             .shown
             .ok_or_else(|| PipelineError::Plan("no load case was solved".into()))?;
-        let solutions: Vec<Solution> = realisations.iter().map(|r| r[0].clone()).collect();
         let rules = &plan.rules;
         let (evaluation, cases) = match &plan.load_case {
             LoadCase::OwnTrain => (
@@ -600,7 +631,7 @@ impl Judged {
             baseline_choice: plan.options.baseline_choice,
             judge_baseline: plan.options.judge_baseline,
             solutions: &solutions,
-            realisations: &realisations,
+            measured: &measured,
             evaluation: &evaluation,
             exit_code: gate.exit_code(),
             load_cases: load_cases.as_ref(),
@@ -622,7 +653,7 @@ impl Judged {
         Ok(Outcome {
             designs,
             solutions,
-            realisations,
+            measured,
             evaluation,
             report,
             status,

@@ -32,7 +32,9 @@ use serde::{Deserialize, Serialize};
 use crate::fmt;
 use crate::metrics::insertion::IlQuantity;
 use crate::metrics::stats::{self, OverRealisations, Statistic};
-use crate::metrics::{self, ACCELERATION_LEVEL_REFERENCE, FORCE_LEVEL_REFERENCE_N, Location, Unit};
+use crate::metrics::{
+    self, ACCELERATION_LEVEL_REFERENCE, FORCE_LEVEL_REFERENCE_N, Location, Measured, Unit,
+};
 use crate::model::Design;
 use crate::rules::eval::{Evaluation, Finding, InsertionLoss, Status, Verdict};
 use crate::rules::{Confidence, Limit, Rule, RuleSet, Severity, StatisticChoice};
@@ -870,9 +872,10 @@ pub struct BuildInput<'a> {
     pub judge_baseline: bool,
     /// Their solutions, input order (of each design's own irregularity: realisation 1).
     pub solutions: &'a [Solution],
-    /// The solutions of every irregularity case of each design, input order (one for a
-    /// deterministic irregularity); the metrics table states statistics over them.
-    pub realisations: &'a [Vec<Solution>],
+    /// Every metric of each design measured on each of its irregularity cases (its
+    /// realisations; one for a deterministic irregularity), input order: the metrics table
+    /// states statistics over them.
+    pub measured: &'a [Measured],
     /// The evaluation of `rules` on them.
     pub evaluation: &'a Evaluation,
     /// The process exit code, decided by the caller (`crate::pipeline`): 0 every judged
@@ -928,7 +931,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
         baseline_choice,
         judge_baseline,
         solutions,
-        realisations,
+        measured,
         evaluation: ev,
         exit_code,
         load_cases,
@@ -946,7 +949,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
     };
     let file = |d: usize| files.get(d).cloned().unwrap_or_default();
     let design_rows = design_rows(&r, &file);
-    let rule_rows = rule_rows(&r, realisations.iter().any(|s| s.len() > 1));
+    let rule_rows = rule_rows(&r, measured.iter().any(|m| m.count > 1));
     let findings = finding_rows(&r);
     let judged = |f: &&FindingRow| design_rows.iter().any(|d| d.name == f.design && d.judged);
     let failures = findings
@@ -970,7 +973,7 @@ pub fn build(input: BuildInput<'_>) -> Report {
         note: reference_note(kind, &designs[b].name, baseline_choice, judge_baseline),
     });
     let insertion_loss = match (kind, ev.baseline) {
-        (Kind::Compare, Some(b)) => insertion_loss_tables(designs, realisations, &r.order, b),
+        (Kind::Compare, Some(b)) => insertion_loss_tables(designs, measured, &r.order, b),
         _ => Vec::new(),
     };
     let summary = summary(
@@ -986,11 +989,11 @@ pub fn build(input: BuildInput<'_>) -> Report {
         title: title(kind, designs),
         rule_files: rules.files.clone(),
         findings,
-        metrics: metric_rows(designs, realisations, &r.order),
+        metrics: metric_rows(designs, measured, &r.order),
         bands: band_tables(designs, solutions, &r.order),
         insertion_loss,
         ranking: ranking(&design_rows),
-        notes: notes(&r, &rule_rows, realisations),
+        notes: notes(&r, &rule_rows, measured),
         reference,
         designs: design_rows,
         rules: rule_rows,
@@ -1369,11 +1372,7 @@ fn insertion_loss_row(rule: &Rule, f: &Finding) -> Option<InsertionLossRow> {
 
 /// Every registered metric for every design, in ranked order: over the realisations of a
 /// random irregularity the largest value, with the statistics.
-fn metric_rows(
-    designs: &[Design],
-    realisations: &[Vec<Solution>],
-    order: &[usize],
-) -> Vec<MetricRow> {
+fn metric_rows(designs: &[Design], measured: &[Measured], order: &[usize]) -> Vec<MetricRow> {
     metrics::METRICS
         .iter()
         .map(|m| MetricRow {
@@ -1381,15 +1380,15 @@ fn metric_rows(
             title: m.title(),
             values: order
                 .iter()
-                .map(|&d| metric_cell(*m, &designs[d], &realisations[d]))
+                .map(|&d| metric_cell(*m, &designs[d], &measured[d]))
                 .collect(),
         })
         .collect()
 }
 
 /// One metric of one design over its realisations.
-fn metric_cell(m: &dyn metrics::Metric, design: &Design, solutions: &[Solution]) -> MetricCell {
-    let measured: Result<Vec<_>, _> = solutions.iter().map(|s| m.measure(design, s)).collect();
+fn metric_cell(m: &dyn metrics::Metric, design: &Design, measured: &Measured) -> MetricCell {
+    let measured = measured.metric(m);
     let over = measured
         .as_ref()
         .ok()
@@ -1458,10 +1457,10 @@ fn ranking(rows: &[DesignRow]) -> Vec<String> {
 
 /// The notes every reader must see: per-seat forces, dead load, unverified limits, the
 /// baseline of relative rules, rules judged for no design.
-fn notes(r: &Ranked<'_>, rule_rows: &[RuleRow], realisations: &[Vec<Solution>]) -> Vec<String> {
+fn notes(r: &Ranked<'_>, rule_rows: &[RuleRow], measured: &[Measured]) -> Vec<String> {
     let rules = &r.rules.rules;
     let mut notes = vec![NOTE_FASTENER.to_string(), NOTE_DEAD_LOAD.to_string()];
-    notes.extend(realisations_note(r.designs, rules, realisations));
+    notes.extend(realisations_note(r.designs, rules, measured));
     let unverified: Vec<_> = rules
         .iter()
         .filter(|r| r.confidence == Confidence::Unverified)
@@ -1493,13 +1492,13 @@ fn notes(r: &Ranked<'_>, rule_rows: &[RuleRow], realisations: &[Vec<Solution>]) 
 fn realisations_note(
     designs: &[Design],
     rules: &[Rule],
-    realisations: &[Vec<Solution>],
+    measured: &[Measured],
 ) -> Option<String> {
     let random: Vec<String> = designs
         .iter()
-        .zip(realisations)
-        .filter(|(_, s)| s.len() > 1)
-        .map(|(d, s)| format!("{} ({})", d.name, s.len()))
+        .zip(measured)
+        .filter(|(_, m)| m.count > 1)
+        .map(|(d, m)| format!("{} ({})", d.name, m.count))
         .collect();
     if random.is_empty() {
         return None;
@@ -1627,7 +1626,7 @@ fn band_tables(designs: &[Design], solutions: &[Solution], order: &[usize]) -> V
 
 fn insertion_loss_tables(
     designs: &[Design],
-    realisations: &[Vec<Solution>],
+    measured: &[Measured],
     order: &[usize],
     baseline: usize,
 ) -> Vec<BandTable> {
@@ -1635,7 +1634,7 @@ fn insertion_loss_tables(
     let mut out = Vec::new();
     for q in IlQuantity::ALL {
         // Over realisations: the levels of the mean band energy, as the rules judge them.
-        let levels = |d: usize| q.mean_band_levels(&designs[d], &realisations[d]);
+        let levels = |d: usize| measured[d].band_levels(q);
         let il: Vec<Option<Vec<insertion::IlBand>>> = order
             .iter()
             .map(|&d| Some(insertion::insertion_loss(&levels(baseline)?, &levels(d)?)))

@@ -61,7 +61,7 @@ fn json(o: &Outcome) -> String {
 fn a_rule_judges_its_statistic_of_the_realisations() {
     let d = spectrum_dbb(4, 3);
     let o = run(&check_plan(d.clone()), 2);
-    assert_eq!(o.realisations[0].len(), 4);
+    assert_eq!(o.measured[0].count, 4);
     let rules = spec::default_rules();
     // Each realisation solved alone, as a deterministic design.
     let alone: Vec<(Design, Solution)> = d

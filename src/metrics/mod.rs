@@ -158,7 +158,10 @@ impl Measured {
             .iter()
             .position(|m| m.id() == metric.id())
             .expect("a registered metric");
-        self.metrics[i].as_ref().map(Vec::as_slice).map_err(Clone::clone)
+        self.metrics[i]
+            .as_ref()
+            .map(Vec::as_slice)
+            .map_err(Clone::clone)
     }
 
     /// The mean band levels of `quantity`.

@@ -1489,11 +1489,7 @@ fn notes(r: &Ranked<'_>, rule_rows: &[RuleRow], measured: &[Measured]) -> Vec<St
 }
 
 /// The note on realisations of a random irregularity, when a design has them.
-fn realisations_note(
-    designs: &[Design],
-    rules: &[Rule],
-    measured: &[Measured],
-) -> Option<String> {
+fn realisations_note(designs: &[Design], rules: &[Rule], measured: &[Measured]) -> Option<String> {
     let random: Vec<String> = designs
         .iter()
         .zip(measured)
@@ -1637,7 +1633,7 @@ fn insertion_loss_tables(
         let levels = |d: usize| measured[d].band_levels(q);
         let il: Vec<Option<Vec<insertion::IlBand>>> = order
             .iter()
-            .map(|&d| Some(insertion::insertion_loss(&levels(baseline)?, &levels(d)?)))
+            .map(|&d| Some(insertion::insertion_loss(levels(baseline)?, levels(d)?)))
             .collect();
         let n = il.iter().flatten().map(Vec::len).max().unwrap_or(0);
         if n == 0 {

@@ -527,6 +527,8 @@ pub(crate) struct Scratch {
     /// (one contiguous column per grid point).
     group_s: Vec<c64>,
     group_bracket: Vec<c64>,
+    /// The fastener phases of [`respond_point`].
+    phase: Vec<c64>,
 }
 
 impl Scratch {
@@ -541,14 +543,8 @@ impl Scratch {
             },
             group_s: vec![ZERO; group * grid.slots() * r_n],
             group_bracket: vec![ZERO; group * grid.slots() * r_n],
+            phase: Vec::new(),
         }
-    }
-
-    /// Buffers for [`respond_group`], which needs the group's load sums but no brackets.
-    pub(crate) fn for_responses(grid: &Grid, group: usize, r_n: usize) -> Self {
-        let mut sc = Scratch::new(grid, 0, r_n);
-        sc.group_s = vec![ZERO; group * grid.slots() * r_n];
-        sc
     }
 
     /// Grows the buffers (never shrinks them) to serve `r_n` load sets over groups of `group`.
@@ -653,6 +649,15 @@ fn group_sums(
     Some((lo, width))
 }
 
+/// Where [`apply_group`] adds and puts its results.
+pub(crate) struct GroupOut<'a> {
+    /// The rail displacements, accumulated (the layout of [`Tables::premultiply`]).
+    pub(crate) rail: &'a mut [c64],
+    /// When given, the responses of every point of the group, pushed per point, then per load
+    /// set (zero for a point without a band).
+    pub(crate) responses: Option<&'a mut Vec<Vec<PointResponse>>>,
+}
+
 /// Adds the contributions of the grid points `pts` (consecutive ω) to the rail displacement
 /// under every wheel, harmonic `k`, of `r_n` load sets at once (the layout of
 /// [`Tables::premultiply`], slot `k + K`), before the `ω ↔ −ω` symmetrisation and without the
@@ -665,16 +670,36 @@ fn group_sums(
 /// as two matrix products over the union of the points' bands (a point contributes zero outside
 /// its band), and the cell solve of every load set at one ω is one `N × N` by `N × R` product:
 /// several load sets share the pass over the stored `Ã`.
+///
+/// With [`GroupOut::responses`], the same cell solutions also give the fastener forces,
+/// lower-structure displacements and observed quantities of every point and load set: the
+/// passage's responses of the loads come out of the pass that checks their residual.
 pub(crate) fn apply_group(
     grid: &Grid,
     tables: &Tables,
     pts: &[Point],
     pt_in: &[c64],
     r_n: usize,
-    out: &mut [c64],
+    to: GroupOut<'_>,
     sc: &mut Scratch,
 ) {
+    let GroupOut {
+        rail: out,
+        responses: mut respond,
+    } = to;
+    let zero = || {
+        (0..r_n)
+            .map(|_| PointResponse {
+                fastener: vec![ZERO; grid.n],
+                under_fastener: vec![ZERO; grid.n],
+                observed: [ZERO; N_OBS],
+            })
+            .collect()
+    };
     let Some((lo, width)) = group_sums(grid, tables, pts, pt_in, r_n, sc) else {
+        if let Some(rs) = respond {
+            rs.extend(pts.iter().map(|_| zero()));
+        }
         return;
     };
     let (kk, n, wheels, g_n) = (grid.k_max as i64, grid.n, tables.wheels(), pts.len());
@@ -687,6 +712,9 @@ pub(crate) fn apply_group(
         let bracket = &mut sc.group_bracket[g * rows..(g + 1) * rows];
         if pt.m_lo > pt.m_hi {
             bracket.fill(ZERO);
+            if let Some(rs) = respond.as_deref_mut() {
+                rs.push(zero());
+            }
             continue;
         }
         let (c0, c1) = ((pt.m_lo - lo) as usize, (pt.m_hi - lo) as usize + 1);
@@ -700,6 +728,16 @@ pub(crate) fn apply_group(
             r_n,
         };
         fold_and_solve(grid, tables, pt, loads, half, &mut sc.cell);
+        if let Some(rs) = respond.as_deref_mut() {
+            rs.push(respond_point(
+                grid,
+                tables,
+                pt,
+                r_n,
+                &sc.cell,
+                &mut sc.phase,
+            ));
+        }
         let w = pt.weight;
         for r in 0..r_n {
             let d = &sc.cell.d[r * n..(r + 1) * n];
@@ -808,49 +846,6 @@ pub(crate) struct PointResponse {
     pub(crate) under_fastener: Vec<c64>,
     /// Observed quantities (girder mid-span displacement, bearing reactions).
     pub(crate) observed: [c64; N_OBS],
-}
-
-/// Fastener forces, lower-structure displacements and observed quantities at every grid point
-/// of `pts` (consecutive ω), for each of the `r_n` load sets in `pt_in` (the layout of
-/// [`Tables::premultiply`]): per point, then per load set. The load sums of the group are one
-/// matrix product ([`group_sums`], as in [`apply_group`]), and the cell solves of every load set
-/// at one ω one `N × N` by `N × R` product.
-pub(crate) fn respond_group(
-    grid: &Grid,
-    tables: &Tables,
-    pts: &[Point],
-    pt_in: &[c64],
-    r_n: usize,
-    sc: &mut Scratch,
-) -> Vec<Vec<PointResponse>> {
-    let band = group_sums(grid, tables, pts, pt_in, r_n, sc);
-    let kk = grid.k_max as i64;
-    let mut phase = Vec::with_capacity(grid.n);
-    pts.iter()
-        .enumerate()
-        .map(|(g, pt)| match band {
-            Some((lo, width)) if pt.m_lo <= pt.m_hi => {
-                let rows = width * r_n;
-                let slot_lo = (lo + kk) as usize;
-                let (c0, c1) = ((pt.m_lo - lo) as usize, (pt.m_hi - lo) as usize + 1);
-                let loads = LoadSums {
-                    s: &sc.group_s[g * rows + c0 * r_n..g * rows + c1 * r_n],
-                    stride: r_n,
-                    r_n,
-                };
-                let half = &tables.half_phase[slot_lo + c0..slot_lo + c1];
-                fold_and_solve(grid, tables, pt, loads, half, &mut sc.cell);
-                respond_point(grid, tables, pt, r_n, &sc.cell, &mut phase)
-            }
-            _ => (0..r_n)
-                .map(|_| PointResponse {
-                    fastener: vec![ZERO; grid.n],
-                    under_fastener: vec![ZERO; grid.n],
-                    observed: [ZERO; N_OBS],
-                })
-                .collect(),
-        })
-        .collect()
 }
 
 /// The responses at one ω from the folded loads `B` and cell solutions `D` of `r_n` load sets

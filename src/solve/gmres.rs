@@ -177,15 +177,18 @@ struct Run<'b> {
     state: State,
 }
 
-/// The operator applied to the vectors of several runs at once: `(run indices, vectors)`.
-pub(crate) type BatchApply<'a> = dyn FnMut(&[usize], &[Vec<c64>]) -> Vec<Vec<c64>> + 'a;
+/// The operator applied to the vectors of several runs at once: `(run indices, vectors,
+/// iterates)`, where `iterates[i]` marks a vector that is the run's current iterate `x` (its
+/// true-residual check, after which the run may end) rather than a search direction.
+pub(crate) type BatchApply<'a> = dyn FnMut(&[usize], &[Vec<c64>], &[bool]) -> Vec<Vec<c64>> + 'a;
 
 /// Solves `A x_r = b_r` for every right-hand side to true relative residual `tol` (or until a
 /// run has applied `max_iter` search directions), the runs in lockstep and sharing the basis
 /// `basis` with each other and with every earlier solve of the same operator and
 /// preconditioner. Each round asks `apply` for the products of every run still going at once
-/// (`apply(indices, vectors)`, the indices of the runs into `bs`), so one pass over the
-/// operator serves them all. The last product a finished run asked for is `A·x` of its `x`.
+/// (`apply(indices, vectors, iterates)`, the indices of the runs into `bs`), so one pass over
+/// the operator serves them all. The last product a finished run asked for is `A·x` of its
+/// `x`, marked as an iterate.
 pub(crate) fn gmres_many(
     apply: &mut BatchApply,
     precond: &dyn Fn(&[c64]) -> Vec<c64>,
@@ -212,6 +215,7 @@ pub(crate) fn gmres_many(
         })
         .collect();
     loop {
+        let mut iterates = Vec::new();
         let (idx, vs): (Vec<usize>, Vec<Vec<c64>>) = runs
             .iter()
             .enumerate()
@@ -220,11 +224,12 @@ pub(crate) fn gmres_many(
                 State::Check => Some((i, to_complex(&run.x))),
                 State::Done(_) => None,
             })
+            .inspect(|&(i, _)| iterates.push(matches!(runs[i].state, State::Check)))
             .unzip();
         if idx.is_empty() {
             break;
         }
-        let ws = apply(&idx, &vs);
+        let ws = apply(&idx, &vs, &iterates);
         // New basis columns of this round, in run order.
         let mut added = Vec::new();
         for (&i, w) in idx.iter().zip(ws) {
@@ -295,13 +300,18 @@ mod tests {
         basis: &mut Recycled,
     ) -> (GmresResult, usize) {
         let mut products = 0;
-        let mut apply = |_: &[usize], xs: &[Vec<c64>]| {
+        let mut last = None;
+        let mut apply = |_: &[usize], xs: &[Vec<c64>], iterates: &[bool]| {
             products += xs.len();
+            last = Some((xs[0].clone(), iterates[0]));
             xs.iter().map(|x| op(x)).collect()
         };
         let res = gmres_many(&mut apply, pre, &[b.to_vec()], tol, max_iter, basis)
             .pop()
             .expect("one run");
+        // The run's last product is its returned iterate, marked as one (the wheel-force solve
+        // takes the passage's responses from that product).
+        assert_eq!(last, Some((res.x.clone(), true)));
         (res, products)
     }
 
@@ -336,7 +346,8 @@ mod tests {
         // Two right-hand sides in lockstep on a fresh basis.
         let b2: Vec<c64> = b.iter().map(|z| z.conj() * 0.5 + 1.0).collect();
         let mut fresh = Recycled::new(n, 200);
-        let mut apply = |_: &[usize], xs: &[Vec<c64>]| xs.iter().map(|x| op(x)).collect();
+        let mut apply =
+            |_: &[usize], xs: &[Vec<c64>], _: &[bool]| xs.iter().map(|x| op(x)).collect();
         let many = gmres_many(
             &mut apply,
             &pre,

@@ -301,7 +301,23 @@ impl<'d> Setup<'d> {
 
     /// The rail displacement harmonics under every wheel of each load set.
     fn product(&self, ps: &[&[c64]]) -> Vec<Vec<c64>> {
-        rail_product(&self.grid, &self.tables, &self.points, ps, &self.pool)
+        rail_product(
+            &self.grid,
+            &self.tables,
+            &self.points,
+            ps,
+            &self.pool,
+            false,
+        )
+        .0
+    }
+
+    /// [`Self::product`], and from the same pass the responses at every grid point of each
+    /// load set (per load set, then per point), which the passage reads.
+    fn product_responding(&self, ps: &[&[c64]]) -> (Vec<Vec<c64>>, Vec<Responses>) {
+        let (ys, responses) =
+            rail_product(&self.grid, &self.tables, &self.points, ps, &self.pool, true);
+        (ys, responses.expect("asked for"))
     }
 
     /// The wheel-force right-hand side of an irregularity: `Z_k·e^{ikβ₀s_j}` minus the
@@ -369,25 +385,47 @@ impl<'d> Setup<'d> {
             self.grid.slots(),
         );
         let rhs: Vec<Vec<c64>> = cases.iter().map(|c| self.rhs(c)).collect();
-        // The last operator application of each run, kept so the final rail displacements reuse
-        // it (GMRES ends by applying the operator to the solution it returns, for the true
-        // residual).
-        let mut last: Vec<Option<(Vec<c64>, Vec<c64>)>> = vec![None; cases.len()];
-        let mut apply = |idx: &[usize], xs: &[Vec<c64>]| -> Vec<Vec<c64>> {
-            let fulls: Vec<Vec<c64>> = xs.iter().map(|x| self.full(x, false)).collect();
-            let refs: Vec<&[c64]> = fulls.iter().map(|p| p.as_slice()).collect();
-            let ys = self.product(&refs);
-            idx.iter()
-                .zip(xs)
+        // The check of each run's iterate, kept so that the final rail displacements and the
+        // passage reuse it (GMRES ends by applying the operator to the solution it returns,
+        // for the true residual): the iterate, the rail displacements of its whole loads
+        // (static included) and their responses at every grid point.
+        let mut last: Vec<Option<Checked>> = (0..cases.len()).map(|_| None).collect();
+        let mut apply = |idx: &[usize], xs: &[Vec<c64>], iterates: &[bool]| -> Vec<Vec<c64>> {
+            let mut ys: Vec<Vec<c64>> = vec![Vec::new(); xs.len()];
+            // Search directions: the products of their dynamic loads.
+            let dirs: Vec<usize> = (0..xs.len()).filter(|&p| !iterates[p]).collect();
+            if !dirs.is_empty() {
+                let fulls: Vec<Vec<c64>> = dirs.iter().map(|&p| self.full(&xs[p], false)).collect();
+                let refs: Vec<&[c64]> = fulls.iter().map(|p| p.as_slice()).collect();
+                for (&p, y) in dirs.iter().zip(self.product(&refs)) {
+                    ys[p] = y;
+                }
+            }
+            // Iterates: the product of the whole loads, with the passage's responses from the
+            // same pass (the products are linear in the loads: u(x) = u(x + static) − u(static)).
+            let its: Vec<usize> = (0..xs.len()).filter(|&p| iterates[p]).collect();
+            if !its.is_empty() {
+                let fulls: Vec<Vec<c64>> = its.iter().map(|&p| self.full(&xs[p], true)).collect();
+                let refs: Vec<&[c64]> = fulls.iter().map(|p| p.as_slice()).collect();
+                let (totals, responses) = self.product_responding(&refs);
+                for ((&p, total), resp) in its.iter().zip(totals).zip(responses) {
+                    ys[p] = total
+                        .iter()
+                        .zip(&self.y_static)
+                        .map(|(a, b)| a - b)
+                        .collect();
+                    last[idx[p]] = Some((xs[p].clone(), total, resp));
+                }
+            }
+            xs.iter()
                 .zip(ys)
-                .map(|((&i, x), y)| {
+                .map(|(x, y)| {
                     let mut out = self.compliance.apply(x, j_n, k_n);
                     for j in 0..j_n {
                         for k in 1..=k_n {
                             out[j * k_n + k - 1] += y[j * slots + kk + k];
                         }
                     }
-                    last[i] = Some((x.clone(), y));
                     out
                 })
                 .collect()
@@ -427,27 +465,21 @@ impl<'d> Setup<'d> {
             elapsed: self.clock.elapsed().as_secs_f64(),
         });
         let ps: Vec<Vec<c64>> = results.iter().map(|r| self.full(&r.x, true)).collect();
-        // The products are linear in the loads: u(x + static) = u(x) + u(static).
-        let us: Vec<Vec<c64>> = results
+        // A run ends on the check of its iterate, so `last` holds what the passage needs (the
+        // pass is repeated for an iterate it does not hold, which the iteration never returns).
+        let (us, responses): (Vec<Vec<c64>>, Vec<Responses>) = results
             .iter()
             .zip(last)
             .zip(&ps)
             .map(|((res, last), p)| match last {
-                Some((x, y)) if x == res.x => {
-                    y.iter().zip(&self.y_static).map(|(a, b)| a + b).collect()
+                Some((x, u, r)) if x == res.x => (u, r),
+                _ => {
+                    let (mut u, mut r) = self.product_responding(&[p]);
+                    (u.pop().expect("one product"), r.pop().expect("one set"))
                 }
-                _ => self.product(&[p]).pop().expect("one product"),
             })
-            .collect();
-        let refs: Vec<&[c64]> = ps.iter().map(|p| p.as_slice()).collect();
-        let passages = passage_results(
-            design,
-            &self.grid,
-            &self.tables,
-            &self.points,
-            &self.lower,
-            &refs,
-        )?;
+            .unzip();
+        let passages = passage_results(design, &self.grid, &self.lower, responses)?;
         emit(SolveEvent::Passage {
             design: &design.name,
             first,
@@ -491,8 +523,21 @@ impl<'d> Setup<'d> {
     }
 }
 
+/// The responses of one load set at every grid point, in the order of [`Grid::nodes`].
+type Responses = Vec<cell::PointResponse>;
+
+/// The check of a run's iterate: the iterate, the rail displacements under its whole loads
+/// and their responses.
+type Checked = (Vec<c64>, Vec<c64>, Responses);
+
+/// One work item of [`rail_product`]: its partial product, and its points' responses (per
+/// point, then per load set) when asked.
+type ItemProduct = (Vec<c64>, Option<Vec<Vec<cell::PointResponse>>>);
+
 /// The rail displacement harmonics under every wheel produced by each set of moving loads
-/// `ps` (each `J × (2K+1)`), symmetrised over `±ω`: one pass over the grid for all of them.
+/// `ps` (each `J × (2K+1)`), symmetrised over `±ω`: one pass over the grid for all of them;
+/// with `respond`, also each load set's responses at every grid point, from the same cell
+/// solutions.
 ///
 /// The grid is cut into fixed work items of [`GROUPS_PER_ITEM`] groups of [`CHUNK`] points;
 /// each item accumulates one partial product, and the partials are added in item order, so the
@@ -504,12 +549,13 @@ fn rail_product(
     points: &[Point],
     ps: &[&[c64]],
     pool: &Mutex<Vec<Scratch>>,
-) -> Vec<Vec<c64>> {
+    respond: bool,
+) -> (Vec<Vec<c64>>, Option<Vec<Responses>>) {
     let slots = grid.slots();
     let (j_n, r_n) = (tables.wheels(), ps.len());
     let len = j_n * slots * r_n;
     let pt_in = tables.premultiply(ps);
-    let partial: Vec<Vec<c64>> = points
+    let partial: Vec<ItemProduct> = points
         .par_chunks(CHUNK * GROUPS_PER_ITEM)
         .map(|item| {
             let mut sc = pool
@@ -519,23 +565,37 @@ fn rail_product(
                 .unwrap_or_else(|| Scratch::new(grid, CHUNK, r_n));
             sc.fit(grid, CHUNK, r_n);
             let mut out = vec![ZERO; len];
+            let mut responses = respond.then(|| Vec::with_capacity(item.len()));
             for group in item.chunks(CHUNK) {
-                cell::apply_group(grid, tables, group, &pt_in, r_n, &mut out, &mut sc);
+                let to = cell::GroupOut {
+                    rail: &mut out,
+                    responses: responses.as_mut(),
+                };
+                cell::apply_group(grid, tables, group, &pt_in, r_n, to, &mut sc);
             }
             if let Ok(mut p) = pool.lock() {
                 p.push(sc);
             }
-            out
+            (out, responses)
         })
         .collect();
     let mut acc = vec![ZERO; len];
-    for part in partial {
+    let mut by_case: Option<Vec<Responses>> =
+        respond.then(|| (0..r_n).map(|_| Vec::with_capacity(points.len())).collect());
+    for (part, responses) in partial {
         for (a, v) in acc.iter_mut().zip(part) {
             *a += v;
         }
+        if let (Some(by_case), Some(responses)) = (by_case.as_mut(), responses) {
+            for point in responses {
+                for (case, r) in by_case.iter_mut().zip(point) {
+                    case.push(r);
+                }
+            }
+        }
     }
     let kk = grid.k_max;
-    tables
+    let ys = tables
         .postmultiply(&acc, r_n)
         .into_iter()
         .map(|acc| {
@@ -548,7 +608,8 @@ fn rail_product(
             }
             y
         })
-        .collect()
+        .collect();
+    (ys, by_case)
 }
 
 /// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the
@@ -1022,32 +1083,14 @@ impl Windows {
 /// girder) that the wheel results read the girder displacement under each wheel from.
 type Passage = (PassageResult, Option<Vec<Series>>);
 
-/// The passage results of each load set `ps` (one pass over the grid for all of them).
+/// The passage results of each load set from its responses at every grid point
+/// ([`rail_product`] with `respond`).
 fn passage_results(
     design: &Design,
     grid: &Grid,
-    tables: &Tables,
-    points: &[Point],
     lower: &LowerStructure,
-    ps: &[&[c64]],
+    by_case: Vec<Responses>,
 ) -> Result<Vec<Passage>, SolveError> {
-    let r_n = ps.len();
-    let pt_in = tables.premultiply(ps);
-    let per_point: Vec<Vec<cell::PointResponse>> = points
-        .par_chunks(CHUNK)
-        .map_init(
-            || Scratch::for_responses(grid, CHUNK, r_n),
-            |sc, group| cell::respond_group(grid, tables, group, &pt_in, r_n, sc),
-        )
-        .flatten_iter()
-        .collect();
-    let mut by_case: Vec<Vec<cell::PointResponse>> =
-        (0..r_n).map(|_| Vec::with_capacity(points.len())).collect();
-    for point in per_point {
-        for (case, r) in by_case.iter_mut().zip(point) {
-            case.push(r);
-        }
-    }
     // The window, the bands' FFT plans and twiddles are the same for every case.
     let windows = Windows::new(grid, bands::train_length(design));
     by_case

@@ -253,10 +253,12 @@ impl Ui {
                 speeds,
                 cases,
                 solves,
+                setups,
             } => self.stderr(&format!(
                 "load cases: {designs} design{} × {speeds} speed{} × {cases} irregularity \
-                 case{} = {solves} solves (no set-up is shared between speeds: the frequency \
-                 grid is the multiples of c/L)\n",
+                 case{} = {solves} solves on {setups} set-ups (a design's irregularity cases at \
+                 one speed share one; speeds do not: the frequency grid is the multiples of \
+                 c/L)\n",
                 plural(designs),
                 plural(speeds),
                 plural(cases)

@@ -38,9 +38,13 @@ pub enum Event<'a> {
         speeds: usize,
         /// Irregularity cases of the load-case file.
         cases: usize,
-        /// Solves: designs × speeds × cases. Each sets its cell systems up: the frequency
-        /// grid is the multiples of `c/L`, so no set-up is shared between speeds.
+        /// Load cases solved: designs × speeds × cases.
         solves: usize,
+        /// The set-ups they take, each a solve of its own (the steps of the solving and
+        /// solved events): the irregularity cases of one design at one speed share one where
+        /// their grids agree; none is shared between speeds, whose frequency grids are the
+        /// multiples of different `c/L`.
+        setups: usize,
     },
     /// Solve `step` (from 0) of `steps` starts.
     Solving {
@@ -195,7 +199,20 @@ impl RunOptions<'_> {
         steps: usize,
         design: &Design,
     ) -> Result<Result<Vec<Solution>, SolveError>, PipelineError> {
-        let (name, solver) = (design.name.as_str(), Solver::Periodic);
+        let all = self.solve_group_step(step, steps, std::slice::from_ref(design))?;
+        Ok(all.map(|mut a| a.pop().expect("one design")))
+    }
+
+    /// [`RunOptions::solve_step`] of designs that share one set-up ([`solve::share_setup`]:
+    /// the irregularity cases of one design at one speed), solved on it
+    /// ([`solve::solve_sharing_setup`]): each design's solutions, in order.
+    fn solve_group_step(
+        &self,
+        step: usize,
+        steps: usize,
+        group: &[Design],
+    ) -> Result<GroupResult, PipelineError> {
+        let (name, solver) = (group[0].name.as_str(), Solver::Periodic);
         self.emit(Event::Solving {
             step,
             steps,
@@ -203,7 +220,7 @@ impl RunOptions<'_> {
             solver,
         });
         let clock = Instant::now();
-        let result = self.solve_quietly(design);
+        let result = self.solve_quietly(group);
         self.emit(Event::Solved {
             step,
             steps,
@@ -216,45 +233,47 @@ impl RunOptions<'_> {
 
     /// [`RunOptions::solve_step`] without its events, callable from any thread: the solver's
     /// options derived from these options, the pool, and the finite-number boundary.
-    fn solve_quietly(
-        &self,
-        design: &Design,
-    ) -> Result<Result<Vec<Solution>, SolveError>, PipelineError> {
+    fn solve_quietly(&self, group: &[Design]) -> Result<GroupResult, PipelineError> {
         let solve_options = solve::SolveOptions {
             par: solve::Par::Current,
             progress: self.solver_events,
         };
         // The finite-number boundary: no NaN or infinity leaves a solve.
         self.install(|| {
-            solve::solve_realisations(design, &solve_options).and_then(|all| {
-                all.iter().try_for_each(solve::check_finite)?;
+            let all = match group {
+                [design] => solve::solve_realisations(design, &solve_options).map(|s| vec![s]),
+                _ => solve::solve_sharing_setup(group, &solve_options),
+            };
+            all.and_then(|all| {
+                all.iter().flatten().try_for_each(solve::check_finite)?;
                 Ok(all)
             })
         })
     }
 
-    /// [`RunOptions::solve_step`] of every design of one load case (`first` the step of the
-    /// first), in order. On the global pool (no `threads` set) two designs are solved side by
-    /// side when their estimated peak memories together fit in the memory limit and in 512 MiB
-    /// ([`solve::side`]); the events are emitted on this thread as each solve starts and ends,
-    /// and the results are in design order either way.
+    /// [`RunOptions::solve_step`] of every solve of one speed (`first` the step of the first),
+    /// in order, each a group of designs on one set-up ([`solve_groups`]). On the global pool
+    /// (no `threads` set) two solves run side by side when their estimated peak memories
+    /// together fit in the memory limit and in 512 MiB ([`solve::side`]); the events are
+    /// emitted on this thread as each solve starts and ends, and the results are in order
+    /// either way.
     pub(super) fn solve_steps(
         &self,
         first: usize,
         steps: usize,
-        designs: &[Design],
-    ) -> Result<Vec<Result<Vec<Solution>, SolveError>>, PipelineError> {
+        designs: &[Vec<Design>],
+    ) -> Result<Vec<GroupResult>, PipelineError> {
         if self.threads.is_some() || designs.len() < 2 {
             return designs
                 .iter()
                 .enumerate()
-                .map(|(d, design)| self.solve_step(first + d, steps, design))
+                .map(|(d, group)| self.solve_group_step(first + d, steps, group))
                 .collect();
         }
         let solver = Solver::Periodic;
         let costs: Vec<f64> = designs
             .iter()
-            .map(|d| self.estimate(d).peak_bytes)
+            .map(|g| self.estimate(&merged(g)).peak_bytes)
             .collect();
         let seconds = std::sync::Mutex::new(vec![0.0; designs.len()]);
         // The task sees the options without the calling thread's progress callback.
@@ -281,13 +300,13 @@ impl RunOptions<'_> {
                 solve::side::Progress::Started { index } => self.emit(Event::Solving {
                     step: first + index,
                     steps,
-                    design: &designs[index].name,
+                    design: &designs[index][0].name,
                     solver,
                 }),
                 solve::side::Progress::Finished { index, .. } => self.emit(Event::Solved {
                     step: first + index,
                     steps,
-                    design: &designs[index].name,
+                    design: &designs[index][0].name,
                     solver,
                     seconds: seconds.lock().map_or(0.0, |s| s[index]),
                 }),
@@ -387,42 +406,66 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
     plan.validate()?;
     let count = plan.load_case.count();
     let n = plan.designs.len();
-    let steps = count * n;
+    let groups = solve_groups(plan, options);
+    let steps: usize = groups.iter().map(Vec::len).sum();
+    // The first speed's solves, before anything is solved (the lowest speed of a load-case
+    // file's list is usually its largest).
     options.check_budget(
-        plan.load_case
-            .designs_of_case(plan, 0)
+        groups
+            .first()
             .into_iter()
-            .enumerate()
-            .map(|(i, d)| (origin(plan, i), d)),
+            .flatten()
+            .map(|solve| (origin(plan, solve.design), merged(&solve.designs))),
     )?;
     if let LoadCase::Cases(c) = &plan.load_case {
         options.emit(Event::Estimate {
             designs: n,
             speeds: c.speeds.len(),
             cases: c.irregularities.len(),
-            solves: steps,
+            solves: count * n,
+            setups: steps,
         });
     }
     let mut failures = Vec::new();
     let mut judged = Judged::new(plan);
-    // The designs of a load case side by side, two at a time, when their memories fit
-    // together (`solve_steps`); load case after load case.
-    for k in 0..count {
-        let designs = plan.load_case.designs_of_case(plan, k);
-        let mut solutions = Vec::with_capacity(n);
-        for (design, result) in designs
-            .iter()
-            .zip(options.solve_steps(k * n, steps, &designs)?)
-        {
+    let mut first = 0;
+    // Speed after speed: its solves side by side, two at a time, when their memories fit
+    // together (`solve_steps`), then its load cases judged in order.
+    for speed in groups {
+        let designs: Vec<Vec<Design>> = speed.iter().map(|s| s.designs.clone()).collect();
+        let results = options.solve_steps(first, steps, &designs)?;
+        first += speed.len();
+        let mut cases: Vec<(usize, Vec<Option<Vec<Solution>>>)> = Vec::new();
+        for (solve, result) in speed.into_iter().zip(results) {
             match result {
-                Ok(s) => solutions.push(s),
+                Ok(all) => {
+                    for (k, solutions) in solve.cases.iter().zip(all) {
+                        let at = match cases.iter().position(|(c, _)| c == k) {
+                            Some(at) => at,
+                            None => {
+                                cases.push((*k, vec![None; n]));
+                                cases.len() - 1
+                            }
+                        };
+                        cases[at].1[solve.design] = Some(solutions);
+                    }
+                }
                 Err(source) => failures.push(SolveFailure {
-                    design: case_name(plan, k, &design.name),
+                    design: group_name(plan, &solve.cases, &solve.designs[0].name),
                     source,
                 }),
             }
         }
-        if failures.is_empty() {
+        if !failures.is_empty() {
+            continue;
+        }
+        cases.sort_by_key(|(k, _)| *k);
+        for (k, solutions) in cases {
+            let designs = plan.load_case.designs_of_case(plan, k);
+            let solutions: Vec<Vec<Solution>> = solutions
+                .into_iter()
+                .map(|s| s.expect("every design of a load case is solved"))
+                .collect();
             finite_realisations(&designs, &solutions)?;
             judged.add(plan, designs, solutions);
         }
@@ -431,6 +474,96 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
         return Err(PipelineError::Solve(failures));
     }
     judged.finish(plan)
+}
+
+/// What one solve of a group gives: each design's solutions, or the solver's error.
+type GroupResult = Result<Vec<Vec<Solution>>, SolveError>;
+
+/// One solve of a run: design `design` under the load cases `cases` (one, or every
+/// irregularity case of one speed), on one set-up.
+struct GroupSolve {
+    design: usize,
+    cases: Vec<usize>,
+    /// The design under each of `cases`.
+    designs: Vec<Design>,
+}
+
+/// The solves of a run, speed by speed (one group for the plan's own load case). At each
+/// speed, a design's irregularity cases are solved on one set-up when they share it
+/// ([`solve::share_setup`]: the same grid and damping law, as the presets' cases do) and the
+/// solve of all of them fits the memory limit; else each case has a solve of its own. Within
+/// a speed the solves are ordered by their first load case, then by design.
+fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
+    let n = plan.designs.len();
+    let per_speed = match &plan.load_case {
+        LoadCase::OwnTrain => 1,
+        LoadCase::Cases(c) => c.irregularities.len(),
+    };
+    let limit = options.memory_limit();
+    (0..plan.load_case.count())
+        .step_by(per_speed)
+        .map(|k0| {
+            let ks: Vec<usize> = (k0..k0 + per_speed).collect();
+            let cases: Vec<Vec<Design>> = ks
+                .iter()
+                .map(|&k| plan.load_case.designs_of_case(plan, k))
+                .collect();
+            let mut solves = Vec::new();
+            for d in 0..n {
+                let designs: Vec<Design> = cases.iter().map(|c| c[d].clone()).collect();
+                let shared = designs.len() > 1
+                    && designs[1..]
+                        .iter()
+                        .all(|other| solve::share_setup(&designs[0], other))
+                    && options.estimate(&merged(&designs)).check(limit).is_ok();
+                if shared {
+                    solves.push(GroupSolve {
+                        design: d,
+                        cases: ks.clone(),
+                        designs,
+                    });
+                } else {
+                    solves.extend(ks.iter().zip(designs).map(|(&k, design)| GroupSolve {
+                        design: d,
+                        cases: vec![k],
+                        designs: vec![design],
+                    }));
+                }
+            }
+            solves.sort_by_key(|s| (s.cases[0], s.design));
+            solves
+        })
+        .collect()
+}
+
+/// One design standing for a group of designs on one set-up, for the cost model: the first,
+/// with the irregularity cases of all of them (the set-up once, every case's solution kept).
+fn merged(group: &[Design]) -> Design {
+    let mut out = group[0].clone();
+    if group.len() > 1 {
+        out.realisations = Some(crate::model::Realisations {
+            origin: "the irregularity cases of one speed".into(),
+            cases: group
+                .iter()
+                .flat_map(|d| d.irregularity_cases().iter().cloned())
+                .collect(),
+        });
+    }
+    out
+}
+
+/// The name of a group's solve: the design's, with its load cases (as [`case_name`]; the
+/// cases of one speed joined by `+`).
+fn group_name(plan: &Plan, cases: &[usize], design: &str) -> String {
+    match (&plan.load_case, cases) {
+        (LoadCase::Cases(c), [first, ..]) if cases.len() > 1 => {
+            let (speed, _) = c.label(*first);
+            let names: Vec<&str> = cases.iter().map(|&k| c.label(k).1).collect();
+            format!("{design} at {}, {}", fmt::speed(speed), names.join(" + "))
+        }
+        (_, [k, ..]) => case_name(plan, *k, design),
+        _ => design.to_string(),
+    }
 }
 
 /// The design's name, with the load case when the plan has a load-case file.

@@ -19,7 +19,7 @@ pub(crate) enum Part {
 }
 
 /// The damping law of one design, resolved (reference angular frequencies in rad/s).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct DampingLaw {
     viscous_ref: Option<[f64; 6]>,
 }

@@ -180,6 +180,50 @@ pub fn solve_realisations(
     })
 }
 
+/// Whether two designs can be solved on one set-up: they differ at most in their irregularity
+/// cases, and those give the same grid (the same number of harmonics) and the same damping
+/// law (a viscous law's default references depend on the irregularity).
+pub fn share_setup(a: &Design, b: &Design) -> bool {
+    let strip = |d: &Design| Design {
+        irregularity: Irregularity::default(),
+        realisations: None,
+        ..d.clone()
+    };
+    strip(a) == strip(b) && harmonics(a) == harmonics(b) && DampingLaw::new(a) == DampingLaw::new(b)
+}
+
+/// Solves the irregularity cases of several designs that share one set-up ([`share_setup`]
+/// with the first) on that set-up: the grid, the lower structure, the factored cell systems and
+/// the preconditioner are built once, for the first design, and each design's cases are then
+/// solved as [`solve_realisations`] solves them, so each design's solutions are those of its
+/// own solve bit for bit. One entry per design, in order.
+///
+/// A design that does not share the first one's set-up is solved on a set-up of its own.
+///
+/// # Errors
+/// As [`solve`], for the first case that fails.
+pub fn solve_sharing_setup(
+    designs: &[Design],
+    options: &SolveOptions,
+) -> Result<Vec<Vec<Solution>>, SolveError> {
+    in_pool(options.par, || {
+        let Some(first) = designs.first() else {
+            return Ok(Vec::new());
+        };
+        let setup = Setup::new(first, options)?;
+        designs
+            .iter()
+            .map(|d| {
+                if share_setup(first, d) {
+                    setup.solve_cases_of(d, options)
+                } else {
+                    Setup::new(d, options)?.solve_cases(d.irregularity_cases(), options)
+                }
+            })
+            .collect()
+    })
+}
+
 fn in_pool<T: Send>(par: Par, f: impl FnOnce() -> T + Send) -> T {
     match par {
         Par::Current => f(),
@@ -352,6 +396,50 @@ impl<'d> Setup<'d> {
         cases: &[Irregularity],
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
+        self.solve_cases_with(&self.pre, self.design, cases, options)
+    }
+
+    /// [`Self::solve_cases`] of `design`, which shares this set-up ([`share_setup`]): with this
+    /// set-up's preconditioner when its cases have the same highest order as the set-up's
+    /// design (the windows cover the harmonics up to about twice it), else with one built for
+    /// them, so that its solutions are those of its own solve.
+    fn solve_cases_of(
+        &self,
+        design: &Design,
+        options: &SolveOptions,
+    ) -> Result<Vec<Solution>, SolveError> {
+        let cases = design.irregularity_cases();
+        let max_order = max_order(cases);
+        if max_order == self.grid.max_order {
+            return self.solve_cases_with(&self.pre, design, cases, options);
+        }
+        let grid = Grid {
+            max_order,
+            ..self.grid.clone()
+        };
+        let pre = precond::BlockPreconditioner::new(
+            &grid,
+            &self.tables,
+            &self.points,
+            precond::comb(slabs_per_span(design), grid.n),
+            &|k, j, l| self.compliance.get(k, j, l),
+        );
+        if let Some(p) = options.progress {
+            p(&SolveEvent::Preconditioner {
+                design: &design.name,
+                elapsed: self.clock.elapsed().as_secs_f64(),
+            });
+        }
+        self.solve_cases_with(&pre, design, cases, options)
+    }
+
+    fn solve_cases_with(
+        &self,
+        pre: &precond::BlockPreconditioner,
+        design: &Design,
+        cases: &[Irregularity],
+        options: &SolveOptions,
+    ) -> Result<Vec<Solution>, SolveError> {
         let mut out = Vec::with_capacity(cases.len());
         for (b, batch) in cases.chunks(BATCH).enumerate() {
             // One Krylov basis per batch, shared by its cases. Carrying it on to the next batch
@@ -360,19 +448,20 @@ impl<'d> Setup<'d> {
             // basis of one batch barely reduces the next one's residual) and to cost 10–20 %
             // in basis operations (method.md §4).
             let mut basis = gmres::Recycled::new(self.tables.wheels() * self.grid.k_max, BASIS);
-            out.extend(self.solve_batch(batch, b * BATCH, &mut basis, options)?);
+            out.extend(self.solve_batch(pre, design, batch, b * BATCH, &mut basis, options)?);
         }
         Ok(out)
     }
 
     fn solve_batch(
         &self,
+        pre: &precond::BlockPreconditioner,
+        design: &Design,
         cases: &[Irregularity],
         first: usize,
         basis: &mut gmres::Recycled,
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
-        let design = self.design;
         let emit = |e: SolveEvent| {
             if let Some(p) = options.progress {
                 p(&e)
@@ -430,7 +519,7 @@ impl<'d> Setup<'d> {
                 })
                 .collect()
         };
-        let precond = |x: &[c64]| self.pre.apply(x);
+        let precond = |x: &[c64]| pre.apply(x);
         let results = gmres::gmres_many(
             &mut apply,
             &precond,
@@ -612,6 +701,25 @@ fn rail_product(
     (ys, by_case)
 }
 
+/// The highest harmonic order of irregularity cases (0 for none).
+fn max_order(cases: &[Irregularity]) -> usize {
+    cases
+        .iter()
+        .flat_map(|c| &c.harmonics)
+        .map(|h| h.order as usize)
+        .max()
+        .unwrap_or(0)
+}
+
+/// The highest harmonic `K` of a design's grid: `max-frequency/f₀` rounded up, or the highest
+/// order of its irregularity cases if that is higher.
+fn harmonics(design: &Design) -> usize {
+    let f0 = design.train.speed / design.span;
+    ((design.solver.max_frequency / f0).ceil() as usize)
+        .max(max_order(design.irregularity_cases()))
+        .max(1)
+}
+
 /// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the
 /// ring sizes.
 fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
@@ -619,16 +727,8 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let span = design.span;
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
-    let max_order = design
-        .irregularity_cases()
-        .iter()
-        .flat_map(|c| &c.harmonics)
-        .map(|h| h.order as usize)
-        .max()
-        .unwrap_or(0);
-    let k_max = ((design.solver.max_frequency / f0).ceil() as usize)
-        .max(max_order)
-        .max(1);
+    let max_order = max_order(design.irregularity_cases());
+    let k_max = harmonics(design);
     let d = design.fastener_pitch();
     let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
     let plan = bands::Plan::new(design, law, omega0);

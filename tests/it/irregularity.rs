@@ -14,7 +14,9 @@ use trackcheck::irregularity::profile::evaluate;
 use trackcheck::irregularity::realise::{self, Band, SpectrumCase, harmonics_std};
 use trackcheck::irregularity::spectrum::Spectrum;
 use trackcheck::model::*;
-use trackcheck::solve::{Par, Solution, SolveOptions, solve_realisations, solve_with};
+use trackcheck::solve::{
+    Par, Solution, SolveOptions, share_setup, solve_realisations, solve_sharing_setup, solve_with,
+};
 
 fn case(name: &str, band: Band, n: usize, seed: u64) -> SpectrumCase {
     SpectrumCase {
@@ -448,6 +450,43 @@ fn realisations_solve_like_independent_solves_and_deterministically() {
     let (x, y) = (all_numbers(&many[0]), all_numbers(&s2[0]));
     let diff = max_abs(&x.iter().zip(&y).map(|(p, q)| p - q).collect::<Vec<_>>());
     assert!(diff > 1e-3 * max_abs(&x), "seed changed nothing");
+}
+
+/// Irregularity cases of one design at one speed share one set-up: a sine (order 63) and three
+/// realisations of a spectrum (orders up to 35, so another preconditioner) solved on it give
+/// each design's own solutions bit for bit. A viscous design whose reference frequencies follow
+/// the irregularity (`c/λ`) does not share a set-up across irregularities.
+#[test]
+fn cases_on_one_setup_solve_as_alone() {
+    let band = Band {
+        shortest: 1.0,
+        longest: 30.0,
+    };
+    let sine = short_dbb();
+    let spectrum = with_cases(
+        short_dbb(),
+        realise::realise(&case("german-low", band, 3, 1), 34.8).unwrap(),
+    );
+    assert!(share_setup(&sine, &spectrum));
+    let options = SolveOptions::default();
+    let shared = solve_sharing_setup(&[sine.clone(), spectrum.clone()], &options).unwrap();
+    let alone = [
+        solve_realisations(&sine, &options).unwrap(),
+        solve_realisations(&spectrum, &options).unwrap(),
+    ];
+    assert_eq!(shared.len(), 2);
+    for (s, a) in shared.iter().zip(&alone) {
+        assert_eq!(s.len(), a.len());
+        for (x, y) in s.iter().zip(a) {
+            let (x, y) = (all_numbers(x), all_numbers(y));
+            assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()));
+        }
+    }
+    let viscous = |mut d: Design| {
+        d.damping = Damping::Viscous(ViscousReferences::default());
+        d
+    };
+    assert!(!share_setup(&viscous(sine), &viscous(spectrum)));
 }
 
 /// The single-case path of a design without realisations is `solve`: one case, the design's own.

@@ -429,51 +429,74 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
     let mut failures = Vec::new();
     let mut judged = Judged::new(plan);
     let mut first = 0;
-    // Speed after speed: its solves side by side, two at a time, when their memories fit
-    // together (`solve_steps`), then its load cases judged in order.
+    // Speed after speed, and within a speed wave after wave (the solves whose first load case
+    // is the same): a wave's solves side by side, two at a time, when their memories fit
+    // together (`solve_steps`), then every load case whose designs are all solved is judged,
+    // in order, and its solutions dropped (but the shown case's first realisations).
     for speed in groups {
-        let designs: Vec<Vec<Design>> = speed.iter().map(|s| s.designs.clone()).collect();
-        let results = options.solve_steps(first, steps, &designs)?;
-        first += speed.len();
         let mut cases: Vec<(usize, Vec<Option<Vec<Solution>>>)> = Vec::new();
-        for (solve, result) in speed.into_iter().zip(results) {
-            match result {
-                Ok(all) => {
-                    for (k, solutions) in solve.cases.iter().zip(all) {
-                        let at = match cases.iter().position(|(c, _)| c == k) {
-                            Some(at) => at,
-                            None => {
-                                cases.push((*k, vec![None; n]));
-                                cases.len() - 1
-                            }
-                        };
-                        cases[at].1[solve.design] = Some(solutions);
-                    }
-                }
-                Err(source) => failures.push(SolveFailure {
-                    design: group_name(plan, &solve.cases, &solve.designs[0].name),
-                    source,
-                }),
+        let mut speed = speed.into_iter().peekable();
+        while let Some(head) = speed.peek().map(|s| s.cases[0]) {
+            let mut wave = Vec::new();
+            while let Some(solve) = speed.next_if(|s| s.cases[0] == head) {
+                wave.push(solve);
             }
-        }
-        if !failures.is_empty() {
-            continue;
-        }
-        cases.sort_by_key(|(k, _)| *k);
-        for (k, solutions) in cases {
-            let designs = plan.load_case.designs_of_case(plan, k);
-            let solutions: Vec<Vec<Solution>> = solutions
+            let designs: Vec<Vec<Design>> = wave.iter().map(|s| s.designs.clone()).collect();
+            let results = options.solve_steps(first, steps, &designs)?;
+            first += wave.len();
+            collect_wave(plan, wave, results, &mut cases, &mut failures);
+            if !failures.is_empty() {
+                continue;
+            }
+            cases.sort_by_key(|(k, _)| *k);
+            let (done, open): (Vec<_>, Vec<_>) = std::mem::take(&mut cases)
                 .into_iter()
-                .map(|s| s.expect("every design of a load case is solved"))
-                .collect();
-            finite_realisations(&designs, &solutions)?;
-            judged.add(plan, designs, solutions);
+                .partition(|(_, s)| s.iter().all(Option::is_some));
+            cases = open;
+            for (k, solutions) in done {
+                let designs = plan.load_case.designs_of_case(plan, k);
+                let solutions: Vec<Vec<Solution>> = solutions.into_iter().flatten().collect();
+                finite_realisations(&designs, &solutions)?;
+                judged.add(plan, designs, solutions);
+            }
         }
     }
     if !failures.is_empty() {
         return Err(PipelineError::Solve(failures));
     }
     judged.finish(plan)
+}
+
+/// Files the results of a wave of solves by load case (`cases`: per load case, each design's
+/// solutions once solved), and their failures.
+fn collect_wave(
+    plan: &Plan,
+    wave: Vec<GroupSolve>,
+    results: Vec<GroupResult>,
+    cases: &mut Vec<(usize, Vec<Option<Vec<Solution>>>)>,
+    failures: &mut Vec<SolveFailure>,
+) {
+    let n = plan.designs.len();
+    for (solve, result) in wave.into_iter().zip(results) {
+        match result {
+            Ok(all) => {
+                for (k, solutions) in solve.cases.iter().zip(all) {
+                    let at = match cases.iter().position(|(c, _)| c == k) {
+                        Some(at) => at,
+                        None => {
+                            cases.push((*k, vec![None; n]));
+                            cases.len() - 1
+                        }
+                    };
+                    cases[at].1[solve.design] = Some(solutions);
+                }
+            }
+            Err(source) => failures.push(SolveFailure {
+                design: group_name(plan, &solve.cases, &solve.designs[0].name),
+                source,
+            }),
+        }
+    }
 }
 
 /// What one solve of a group gives: each design's solutions, or the solver's error.
@@ -490,8 +513,9 @@ struct GroupSolve {
 
 /// The solves of a run, speed by speed (one group for the plan's own load case). At each
 /// speed, a design's irregularity cases are solved on one set-up when they share it
-/// ([`solve::share_setup`]: the same grid and damping law, as the presets' cases do) and the
-/// solve of all of them fits the memory limit; else each case has a solve of its own. Within
+/// ([`solve::share_setup`]: the same grid and damping law, as the presets' cases do), at most
+/// one of them has several realisations, and the solve of all of them fits the memory limit;
+/// else each case has a solve of its own. Within
 /// a speed the solves are ordered by their first load case, then by design.
 fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
     let n = plan.designs.len();
@@ -511,7 +535,12 @@ fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
             let mut solves = Vec::new();
             for d in 0..n {
                 let designs: Vec<Design> = cases.iter().map(|c| c[d].clone()).collect();
+                // At most one case with several realisations: the shared solve then holds
+                // about what one load case's solves held (its realisations, plus one solution
+                // per deterministic case).
+                let random = designs.iter().filter(|d| d.realisation_count() > 1).count();
                 let shared = designs.len() > 1
+                    && random <= 1
                     && designs[1..]
                         .iter()
                         .all(|other| solve::share_setup(&designs[0], other))

@@ -393,10 +393,10 @@ impl Outcome {
 
 /// Runs a plan: solves every design under every load case (each solve on every thread of the
 /// pool, two solves side by side when their memories fit together
-/// ([`RunOptions::solve_steps`]); all realisations of a spectrum or profile design together),
+/// (`RunOptions::solve_steps`); all realisations of a spectrum or profile design together),
 /// then judges the solutions as [`judge_realisations`] does. Under a load-case file the designs
 /// are solved speed by speed, a design's irregularity cases at one speed on one set-up where
-/// they share it ([`solve_groups`]); each load case is judged as soon as its designs are
+/// they share it (`solve_groups`); each load case is judged as soon as its designs are
 /// solved, and of the case the report shows only the metrics of every realisation and the first
 /// realisation's solution are kept (memory stays that of one load case's solves).
 ///

@@ -238,6 +238,21 @@ fn in_pool<T: Send>(par: Par, f: impl FnOnce() -> T + Send) -> T {
     }
 }
 
+/// The block preconditioner of a design's wheel-force operator on `grid` (its windows follow
+/// `grid.max_order`), with comb windows for a floating-slab track.
+fn preconditioner(
+    design: &Design,
+    grid: &Grid,
+    tables: &Tables,
+    points: &[Point],
+    compliance: &wheels::WheelCompliance,
+) -> precond::BlockPreconditioner {
+    let comb = precond::comb(slabs_per_span(design), grid.n);
+    precond::BlockPreconditioner::new(grid, tables, points, comb, &|k, j, l| {
+        compliance.get(k, j, l)
+    })
+}
+
 /// The floating slabs per span of a design with a slab layer.
 pub(crate) fn slabs_per_span(design: &Design) -> Option<usize> {
     design
@@ -294,10 +309,7 @@ impl<'d> Setup<'d> {
             elapsed: clock.elapsed().as_secs_f64(),
         });
         let compliance = wheels::WheelCompliance::new(design, grid.omega0, grid.k_max)?;
-        let comb = precond::comb(slabs_per_span(design), grid.n);
-        let pre = precond::BlockPreconditioner::new(&grid, &tables, &points, comb, &|k, j, l| {
-            compliance.get(k, j, l)
-        });
+        let pre = preconditioner(design, &grid, &tables, &points, &compliance);
         emit(SolveEvent::Preconditioner {
             design: &design.name,
             elapsed: clock.elapsed().as_secs_f64(),
@@ -417,13 +429,7 @@ impl<'d> Setup<'d> {
             max_order,
             ..self.grid.clone()
         };
-        let pre = precond::BlockPreconditioner::new(
-            &grid,
-            &self.tables,
-            &self.points,
-            precond::comb(slabs_per_span(design), grid.n),
-            &|k, j, l| self.compliance.get(k, j, l),
-        );
+        let pre = preconditioner(design, &grid, &self.tables, &self.points, &self.compliance);
         if let Some(p) = options.progress {
             p(&SolveEvent::Preconditioner {
                 design: &design.name,

@@ -111,15 +111,34 @@ fn count(x: f64) -> f64 {
     }
 }
 
-/// Passage history samples per span period `L/c`: at least eight per period of `ω_max`, rounded up
+/// The top of the loads' convected band, `K·Ω₀ + c·β_max`: the highest frequency at which a
+/// harmonic `|k| ≤ K` with a wavenumber `|β| ≤ β_max` moves. The passage histories are sampled
+/// for it ([`samples_per_span`]).
+pub(crate) fn convected_top(k_max: f64, omega0: f64, c: f64, beta_max: f64) -> f64 {
+    k_max * omega0 + c * beta_max
+}
+
+/// The top of the ω grid (method.md §3, "Truncations"): `max(K·Ω₀ + ½·c·β_max, M·Ω₀ + c·β_max)`
+/// with `M` the highest irregularity order (0 for none). The static loads and every harmonic up
+/// to `M` keep their whole convected band; only harmonics above `M` (excited through the
+/// coupling alone, and weakest where they lose wavenumbers) keep fewer positive wavenumbers the
+/// nearer they are to `K`, down to `β_max/2` at `K`.
+pub(crate) fn grid_top(k_max: f64, max_order: f64, omega0: f64, c: f64, beta_max: f64) -> f64 {
+    (k_max * omega0 + 0.5 * c * beta_max).max(max_order * omega0 + c * beta_max)
+}
+
+/// Passage history samples per span period `L/c`: at least eight per period of the convected
+/// band's top `ω_c` ([`convected_top`]), rounded up
 /// to a number `2^a·3^b` with `a ≥ 4` (so that the FFTs of `ring·q` samples stay fast, every band's
 /// window is a whole number of samples from the whole window's start, and a low band can be
 /// computed every 2, 4, 8 or 16 samples). Eight rather
 /// than the Nyquist two keeps the sampled peaks of the histories within 0.1 % of the true ones:
-/// at about seven a period of `ω_max` the sampled minimum bearing reaction of DBB moved by 0.28 %
-/// with the sampling phase.
-pub(crate) fn samples_per_span(omega0: f64, omega_max: f64) -> f64 {
-    let want = (8.0 * omega_max / omega0).ceil().max(2.0);
+/// at about seven a period of `ω_c` the sampled minimum bearing reaction of DBB moved by 0.28 %
+/// with the sampling phase. (The grid stops below `ω_c`, but the peaks of the acceleration
+/// histories still need the rate: at eight a period of the grid's top the girder acceleration
+/// peaks of DBB at 80 and 160 km/h moved by 0.1 %.)
+pub(crate) fn samples_per_span(omega0: f64, omega_c: f64) -> f64 {
+    let want = (8.0 * omega_c / omega0).ceil().max(2.0);
     if !(want.is_finite() && want < 2f64.powi(60)) {
         return f64::MAX;
     }

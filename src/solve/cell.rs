@@ -45,6 +45,8 @@ pub(crate) struct Grid {
     pub(crate) max_order: usize,
     /// Wavenumber cut-off.
     pub(crate) beta_max: f64,
+    /// The grid's highest frequency ([`super::bands::grid_top`]).
+    pub(crate) top: f64,
     /// Number of points of the finest uniform grid up to `ω_max` (the spectra's length).
     pub(crate) n_omega: usize,
     /// Ring size of each band, ascending in ω.
@@ -80,7 +82,12 @@ impl Grid {
     }
     /// The top of the grid, `KΩ₀ + cβ_max`, rad/s.
     pub(crate) fn omega_max(&self) -> f64 {
-        self.k_max as f64 * self.omega0 + self.c * self.beta_max
+        self.top
+    }
+    /// The top of the loads' convected band ([`super::bands::convected_top`]), which the
+    /// passage histories are sampled for.
+    pub(crate) fn convected_top(&self) -> f64 {
+        super::bands::convected_top(self.k_max as f64, self.omega0, self.c, self.beta_max)
     }
     /// The highest frequency band `b` holds, rad/s.
     pub(crate) fn band_top(&self, b: usize) -> f64 {

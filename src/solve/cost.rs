@@ -264,12 +264,7 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
     let span = design.span;
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
-    let max_order = design
-        .irregularity
-        .harmonics
-        .iter()
-        .map(|h| h.order as f64)
-        .fold(0.0, f64::max);
+    let max_order = super::max_order(design.irregularity_cases()) as f64;
     let k = count((design.solver.max_frequency / f0).ceil())
         .max(max_order)
         .max(1.0);
@@ -279,10 +274,11 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
     let plan = super::bands::Plan::new(design, &law, omega0);
     let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;
-    let omega_max = k * omega0 + c * beta_max;
+    let omega_max = super::bands::grid_top(k, max_order, omega0, c, beta_max);
     let n_omega = count((omega_max / d_omega - 0.5).floor()) + 1.0;
     let points = sat(plan.points(omega0, omega_max));
-    let hist = sat(ring * super::bands::samples_per_span(omega0, omega_max));
+    let omega_c = super::bands::convected_top(k, omega0, c, beta_max);
+    let hist = sat(ring * super::bands::samples_per_span(omega0, omega_c));
     let span_w = sat(c * beta_max / omega0);
     let slots = sat(2.0 * k + 1.0);
     let width = sat(2.0 * span_w.floor() + 1.0).min(slots);

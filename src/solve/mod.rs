@@ -181,7 +181,8 @@ pub fn solve_realisations(
 }
 
 /// Whether two designs can be solved on one set-up: they differ at most in their irregularity
-/// cases, and those give the same grid (the same number of harmonics) and the same damping
+/// cases, and those give the same grid (the same number of harmonics and the same top
+/// frequency, which a high irregularity order raises) and the same damping
 /// law (a viscous law's default references depend on the irregularity).
 pub fn share_setup(a: &Design, b: &Design) -> bool {
     let strip = |d: &Design| Design {
@@ -189,7 +190,10 @@ pub fn share_setup(a: &Design, b: &Design) -> bool {
         realisations: None,
         ..d.clone()
     };
-    strip(a) == strip(b) && harmonics(a) == harmonics(b) && DampingLaw::new(a) == DampingLaw::new(b)
+    strip(a) == strip(b)
+        && harmonics(a) == harmonics(b)
+        && grid_top(a) == grid_top(b)
+        && DampingLaw::new(a) == DampingLaw::new(b)
 }
 
 /// Solves the irregularity cases of several designs that share one set-up ([`share_setup`]
@@ -726,6 +730,25 @@ fn harmonics(design: &Design) -> usize {
         .max(1)
 }
 
+/// The wavenumber cut-off `β_max` of a design.
+fn beta_max(design: &Design) -> f64 {
+    design.solver.wavenumber_factor * 2.0 * PI / design.fastener_pitch()
+}
+
+/// The top of a design's ω grid ([`bands::grid_top`]).
+fn grid_top(design: &Design) -> f64 {
+    let c = design.train.speed;
+    let omega0 = 2.0 * PI * c / design.span;
+    let max_order = max_order(design.irregularity_cases()) as f64;
+    bands::grid_top(
+        harmonics(design) as f64,
+        max_order,
+        omega0,
+        c,
+        beta_max(design),
+    )
+}
+
 /// Chooses `K`, `β_max` and the graded grid's bands (method.md §3), with the reason for the
 /// ring sizes.
 fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
@@ -736,9 +759,9 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let max_order = max_order(design.irregularity_cases());
     let k_max = harmonics(design);
     let d = design.fastener_pitch();
-    let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
+    let beta_max = beta_max(design);
     let plan = bands::Plan::new(design, law, omega0);
-    let omega_max = k_max as f64 * omega0 + c * beta_max;
+    let omega_max = grid_top(design);
     let ring = plan.ring_max() as usize;
     let d_omega = omega0 / ring as f64;
     let n_omega = (omega_max / d_omega - 0.5).floor() as usize + 1;
@@ -770,6 +793,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
         k_max,
         max_order,
         beta_max,
+        top: omega_max,
         n_omega,
         rings: plan.bands.iter().map(|b| b.ring as usize).collect(),
         tops: plan.bands.iter().map(|b| b.hi).collect(),
@@ -945,7 +969,7 @@ struct OverlayScratch {
 
 impl Windows {
     fn new(grid: &Grid, train_len: f64) -> Self {
-        let q = bands::samples_per_span(grid.omega0, grid.omega_max()) as usize;
+        let q = bands::samples_per_span(grid.omega0, grid.convected_top()) as usize;
         let period = grid.span / grid.c;
         let dt = period / q as f64;
         let centre = 0.5 * (grid.span + train_len) / grid.c;

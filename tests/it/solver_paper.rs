@@ -289,7 +289,7 @@ fn convergence_at_defaults() {
 /// The graded ω grid (method.md §3) against the uniform grid of its largest ring, on a lightly
 /// damped girder (viscous damping referenced at 25 Hz: η_eff = 0.007 at the first mode, which
 /// rings for 83 s and needs 80 spans, against 6 for the train): the graded grid uses under a
-/// sixth of the points, and every maximum and the girder's 1/3-octave spectrum agree.
+/// fifth of the points, and every maximum and the girder's 1/3-octave spectrum agree.
 #[test]
 fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
     let src = "extends: dbb\nname: dbb-light\n\
@@ -310,7 +310,7 @@ fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
     let uniform = solve(&uniform_design).unwrap();
     assert_eq!(uniform.info.ring_spans, graded.info.ring_spans);
     assert!(
-        6 * graded.info.frequency_points < uniform.info.frequency_points,
+        5 * graded.info.frequency_points < uniform.info.frequency_points,
         "{} points against {}",
         graded.info.frequency_points,
         uniform.info.frequency_points

@@ -23,12 +23,30 @@ pub fn low_pass(history: &Series, grid_offset: f64, cutoff_hz: f64) -> Vec<f64> 
     let window = n as f64 * history.step;
     let df = 1.0 / window;
     let tau = std::f64::consts::TAU;
-    let mut buf: Vec<Complex64> = history
-        .values
-        .iter()
-        .enumerate()
-        .map(|(i, &x)| x * Complex64::from_polar(1.0, -tau * grid_offset * i as f64 / n as f64))
-        .collect();
+    // The grid's shift `e^{−2πi·a·i/n}` (none on the plain grid), and its conjugate after the
+    // inverse transform. Exact sines and cosines every `ANCHOR` samples, times a table of the
+    // steps in between: two roundings, against `2n` sines and cosines.
+    const ANCHOR: usize = 64;
+    let shift: Option<Vec<Complex64>> = (grid_offset != 0.0).then(|| {
+        let angle = |i: usize| -tau * grid_offset * i as f64 / n as f64;
+        let steps: Vec<Complex64> = (0..ANCHOR.min(n))
+            .map(|k| Complex64::from_polar(1.0, angle(k)))
+            .collect();
+        (0..n)
+            .step_by(ANCHOR)
+            .flat_map(|a| {
+                let anchor = Complex64::from_polar(1.0, angle(a));
+                steps
+                    .iter()
+                    .take(n - a)
+                    .map(move |s| anchor * s)
+            })
+            .collect()
+    });
+    let mut buf: Vec<Complex64> = match &shift {
+        Some(e) => history.values.iter().zip(e).map(|(&x, e)| x * e).collect(),
+        None => history.values.iter().map(|&x| Complex64::new(x, 0.0)).collect(),
+    };
     let mut planner = FftPlanner::<f64>::new();
     planner.plan_fft_forward(n).process(&mut buf);
     for (k, b) in buf.iter_mut().enumerate() {
@@ -44,12 +62,15 @@ pub fn low_pass(history: &Series, grid_offset: f64, cutoff_hz: f64) -> Vec<f64> 
         }
     }
     planner.plan_fft_inverse(n).process(&mut buf);
-    buf.iter()
-        .enumerate()
-        .map(|(i, b)| {
-            (b * Complex64::from_polar(1.0, tau * grid_offset * i as f64 / n as f64)).re / n as f64
-        })
-        .collect()
+    let scale = 1.0 / n as f64;
+    match &shift {
+        Some(e) => buf
+            .iter()
+            .zip(e)
+            .map(|(b, e)| (b * e.conj()).re * scale)
+            .collect(),
+        None => buf.iter().map(|b| b.re * scale).collect(),
+    }
 }
 
 /// Fractional bin offset of a spectrum's grid: `first_hz/step_hz` modulo 1 (0 for `k·Δf`,

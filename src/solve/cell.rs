@@ -869,8 +869,15 @@ fn respond_point(
     let n = grid.n;
     let inv_n = 1.0 / n as f64;
     let beta_star = pt.omega / grid.c;
+    // `e^{−iβ*x_i}`, `x_i = (i + ½)·d`, by the recurrence the set-up's DFT basis uses (two
+    // sines and cosines a point instead of N; the recurrence's rounding stays below 10⁻¹⁴).
+    let step = c64::from_polar(1.0, -beta_star * grid.d);
+    let mut e = c64::from_polar(1.0, -0.5 * beta_star * grid.d);
     phase.clear();
-    phase.extend((0..n).map(|i| c64::from_polar(1.0, -beta_star * (i as f64 + 0.5) * grid.d)));
+    for _ in 0..n {
+        phase.push(e);
+        e *= step;
+    }
     let rows = &mirror_rows();
     (0..r_n)
         .map(|r| {

@@ -36,16 +36,17 @@ pub fn low_pass(history: &Series, grid_offset: f64, cutoff_hz: f64) -> Vec<f64> 
             .step_by(ANCHOR)
             .flat_map(|a| {
                 let anchor = Complex64::from_polar(1.0, angle(a));
-                steps
-                    .iter()
-                    .take(n - a)
-                    .map(move |s| anchor * s)
+                steps.iter().take(n - a).map(move |s| anchor * s)
             })
             .collect()
     });
     let mut buf: Vec<Complex64> = match &shift {
         Some(e) => history.values.iter().zip(e).map(|(&x, e)| x * e).collect(),
-        None => history.values.iter().map(|&x| Complex64::new(x, 0.0)).collect(),
+        None => history
+            .values
+            .iter()
+            .map(|&x| Complex64::new(x, 0.0))
+            .collect(),
     };
     let mut planner = FftPlanner::<f64>::new();
     planner.plan_fft_forward(n).process(&mut buf);

@@ -118,7 +118,7 @@ pub(crate) fn convected_top(k_max: f64, omega0: f64, c: f64, beta_max: f64) -> f
     k_max * omega0 + c * beta_max
 }
 
-/// The top of the ω grid (method.md §3, "Truncations"): `max(K·Ω₀ + ½·c·β_max, M·Ω₀ + c·β_max)`
+/// The top of the ω grid (method.md §3, "The grid's top"): `max(K·Ω₀ + ½·c·β_max, M·Ω₀ + c·β_max)`
 /// with `M` the highest irregularity order (0 for none). The static loads and every harmonic up
 /// to `M` keep their whole convected band; only harmonics above `M` (excited through the
 /// coupling alone, and weakest where they lose wavenumbers) keep fewer positive wavenumbers the

@@ -80,7 +80,7 @@ impl Grid {
     pub(crate) fn slots(&self) -> usize {
         2 * self.k_max + 1
     }
-    /// The top of the grid, `KΩ₀ + cβ_max`, rad/s.
+    /// The top of the grid ([`super::bands::grid_top`]), rad/s.
     pub(crate) fn omega_max(&self) -> f64 {
         self.top
     }

@@ -124,7 +124,19 @@ pub(crate) fn convected_top(k_max: f64, omega0: f64, c: f64, beta_max: f64) -> f
 /// coupling alone, and weakest where they lose wavenumbers) keep fewer positive wavenumbers the
 /// nearer they are to `K`, down to `β_max/2` at `K`.
 pub(crate) fn grid_top(k_max: f64, max_order: f64, omega0: f64, c: f64, beta_max: f64) -> f64 {
-    (k_max * omega0 + 0.5 * c * beta_max).max(max_order * omega0 + c * beta_max)
+    let part = TOP_PART;
+    #[cfg(test)]
+    let part = TEST_TOP_PART.with(|p| p.get()).unwrap_or(part);
+    (k_max * omega0 + part * c * beta_max).max(max_order * omega0 + c * beta_max)
+}
+
+/// The part of the convected band `c·β_max` above `K·Ω₀` that the grid keeps ([`grid_top`]).
+const TOP_PART: f64 = 0.5;
+
+#[cfg(test)]
+thread_local! {
+    /// Tests only: another [`TOP_PART`] for solves on this thread (`solve::tests`).
+    pub(crate) static TEST_TOP_PART: std::cell::Cell<Option<f64>> = const { std::cell::Cell::new(None) };
 }
 
 /// Passage history samples per span period `L/c`: at least eight per period of the convected

@@ -1357,3 +1357,63 @@ fn passage_one(
     };
     Ok((result, profile))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every metric of a design, solved with the grid's top at `part` of the convected band
+    /// (`None`: the default).
+    fn metrics_with_top(design: &Design, part: Option<f64>) -> Vec<(&'static str, f64)> {
+        bands::TEST_TOP_PART.with(|p| p.set(part));
+        let solution = solve(design);
+        bands::TEST_TOP_PART.with(|p| p.set(None));
+        let solution = solution.expect("solves");
+        crate::metrics::METRICS
+            .iter()
+            .filter_map(|m| Some((m.id(), m.measure(design, &solution).ok()?.value)))
+            .collect()
+    }
+
+    fn largest_change(a: &[(&'static str, f64)], b: &[(&'static str, f64)]) -> (f64, &'static str) {
+        a.iter()
+            .zip(b)
+            .map(|((id, x), (_, y))| ((x - y).abs() / x.abs().max(y.abs()).max(1e-300), *id))
+            .fold((0.0, ""), |w, c| if c.0 > w.0 { c } else { w })
+    }
+
+    /// The grid's top (method.md §3, "The grid's top"): stopping at `KΩ₀ + ½cβ_max` instead of
+    /// the convected band's top `KΩ₀ + cβ_max` moves no metric by more than 10⁻⁴ (measured
+    /// 1.4·10⁻⁵ for Sheng, 10⁻⁶ for DBB at 160 km/h, where the cut is largest: a quarter of the
+    /// points), while stopping at `KΩ₀` moves Sheng's unloading rate by percents: the cut
+    /// keeps what matters and the check can tell.
+    #[test]
+    fn grid_top_keeps_every_metric() {
+        let sheng =
+            crate::input::load_design(std::path::Path::new("presets/sheng2007-ballasted.yaml"))
+                .expect("preset loads")
+                .design;
+        let dbb160 =
+            crate::input::load_design_str("d.yaml", "extends: dbb\ntrain:\n  speed: 160 km/h\n")
+                .expect("loads")
+                .design;
+        for design in [&sheng, &dbb160] {
+            let cut = metrics_with_top(design, None);
+            let full = metrics_with_top(design, Some(1.0));
+            assert_eq!(cut.len(), full.len());
+            let (change, id) = largest_change(&cut, &full);
+            assert!(
+                change < 1e-4,
+                "{}: {id} changed by {change:.2e}",
+                design.name
+            );
+        }
+        let deep = metrics_with_top(&sheng, Some(0.0));
+        let full = metrics_with_top(&sheng, Some(1.0));
+        let (change, id) = largest_change(&deep, &full);
+        assert!(
+            change > 1e-2,
+            "a top at KΩ₀: {id} changed by only {change:.2e}"
+        );
+    }
+}

@@ -1362,33 +1362,59 @@ fn passage_one(
 mod tests {
     use super::*;
 
-    /// Every metric of a design, solved with the grid's top at `part` of the convected band
-    /// (`None`: the default).
-    fn metrics_with_top(design: &Design, part: Option<f64>) -> Vec<(&'static str, f64)> {
+    /// The extremes the metrics are made of (the wheel forces and their swing, the rail and
+    /// track displacements, the fastener envelopes, the girder's and bearings' histories), of a
+    /// design solved with the grid's top at `part` of the convected band (`None`: the default).
+    fn extremes_with_top(design: &Design, part: Option<f64>) -> Vec<(String, f64)> {
         bands::TEST_TOP_PART.with(|p| p.set(part));
         let solution = solve(design);
         bands::TEST_TOP_PART.with(|p| p.set(None));
-        let solution = solution.expect("solves");
-        crate::metrics::METRICS
-            .iter()
-            .filter_map(|m| Some((m.id(), m.measure(design, &solution).ok()?.value)))
-            .collect()
+        let s = solution.expect("solves");
+        let mut out = Vec::new();
+        for (j, w) in s.wheels.iter().enumerate() {
+            out.push((format!("wheel {j} force max"), w.force.max()));
+            out.push((format!("wheel {j} force min"), w.force.min()));
+            out.push((
+                format!("wheel {j} force swing"),
+                w.force.max() - w.force.min(),
+            ));
+            out.push((format!("wheel {j} rail max"), w.rail_displacement.max()));
+            out.push((format!("wheel {j} track max"), w.track_deflection().max()));
+        }
+        let p = &s.passage;
+        let env = |f: fn(&FastenerEnvelope) -> f64| {
+            p.fastener_envelopes.iter().map(f).fold(0.0, f64::max)
+        };
+        out.push(("fastener compression".into(), env(|e| e.max_compression)));
+        out.push(("fastener uplift".into(), env(|e| e.max_uplift)));
+        for (what, signal) in [
+            ("girder displacement", &p.girder_displacement),
+            ("girder acceleration", &p.girder_acceleration),
+            ("left bearing", &p.bearing_left),
+            ("right bearing", &p.bearing_right),
+        ] {
+            if let Some(sig) = signal {
+                out.push((format!("{what} max"), sig.history.max()));
+                out.push((format!("{what} min"), sig.history.min()));
+            }
+        }
+        out
     }
 
-    fn largest_change(a: &[(&'static str, f64)], b: &[(&'static str, f64)]) -> (f64, &'static str) {
+    fn largest_change(a: &[(String, f64)], b: &[(String, f64)]) -> (f64, String) {
         a.iter()
             .zip(b)
-            .map(|((id, x), (_, y))| ((x - y).abs() / x.abs().max(y.abs()).max(1e-300), *id))
-            .fold((0.0, ""), |w, c| if c.0 > w.0 { c } else { w })
+            .map(|((id, x), (_, y))| ((x - y).abs() / x.abs().max(y.abs()).max(1e-300), id.clone()))
+            .fold((0.0, String::new()), |w, c| if c.0 > w.0 { c } else { w })
     }
 
     /// The grid's top (method.md §3, "The grid's top"): stopping at `KΩ₀ + ½cβ_max` instead of
-    /// the convected band's top `KΩ₀ + cβ_max` moves no metric by more than 10⁻⁴ (measured
-    /// 1.4·10⁻⁵ for Sheng, 10⁻⁶ for DBB at 160 km/h, where the cut is largest: a quarter of the
-    /// points), while stopping at `KΩ₀` moves Sheng's unloading rate by percents: the cut
-    /// keeps what matters and the check can tell.
+    /// the convected band's top `KΩ₀ + cβ_max` moves no extreme by more than 10⁻⁴ (measured:
+    /// Sheng's wheel-force swing by 2.7·10⁻⁵, DBB at 160 km/h, where the cut is largest — a
+    /// quarter of the points — by 2·10⁻⁷), while stopping at `KΩ₀` moves Sheng's swing by
+    /// 2.2 %: the cut keeps what matters and the check can tell.
     #[test]
-    fn grid_top_keeps_every_metric() {
+    fn grid_top_keeps_every_extreme() {
         let sheng =
             crate::input::load_design(std::path::Path::new("presets/sheng2007-ballasted.yaml"))
                 .expect("preset loads")
@@ -1398,22 +1424,21 @@ mod tests {
                 .expect("loads")
                 .design;
         for design in [&sheng, &dbb160] {
-            let cut = metrics_with_top(design, None);
-            let full = metrics_with_top(design, Some(1.0));
-            assert_eq!(cut.len(), full.len());
-            let (change, id) = largest_change(&cut, &full);
+            let cut = extremes_with_top(design, None);
+            let full = extremes_with_top(design, Some(1.0));
+            let (change, what) = largest_change(&cut, &full);
             assert!(
                 change < 1e-4,
-                "{}: {id} changed by {change:.2e}",
+                "{}: {what} changed by {change:.2e}",
                 design.name
             );
         }
-        let deep = metrics_with_top(&sheng, Some(0.0));
-        let full = metrics_with_top(&sheng, Some(1.0));
-        let (change, id) = largest_change(&deep, &full);
+        let deep = extremes_with_top(&sheng, Some(0.0));
+        let full = extremes_with_top(&sheng, Some(1.0));
+        let (change, what) = largest_change(&deep, &full);
         assert!(
             change > 1e-2,
-            "a top at KΩ₀: {id} changed by only {change:.2e}"
+            "a top at KΩ₀: {what} changed by only {change:.2e}"
         );
     }
 }

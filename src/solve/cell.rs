@@ -45,8 +45,8 @@ pub(crate) struct Grid {
     pub(crate) max_order: usize,
     /// Wavenumber cut-off.
     pub(crate) beta_max: f64,
-    /// The grid's highest frequency ([`super::bands::grid_top`]).
-    pub(crate) top: f64,
+    /// The grid's highest frequency ([`super::bands::grid_top`]), rad/s.
+    pub(crate) omega_max: f64,
     /// Number of points of the finest uniform grid up to `ω_max` (the spectra's length).
     pub(crate) n_omega: usize,
     /// Ring size of each band, ascending in ω.
@@ -80,10 +80,6 @@ impl Grid {
     pub(crate) fn slots(&self) -> usize {
         2 * self.k_max + 1
     }
-    /// The top of the grid ([`super::bands::grid_top`]), rad/s.
-    pub(crate) fn omega_max(&self) -> f64 {
-        self.top
-    }
     /// The top of the loads' convected band ([`super::bands::convected_top`]), which the
     /// passage histories are sampled for.
     pub(crate) fn convected_top(&self) -> f64 {
@@ -91,7 +87,7 @@ impl Grid {
     }
     /// The highest frequency band `b` holds, rad/s.
     pub(crate) fn band_top(&self, b: usize) -> f64 {
-        self.tops[b].min(self.omega_max())
+        self.tops[b].min(self.omega_max)
     }
     /// Grid step of band `b`.
     pub(crate) fn band_step(&self, b: usize) -> f64 {
@@ -420,6 +416,18 @@ fn stored_transfer(t: &[c64], n: usize) -> Result<Vec<num_complex::Complex32>, f
     Ok(out)
 }
 
+/// The phases `e^{iβ*x_i}` of the fasteners, `x_i = (i + ½)·d`, into `out`, by the recurrence
+/// with `step = e^{iβ*d}` (two sines and cosines a point instead of `N`; the recurrence's
+/// rounding stays below 10⁻¹⁴).
+fn fastener_phases(beta_star: f64, step: c64, grid: &Grid, out: &mut Vec<c64>) {
+    out.clear();
+    let mut v = c64::from_polar(1.0, 0.5 * beta_star * grid.d);
+    for _ in 0..grid.n {
+        out.push(v);
+        v *= step;
+    }
+}
+
 /// `R̂ = (1/N)·W^H (E^H R E) W`: the lower-structure receptance in the DFT basis, by one batch
 /// of row transforms and one batch of column transforms, into `sc.a`.
 ///
@@ -434,12 +442,7 @@ fn dft_basis(
 ) {
     let n = grid.n;
     let ph = &mut sc.ph;
-    ph.clear();
-    let mut v = c64::from_polar(1.0, 0.5 * beta_star * grid.d);
-    for _ in 0..n {
-        ph.push(v);
-        v *= step;
-    }
+    fastener_phases(beta_star, step, grid, ph);
     // Column-major R scaled by the phases: column j holds ph_i·R_ij·conj(ph_j); transposed so
     // that each row of E^H R E is contiguous for the batched inverse transform.
     let rows = &mut sc.rows;
@@ -869,15 +872,13 @@ fn respond_point(
     let n = grid.n;
     let inv_n = 1.0 / n as f64;
     let beta_star = pt.omega / grid.c;
-    // `e^{−iβ*x_i}`, `x_i = (i + ½)·d`, by the recurrence the set-up's DFT basis uses (two
-    // sines and cosines a point instead of N; the recurrence's rounding stays below 10⁻¹⁴).
-    let step = c64::from_polar(1.0, -beta_star * grid.d);
-    let mut e = c64::from_polar(1.0, -0.5 * beta_star * grid.d);
-    phase.clear();
-    for _ in 0..n {
-        phase.push(e);
-        e *= step;
-    }
+    // The set-up's phases `e^{iβ*x_i}`, conjugated where they are applied.
+    fastener_phases(
+        beta_star,
+        c64::from_polar(1.0, beta_star * grid.d),
+        grid,
+        phase,
+    );
     let rows = &mirror_rows();
     (0..r_n)
         .map(|r| {
@@ -890,6 +891,7 @@ fn respond_point(
             tables.fft_inv.process(&mut f);
             tables.fft_inv.process(&mut ws);
             for ((f, ws), e) in f.iter_mut().zip(ws.iter_mut()).zip(phase.iter()) {
+                let e = e.conj();
                 *f *= e;
                 *ws *= e;
             }

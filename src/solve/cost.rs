@@ -269,8 +269,7 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
         .max(max_order)
         .max(1.0);
     let n = design.fasteners_per_cell() as f64;
-    let d = design.fastener_pitch();
-    let beta_max = design.solver.wavenumber_factor * 2.0 * PI / d;
+    let beta_max = super::beta_max(design);
     let plan = super::bands::Plan::new(design, &law, omega0);
     let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;

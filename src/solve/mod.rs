@@ -761,7 +761,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let d = design.fastener_pitch();
     let beta_max = beta_max(design);
     let plan = bands::Plan::new(design, law, omega0);
-    let omega_max = grid_top(design);
+    let omega_max = bands::grid_top(k_max as f64, max_order as f64, omega0, c, beta_max);
     let ring = plan.ring_max() as usize;
     let d_omega = omega0 / ring as f64;
     let n_omega = (omega_max / d_omega - 0.5).floor() as usize + 1;
@@ -793,7 +793,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
         k_max,
         max_order,
         beta_max,
-        top: omega_max,
+        omega_max,
         n_omega,
         rings: plan.bands.iter().map(|b| b.ring as usize).collect(),
         tops: plan.bands.iter().map(|b| b.hi).collect(),

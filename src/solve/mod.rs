@@ -654,6 +654,7 @@ fn rail_product(
     let (j_n, r_n) = (tables.wheels(), ps.len());
     let len = j_n * slots * r_n;
     let pt_in = tables.premultiply(ps);
+    let per_group = group_points(r_n);
     let partial: Vec<ItemProduct> = points
         .par_chunks(CHUNK * GROUPS_PER_ITEM)
         .map(|item| {
@@ -661,11 +662,11 @@ fn rail_product(
                 .lock()
                 .ok()
                 .and_then(|mut p| p.pop())
-                .unwrap_or_else(|| Scratch::new(grid, CHUNK, r_n));
-            sc.fit(grid, CHUNK, r_n);
+                .unwrap_or_else(|| Scratch::new(grid, per_group, r_n));
+            sc.fit(grid, per_group, r_n);
             let mut out = vec![ZERO; len];
             let mut responses = respond.then(|| Vec::with_capacity(item.len()));
-            for group in item.chunks(CHUNK) {
+            for group in item.chunks(per_group) {
                 let to = cell::GroupOut {
                     rail: &mut out,
                     responses: responses.as_mut(),
@@ -709,6 +710,16 @@ fn rail_product(
         })
         .collect();
     (ys, by_case)
+}
+
+/// Grid points per group of a moving-load product of `r_n` load sets: [`CHUNK`] for one,
+/// halved as the load sets double, down to 8, so that a group's load sums and brackets (`group ×
+/// band × r_n` values, two buffers) stay about the same size, which fits a core's cache: with
+/// 64 points, 8 load sets needed 3 MB each and the batch's products ran about 10 % slower. The
+/// work items stay [`CHUNK`]` · `[`GROUPS_PER_ITEM`] points, so the result still does not
+/// depend on the thread count.
+fn group_points(r_n: usize) -> usize {
+    (CHUNK / r_n.max(1).next_power_of_two()).max(8)
 }
 
 /// The highest harmonic order of irregularity cases (0 for none).

@@ -322,8 +322,7 @@ pub fn evaluate(
     baseline: Option<usize>,
     deny_warnings: bool,
 ) -> Evaluation {
-    // Measure each metric once per design and realisation.
-    type Sample = Result<Vec<Measurement>, metrics::Unavailable>;
+    // Measure each metric the rules name once per design and realisation.
     let measured: Vec<Vec<Option<Sample>>> = cases
         .iter()
         .map(|c| {
@@ -340,6 +339,38 @@ pub fn evaluate(
                 .collect()
         })
         .collect();
+    evaluate_samples(rules, cases, &measured, baseline, deny_warnings)
+}
+
+/// The values of one metric on each realisation of a design, or why it has none.
+pub type Sample = Result<Vec<Measurement>, metrics::Unavailable>;
+
+/// [`evaluate`] on metrics already measured: `measured[d][m]` is entry `m` of
+/// [`metrics::METRICS`] on the realisations of case `d` (what [`metrics::Measured`] holds), so
+/// that a caller which measures every metric anyway (a sweep point, a tuning step) does not
+/// measure them twice.
+pub fn evaluate_measured(
+    rules: &RuleSet,
+    cases: &[Case<'_>],
+    measured: &[&[Sample]],
+    baseline: Option<usize>,
+    deny_warnings: bool,
+) -> Evaluation {
+    let measured: Vec<Vec<Option<Sample>>> = measured
+        .iter()
+        .map(|m| m.iter().cloned().map(Some).collect())
+        .collect();
+    evaluate_samples(rules, cases, &measured, baseline, deny_warnings)
+}
+
+/// The rules judged on the samples `measured[d][m]` (`None` for a metric no rule names).
+fn evaluate_samples(
+    rules: &RuleSet,
+    cases: &[Case<'_>],
+    measured: &[Vec<Option<Sample>>],
+    baseline: Option<usize>,
+    deny_warnings: bool,
+) -> Evaluation {
     let metric_index = |id: &str| metrics::METRICS.iter().position(|m| m.id() == id).unwrap();
     // The rule's statistic of a sample: the value judged, with the realisations' values.
     let judged = |rule: &Rule, sample: Sample| -> Result<Judged, String> {

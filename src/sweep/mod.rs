@@ -101,24 +101,36 @@ pub struct Sweep {
     pub points: Vec<Point>,
 }
 
-/// Solves and judges one design; the measured metrics and the rule evaluation.
+/// Judges one design's solution: every metric measured once, the rules evaluated on those
+/// values. Returns the values (SI, `None` where a metric is not available) and the evaluation.
+///
+/// # Errors
+/// [`SolveError::NonFiniteResult`] naming the first metric (in registry order) measured as a
+/// NaN or an infinity: the finite-number boundary of [`metrics::check_finite`], on the same
+/// measurements.
 pub fn judge(
     design: &Design,
     solution: &Solution,
     rules: &RuleSet,
-) -> (Vec<Option<f64>>, eval::Evaluation) {
-    let values = metrics::METRICS
+) -> Result<(Vec<Option<f64>>, eval::Evaluation), SolveError> {
+    let samples: Vec<eval::Sample> = metrics::METRICS
         .iter()
-        .map(|m| {
-            m.measure(design, solution)
-                .ok()
-                .map(|x| x.value)
-                // No NaN or infinity leaves the library: such a measure is shown as not available.
-                .filter(|v| v.is_finite())
-        })
+        .map(|m| m.measure(design, solution).map(|x| vec![x]))
         .collect();
-    let ev = eval::evaluate(rules, &[eval::Case::single(design, solution)], None, false);
-    (values, ev)
+    let non_finite = metrics::METRICS
+        .iter()
+        .zip(&samples)
+        .find(|(_, s)| matches!(s, Ok(v) if !v[0].value.is_finite()));
+    if let Some((m, _)) = non_finite {
+        return Err(SolveError::NonFiniteResult { what: m.title() });
+    }
+    let values = samples
+        .iter()
+        .map(|s| s.as_ref().ok().map(|v| v[0].value))
+        .collect();
+    let case = eval::Case::single(design, solution);
+    let ev = eval::evaluate_measured(rules, &[case], &[&samples], None, false);
+    Ok((values, ev))
 }
 
 /// Solves every design at every speed and evaluates the rules at each point; the points are
@@ -157,11 +169,10 @@ pub fn sweep(
     let point = |i: usize| -> Result<Point, (String, f64, SolveError)> {
         let at = &tasks[i];
         let v = at.train.speed;
-        let s = solve::solve(at)
+        let (si, ev) = solve::solve(at)
             .and_then(|s| solve::check_finite(&s).map(|()| s))
-            .and_then(|s| metrics::check_finite(at, &s).map(|()| s))
+            .and_then(|s| judge(at, &s, rules))
             .map_err(|e| (at.name.clone(), v, e))?;
-        let (si, ev) = judge(at, &s, rules);
         let failed = ev
             .of_design(0)
             .filter(|f| f.is_failure(&rules.rules[f.rule], false))

@@ -277,20 +277,22 @@ impl Runner<'_> {
         }
         let mut d = self.design.clone();
         (self.param.set)(&mut d, value);
-        let sol = solve::solve(&d)
+        let (values, ev) = solve::solve(&d)
             .and_then(|s| solve::check_finite(&s).map(|()| s))
-            .and_then(|s| metrics::check_finite(&d, &s).map(|()| s))
+            .and_then(|s| judge(&d, &s, self.rules))
             .map_err(|source| TuneError::Solve {
                 key: self.param.key,
                 value,
                 source,
             })?;
-        let (_, ev) = judge(&d, &sol, self.rules);
         let utilisation: Vec<Option<f64>> = (0..self.rules.rules.len())
             .map(|r| ev.get(0, r).and_then(|f| f.utilisation))
             .collect();
         let objective = match self.objective {
-            Some(m) => m.measure(&d, &sol).ok().map(|x| x.value),
+            Some(m) => metrics::METRICS
+                .iter()
+                .position(|r| r.id() == m.id())
+                .and_then(|i| values[i]),
             None => ev.worst_utilisation(0).map(|w| w.0),
         };
         let s = Sample {

@@ -139,12 +139,30 @@ impl Measured {
     /// Measures every metric and band level of `design` on each of `solutions` (its
     /// realisations, in order).
     pub fn of(design: &Design, solutions: &[Solution]) -> Measured {
+        Measured::with_metrics(design, solutions, Measured::metrics_of(design, solutions))
+    }
+
+    /// Every metric of `design` on each of `solutions`: the [`Self::metrics`] of
+    /// [`Measured::of`], for a caller that judges them before it decides to keep the rest.
+    pub fn metrics_of(
+        design: &Design,
+        solutions: &[Solution],
+    ) -> Vec<Result<Vec<Measurement>, Unavailable>> {
+        METRICS
+            .iter()
+            .map(|m| solutions.iter().map(|s| m.measure(design, s)).collect())
+            .collect()
+    }
+
+    /// [`Measured::of`] with its metrics already measured ([`Measured::metrics_of`]).
+    pub fn with_metrics(
+        design: &Design,
+        solutions: &[Solution],
+        metrics: Vec<Result<Vec<Measurement>, Unavailable>>,
+    ) -> Measured {
         Measured {
             count: solutions.len(),
-            metrics: METRICS
-                .iter()
-                .map(|m| solutions.iter().map(|s| m.measure(design, s)).collect())
-                .collect(),
+            metrics,
             band_levels: insertion::IlQuantity::ALL
                 .iter()
                 .map(|q| q.mean_band_levels(design, solutions))
@@ -181,12 +199,28 @@ pub fn first_non_finite(
     design: &Design,
     solution: &Solution,
 ) -> Option<(&'static dyn Metric, f64)> {
-    METRICS
-        .iter()
-        .find_map(|m| match m.measure(design, solution) {
-            Ok(x) if !x.value.is_finite() => Some((*m, x.value)),
-            _ => None,
+    let solutions = std::slice::from_ref(solution);
+    first_non_finite_measured(design, solutions, &Measured::metrics_of(design, solutions))
+}
+
+/// [`first_non_finite`] of each of `solutions` in turn, on their measurements `metrics`
+/// ([`Measured::metrics_of`]): the first realisation with a metric measured as a NaN or an
+/// infinity, that metric (registry order) and its value. A metric that some realisation does
+/// not have is measured again on each realisation, as [`first_non_finite`] would.
+pub fn first_non_finite_measured(
+    design: &Design,
+    solutions: &[Solution],
+    metrics: &[Result<Vec<Measurement>, Unavailable>],
+) -> Option<(&'static dyn Metric, f64)> {
+    (0..solutions.len()).find_map(|r| {
+        METRICS.iter().zip(metrics).find_map(|(m, sample)| {
+            let value = match sample {
+                Ok(values) => values[r].value,
+                Err(_) => m.measure(design, &solutions[r]).ok()?.value,
+            };
+            (!value.is_finite()).then_some((*m, value))
         })
+    })
 }
 
 /// [`first_non_finite`] as a solve error naming the metric, for the study commands.

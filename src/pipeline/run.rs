@@ -457,8 +457,7 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
             for (k, solutions) in done {
                 let designs = plan.load_case.designs_of_case(plan, k);
                 let solutions: Vec<Vec<Solution>> = solutions.into_iter().flatten().collect();
-                finite_realisations(&designs, &solutions)?;
-                judged.add(plan, designs, solutions);
+                judged.add(plan, designs, solutions)?;
             }
         }
     }
@@ -677,8 +676,7 @@ pub fn judge_realisations(
     for _ in 0..plan.load_case.count() {
         let d: Vec<Design> = designs.by_ref().take(n).collect();
         let s: Vec<Vec<Solution>> = realisations.by_ref().take(n).collect();
-        finite_realisations(&d, &s)?;
-        judged.add(plan, d, s);
+        judged.add(plan, d, s)?;
     }
     judged.finish(plan)
 }
@@ -715,15 +713,43 @@ impl Judged {
 
     /// Evaluates the next load case; keeps its solutions if it is the case to show: the one
     /// with the highest utilisation of any rule and design (the first such).
-    fn add(&mut self, plan: &Plan, designs: Vec<Design>, realisations: Vec<Vec<Solution>>) {
+    ///
+    /// Every metric of every realisation is measured once: the finite-number boundary, the
+    /// rules and the report's tables read the same measurements.
+    ///
+    /// # Errors
+    /// [`PipelineError::NonFiniteMetric`] for the first design and realisation with a metric
+    /// measured as a NaN or an infinity.
+    fn add(
+        &mut self,
+        plan: &Plan,
+        designs: Vec<Design>,
+        realisations: Vec<Vec<Solution>>,
+    ) -> Result<(), PipelineError> {
+        let metrics: Vec<_> = designs
+            .iter()
+            .zip(&realisations)
+            .map(|(d, s)| Measured::metrics_of(d, s))
+            .collect();
+        for ((d, s), m) in designs.iter().zip(&realisations).zip(&metrics) {
+            if let Some((metric, value)) = crate::metrics::first_non_finite_measured(d, s, m) {
+                return Err(PipelineError::NonFiniteMetric {
+                    design: d.name.clone(),
+                    metric: metric.id(),
+                    value,
+                });
+            }
+        }
         let cases: Vec<_> = designs
             .iter()
             .zip(&realisations)
             .map(|(design, solutions)| eval::Case { design, solutions })
             .collect();
-        let ev = eval::evaluate(
+        let samples: Vec<&[eval::Sample]> = metrics.iter().map(Vec::as_slice).collect();
+        let ev = eval::evaluate_measured(
             &plan.rules,
             &cases,
+            &samples,
             plan.baseline,
             plan.options.deny_warnings,
         );
@@ -737,7 +763,8 @@ impl Judged {
             let measured = designs
                 .iter()
                 .zip(&realisations)
-                .map(|(d, s)| Measured::of(d, s))
+                .zip(metrics)
+                .map(|((d, s), m)| Measured::with_metrics(d, s, m))
                 .collect();
             let solutions = realisations
                 .into_iter()
@@ -752,6 +779,7 @@ impl Judged {
             self.shown_utilisation = u;
         }
         self.per_case.push(ev);
+        Ok(())
     }
 
     fn finish(self, plan: &Plan) -> Result<Outcome, PipelineError> {
@@ -970,19 +998,6 @@ fn finite_metrics<'a>(
         }
     }
     Ok(())
-}
-
-/// [`finite_metrics`] over every realisation of every design.
-fn finite_realisations(
-    designs: &[Design],
-    realisations: &[Vec<Solution>],
-) -> Result<(), PipelineError> {
-    finite_metrics(
-        designs
-            .iter()
-            .zip(realisations)
-            .flat_map(|(d, r)| r.iter().map(move |s| (d, s))),
-    )
 }
 
 fn annex_figures(plan: &Plan, designs: &[Design], solutions: &[Solution]) -> AnnexFigures {

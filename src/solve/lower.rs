@@ -44,6 +44,37 @@ struct GirderPart {
     profile: Vec<usize>,
     bearing_k: f64,
     bearing_eta: f64,
+    /// Whether the girder's nodes and loads are their own mirror image about mid-span (every
+    /// layout trackcheck builds: see [`GirderPart::mirrored`]); then only the loads left of
+    /// mid-span are computed and the others read mirrored.
+    mirror: bool,
+}
+
+impl GirderPart {
+    /// Whether positions `xs` (ascending) are their own mirror image on a span `l`:
+    /// `x_k + x_{n−1−k} = l` within 1 µm, the tolerance within which [`BeamLine::new`] takes
+    /// two positions for one node. (Slab and support dimensions given to seven decimals, as
+    /// SSFS's are, put mirrored supports up to 0.06 µm off each other's image.)
+    fn mirrored(xs: &[f64], l: f64) -> bool {
+        xs.is_sorted()
+            && xs
+                .iter()
+                .zip(xs.iter().rev())
+                .all(|(a, b)| (a + b - l).abs() <= 1e-6)
+    }
+
+    /// The observed quantity whose mirror image observed quantity `o` is, with `n_loads`
+    /// loads first (a load's image is the load at the mirrored position), then mid-span (its own
+    /// image), the two bearings (each other's) and the profile points (`q ↔ PROFILE − 1 − q`).
+    fn mirror_obs(o: usize, n_loads: usize) -> usize {
+        match o.checked_sub(n_loads) {
+            None => n_loads - 1 - o,
+            Some(0) => o,
+            Some(1) => o + 1,
+            Some(2) => o - 1,
+            Some(q) => n_loads + 3 + (PROFILE - 1 - (q - 3)),
+        }
+    }
 }
 
 /// The lower structure's geometry, built once per design.
@@ -121,7 +152,9 @@ impl LowerStructure {
             pts.extend(&load_x);
             pts.extend(&profile_x);
             let line = BeamLine::new(&pts, sub);
+            let mirror = GirderPart::mirrored(&line.x, l) && GirderPart::mirrored(&load_x, l);
             GirderPart {
+                mirror,
                 loads: load_x.iter().map(|&x| line.node(x)).collect(),
                 mid: line.node(0.5 * l),
                 bearings: [line.node(b0), line.node(b1)],
@@ -163,14 +196,34 @@ impl LowerStructure {
                 let mut obs = g.loads.clone();
                 obs.extend([g.mid, g.bearings[0], g.bearings[1]]);
                 obs.extend(&g.profile);
+                let nl = g.loads.len();
+                // On a mirrored girder the load at the mirrored position of load `l` gives the
+                // mirrored column: `H(o, l) = H(o', l')`, so the loads left of mid-span suffice.
+                let computed = if g.mirror { nl.div_ceil(2) } else { nl };
                 let h = g.line.receptance(
                     ei,
                     g.beam.mass_per_length,
                     omega,
                     &ground,
-                    &g.loads,
+                    &g.loads[..computed],
                     &obs,
                 )?;
+                let h = if computed == nl {
+                    h
+                } else {
+                    let mut full = vec![c64::new(0.0, 0.0); obs.len() * nl];
+                    for (o, row) in full.chunks_exact_mut(nl).enumerate() {
+                        let image = GirderPart::mirror_obs(o, nl);
+                        for (l, v) in row.iter_mut().enumerate() {
+                            *v = if l < computed {
+                                h[o * computed + l]
+                            } else {
+                                h[image * computed + nl - 1 - l]
+                            };
+                        }
+                    }
+                    full
+                };
                 Some((h, kb))
             }
             None => None,
@@ -426,6 +479,53 @@ mod tests {
                     assert!((a.conj() - b).norm() <= 1e-9 * a.norm().max(1e-30));
                 }
             }
+        }
+    }
+
+    /// On a mirrored girder (every preset layout: direct fixation, floating slabs on pads and
+    /// on steel springs) the receptances from the loads left of mid-span, read mirrored, are
+    /// those of every load computed: within 3·10⁻⁹ of the largest entry (the rounding of the full
+    /// computation, whose own mirror asymmetry is of that order), and 10⁻⁷ for SSFS's transfer
+    /// rows, whose supports sit up to 0.06 µm off each other's image. A wrong image (a load, a
+    /// bearing or a profile point read from the wrong side) differs at order one.
+    #[test]
+    fn mirrored_girder_matches_every_load_computed() {
+        for (name, tolerance) in [("dbb", 1e-8), ("rpfs", 1e-8), ("ssfs", 1e-7)] {
+            let path = format!("presets/{name}.yaml");
+            let d = crate::input::load_design(std::path::Path::new(&path))
+                .expect("preset loads")
+                .design;
+            let mirrored = LowerStructure::new(&d, DampingLaw::new(&d));
+            let mut full = mirrored.clone();
+            let girder = full.girder.as_mut().expect("a girder");
+            assert!(girder.mirror, "{name}: the layout is its own mirror image");
+            girder.mirror = false;
+            let relative = |x: &[c64], y: &[c64]| {
+                let big = y.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                let diff = x
+                    .iter()
+                    .zip(y)
+                    .map(|(p, q)| (p - q).norm())
+                    .fold(0.0, f64::max);
+                diff / big
+            };
+            let (mut worst_r, mut worst_t) = (0.0f64, 0.0f64);
+            for k in 0..200 {
+                let omega = 1.0 + k as f64 * 9.0;
+                let (a, b) = (
+                    mirrored.response(omega).expect("regular"),
+                    full.response(omega).expect("regular"),
+                );
+                let flat = |m: &Mat<c64>| -> Vec<c64> {
+                    (0..m.ncols())
+                        .flat_map(|j| m.col_as_slice(j).to_vec())
+                        .collect()
+                };
+                worst_r = worst_r.max(relative(&flat(&a.r), &flat(&b.r)));
+                worst_t = worst_t.max(relative(&a.transfer, &b.transfer));
+            }
+            eprintln!("{name}: R {worst_r:.1e}, transfer {worst_t:.1e}");
+            assert!(worst_r <= tolerance && worst_t <= tolerance, "{name}");
         }
     }
 }

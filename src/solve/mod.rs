@@ -1089,15 +1089,12 @@ impl Windows {
     fn extremes(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
         let mut values = std::mem::take(&mut sc.values);
         self.overlay(x, &mut values, None, sc);
-        let (mut imax, mut imin) = (0, 0);
-        for (i, v) in values.iter().enumerate() {
-            if *v > values[imax] {
-                imax = i;
-            }
-            if *v < values[imin] {
-                imin = i;
-            }
-        }
+        // The extremes first (in lanes the compiler vectorises), then their first
+        // occurrences: the same samples as one branching scan for the first largest and
+        // smallest value (the history is finite: the responses were checked).
+        let (max, min) = value_range(&values);
+        let imax = values.iter().position(|&v| v == max).unwrap_or(0);
+        let imin = values.iter().position(|&v| v == min).unwrap_or(0);
         let t = |i: usize| self.t_start + i as f64 * self.dt;
         let out = [(values[imax], t(imax)), (values[imin], t(imin))];
         sc.values = values;
@@ -1218,6 +1215,28 @@ impl Windows {
             values,
         }
     }
+}
+
+/// The largest and the smallest of the finite `values` (−∞ and +∞ for none), in eight
+/// independent lanes.
+fn value_range(values: &[f64]) -> (f64, f64) {
+    const LANES: usize = 8;
+    let (mut hi, mut lo) = ([f64::NEG_INFINITY; LANES], [f64::INFINITY; LANES]);
+    let (chunks, rest) = values.as_chunks::<LANES>();
+    for c in chunks {
+        for l in 0..LANES {
+            hi[l] = if c[l] > hi[l] { c[l] } else { hi[l] };
+            lo[l] = if c[l] < lo[l] { c[l] } else { lo[l] };
+        }
+    }
+    for &v in rest {
+        hi[0] = if v > hi[0] { v } else { hi[0] };
+        lo[0] = if v < lo[0] { v } else { lo[0] };
+    }
+    (
+        hi.into_iter().fold(f64::NEG_INFINITY, f64::max),
+        lo.into_iter().fold(f64::INFINITY, f64::min),
+    )
 }
 
 /// The passage results of one load set, with the girder profile histories (when there is a

@@ -25,7 +25,7 @@ pub(crate) mod synthetic;
 pub use crate::units::{ALL_UNITS, Unit};
 
 use crate::model::Design;
-use crate::solve::{Solution, SolveError};
+use crate::solve::Solution;
 use serde::Serialize;
 
 /// Where in the structure, and when, a metric's value occurs.
@@ -221,17 +221,6 @@ pub fn first_non_finite_measured(
             (!value.is_finite()).then_some((*m, value))
         })
     })
-}
-
-/// [`first_non_finite`] as a solve error naming the metric, for the study commands.
-///
-/// # Errors
-/// [`SolveError::NonFiniteResult`] with the metric's title.
-pub fn check_finite(design: &Design, solution: &Solution) -> Result<(), SolveError> {
-    match first_non_finite(design, solution) {
-        Some((m, _)) => Err(SolveError::NonFiniteResult { what: m.title() }),
-        None => Ok(()),
-    }
 }
 
 /// The metric with this id.

@@ -106,22 +106,16 @@ pub struct Sweep {
 ///
 /// # Errors
 /// [`SolveError::NonFiniteResult`] naming the first metric (in registry order) measured as a
-/// NaN or an infinity: the finite-number boundary of [`metrics::check_finite`], on the same
-/// measurements.
+/// NaN or an infinity: the finite-number boundary ([`metrics::first_non_finite_measured`]) on
+/// the same measurements.
 pub fn judge(
     design: &Design,
     solution: &Solution,
     rules: &RuleSet,
 ) -> Result<(Vec<Option<f64>>, eval::Evaluation), SolveError> {
-    let samples: Vec<eval::Sample> = metrics::METRICS
-        .iter()
-        .map(|m| m.measure(design, solution).map(|x| vec![x]))
-        .collect();
-    let non_finite = metrics::METRICS
-        .iter()
-        .zip(&samples)
-        .find(|(_, s)| matches!(s, Ok(v) if !v[0].value.is_finite()));
-    if let Some((m, _)) = non_finite {
+    let solutions = std::slice::from_ref(solution);
+    let samples = metrics::Measured::metrics_of(design, solutions);
+    if let Some((m, _)) = metrics::first_non_finite_measured(design, solutions, &samples) {
         return Err(SolveError::NonFiniteResult { what: m.title() });
     }
     let values = samples

@@ -339,6 +339,10 @@ pub fn evaluate(
                 .collect()
         })
         .collect();
+    let measured: Vec<Vec<Option<&Sample>>> = measured
+        .iter()
+        .map(|m| m.iter().map(Option::as_ref).collect())
+        .collect();
     evaluate_samples(rules, cases, &measured, baseline, deny_warnings)
 }
 
@@ -356,9 +360,9 @@ pub fn evaluate_measured(
     baseline: Option<usize>,
     deny_warnings: bool,
 ) -> Evaluation {
-    let measured: Vec<Vec<Option<Sample>>> = measured
+    let measured: Vec<Vec<Option<&Sample>>> = measured
         .iter()
-        .map(|m| m.iter().cloned().map(Some).collect())
+        .map(|m| m.iter().map(Some).collect())
         .collect();
     evaluate_samples(rules, cases, &measured, baseline, deny_warnings)
 }
@@ -367,15 +371,17 @@ pub fn evaluate_measured(
 fn evaluate_samples(
     rules: &RuleSet,
     cases: &[Case<'_>],
-    measured: &[Vec<Option<Sample>>],
+    measured: &[Vec<Option<&Sample>>],
     baseline: Option<usize>,
     deny_warnings: bool,
 ) -> Evaluation {
     let metric_index = |id: &str| metrics::METRICS.iter().position(|m| m.id() == id).unwrap();
     // The rule's statistic of a sample: the value judged, with the realisations' values.
-    let judged = |rule: &Rule, sample: Sample| -> Result<Judged, String> {
-        let sample = sample.map_err(|metrics::Unavailable(why)| why.to_string())?;
-        stats::over_realisations(rule.statistic.statistic, &sample).map_err(|e| e.to_string())
+    let judged = |rule: &Rule, sample: &Sample| -> Result<Judged, String> {
+        let sample = sample
+            .as_ref()
+            .map_err(|metrics::Unavailable(why)| why.to_string())?;
+        stats::over_realisations(rule.statistic.statistic, sample).map_err(|e| e.to_string())
     };
 
     let mut findings = Vec::new();
@@ -391,10 +397,10 @@ fn evaluate_samples(
             }
             let mi = metric_index(rule.metric);
             let base = baseline
-                .and_then(|b| measured[b][mi].clone())
+                .and_then(|b| measured[b][mi])
                 .and_then(|s| judged(rule, s).ok())
                 .map(|(m, _)| m);
-            let m = judged(rule, measured[d][mi].clone().expect("measured above"));
+            let m = judged(rule, measured[d][mi].expect("measured above"));
             findings.push(judge(rule, ri, d, case.design, m, baseline, base));
         }
     }

@@ -283,6 +283,9 @@ struct Setup<'d> {
     y_static: Vec<c64>,
     /// Group buffers of the moving-load products, reused from product to product.
     pool: Mutex<Vec<Scratch>>,
+    /// The passage window, its bands' FFT plans and buffers, built at the first passage and
+    /// shared by every case (the designs sharing a set-up have the same train).
+    windows: std::sync::OnceLock<Windows>,
     clock: std::time::Instant,
 }
 
@@ -332,6 +335,7 @@ impl<'d> Setup<'d> {
             compliance,
             y_static: Vec::new(),
             pool: Mutex::new(Vec::new()),
+            windows: std::sync::OnceLock::new(),
             clock,
         };
         let zero = vec![ZERO; setup.tables.wheels() * setup.grid.k_max];
@@ -578,7 +582,10 @@ impl<'d> Setup<'d> {
                 }
             })
             .unzip();
-        let passages = passage_results(design, &self.grid, &self.lower, responses)?;
+        let windows = self
+            .windows
+            .get_or_init(|| Windows::new(&self.grid, bands::train_length(self.design)));
+        let passages = passage_results(design, &self.grid, windows, &self.lower, responses)?;
         emit(SolveEvent::Passage {
             design: &design.name,
             first,
@@ -943,6 +950,10 @@ struct Windows {
     /// `e^{−i·½Δω·n·Δt}` at every sample of the window: the half-step shift of the spectra's
     /// midpoint grid (graded grids only; empty on a single band).
     shift: Vec<c64>,
+    /// Buffers of [`Self::overlay`], reused from history to history and from case to case (each
+    /// is a few window lengths: allocated afresh per history, they were returned to the
+    /// system and faulted in again every time).
+    scratch: Mutex<Vec<OverlayScratch>>,
 }
 
 struct BandWindow {
@@ -976,6 +987,9 @@ struct OverlayScratch {
     fine: Vec<f64>,
     fft_scratch: Vec<c64>,
     values: Vec<f64>,
+    /// The tapered overlay and its transform, for [`Windows::signal`].
+    tapered: Vec<f64>,
+    spectrum: Vec<c64>,
 }
 
 impl Windows {
@@ -1069,14 +1083,31 @@ impl Windows {
             factor,
             forward: planner.plan_fft_forward(m),
             shift,
+            scratch: Mutex::new(Vec::new()),
         }
+    }
+
+    /// Runs `f` with a set of overlay buffers from the pool (a new one if all are in use), and
+    /// returns the set to the pool.
+    fn with_scratch<R>(&self, f: impl FnOnce(&mut OverlayScratch) -> R) -> R {
+        let mut sc = self
+            .scratch
+            .lock()
+            .ok()
+            .and_then(|mut p| p.pop())
+            .unwrap_or_default();
+        let out = f(&mut sc);
+        if let Ok(mut p) = self.scratch.lock() {
+            p.push(sc);
+        }
+        out
     }
 
     /// The history of the quantity whose spectrum at the grid points (in the order of
     /// [`Grid::nodes`]) is `x`.
     fn history(&self, x: &[c64]) -> Series {
         let mut values = Vec::new();
-        self.overlay(x, &mut values, None, &mut OverlayScratch::default());
+        self.with_scratch(|sc| self.overlay(x, &mut values, None, sc));
         Series {
             start: self.t_start,
             step: self.dt,
@@ -1086,7 +1117,11 @@ impl Windows {
 
     /// The largest and smallest value of the history of `x` and their times, without keeping
     /// the history.
-    fn extremes(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
+    fn extremes(&self, x: &[c64]) -> [(f64, f64); 2] {
+        self.with_scratch(|sc| self.extremes_with(x, sc))
+    }
+
+    fn extremes_with(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
         let mut values = std::mem::take(&mut sc.values);
         self.overlay(x, &mut values, None, sc);
         // The extremes first (in lanes the compiler vectorises), then their first
@@ -1180,28 +1215,28 @@ impl Windows {
                 spectrum: Self::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
             };
         }
-        let (mut values, mut tapered) = (Vec::new(), Vec::new());
-        self.overlay(
-            x,
-            &mut values,
-            Some(&mut tapered),
-            &mut OverlayScratch::default(),
-        );
+        let mut values = Vec::new();
+        let spectrum = self.with_scratch(|sc| {
+            let mut tapered = std::mem::take(&mut sc.tapered);
+            self.overlay(x, &mut values, Some(&mut tapered), sc);
+            let buf = &mut sc.spectrum;
+            buf.clear();
+            buf.extend(tapered.iter().zip(&self.shift).map(|(&v, e)| v * e));
+            sc.tapered = tapered;
+            sc.fft_scratch
+                .resize(self.forward.get_inplace_scratch_len(), ZERO);
+            self.forward.process_with_scratch(buf, &mut sc.fft_scratch);
+            buf[..grid.n_omega.min(buf.len())]
+                .iter()
+                .map(|v| v.norm() * self.dt)
+                .collect()
+        });
         let history = Series {
             start: self.t_start,
             step: self.dt,
             values,
         };
-        let mut buf: Vec<c64> = tapered
-            .iter()
-            .zip(&self.shift)
-            .map(|(&v, e)| v * e)
-            .collect();
-        self.forward.process(&mut buf);
-        let values = buf[..grid.n_omega.min(buf.len())]
-            .iter()
-            .map(|v| v.norm() * self.dt)
-            .collect();
+        let values = spectrum;
         Signal {
             history,
             spectrum: Self::spectrum_of(grid, values),
@@ -1248,14 +1283,13 @@ type Passage = (PassageResult, Option<Vec<Series>>);
 fn passage_results(
     design: &Design,
     grid: &Grid,
+    windows: &Windows,
     lower: &LowerStructure,
     by_case: Vec<Responses>,
 ) -> Result<Vec<Passage>, SolveError> {
-    // The window, the bands' FFT plans and twiddles are the same for every case.
-    let windows = Windows::new(grid, bands::train_length(design));
     by_case
         .iter()
-        .map(|responses| passage_one(design, grid, &windows, lower, responses))
+        .map(|responses| passage_one(design, grid, windows, lower, responses))
         .collect()
 }
 
@@ -1298,9 +1332,9 @@ fn passage_one(
     // Each fastener's history gives its envelope; only the observed one is kept.
     let fastener_envelopes: Vec<FastenerEnvelope> = (0..n)
         .into_par_iter()
-        .map_init(OverlayScratch::default, |sc, i| {
+        .map(|i| {
             let x: Vec<c64> = responses.iter().map(|r| r.fastener[i]).collect();
-            let [(max, t_max), (min, t_min)] = windows.extremes(&x, sc);
+            let [(max, t_max), (min, t_min)] = windows.extremes(&x);
             FastenerEnvelope {
                 position: positions[i],
                 max_compression: max.max(0.0),
@@ -1314,9 +1348,9 @@ fn passage_one(
     let slab_displacement_envelope = has_slab.then(|| {
         (0..n)
             .into_par_iter()
-            .map_init(OverlayScratch::default, |sc, i| {
+            .map(|i| {
                 let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
-                let [(max, _), (min, _)] = windows.extremes(&x, sc);
+                let [(max, _), (min, _)] = windows.extremes(&x);
                 max.abs().max(min.abs())
             })
             .collect::<Vec<f64>>()

@@ -977,14 +977,20 @@ struct BandWindow {
     taper: Vec<f64>,
 }
 
+impl BandWindow {
+    /// The taper of the spectra at sample `n` of the band's period (1 away from its ends).
+    fn taper_at(&self, n: usize) -> f64 {
+        let edge = n.min(self.m - 1 - n);
+        self.taper.get(edge).copied().unwrap_or(1.0)
+    }
+}
+
 /// Buffers of [`Windows::overlay`] a worker reuses from history to history.
 #[derive(Default)]
 struct OverlayScratch {
     buf: Vec<c64>,
+    /// A decimated band's coarse samples, extended periodically by one before and two after.
     coarse: Vec<f64>,
-    /// The coarse samples extended periodically, and a band's interpolated share.
-    ext: Vec<f64>,
-    fine: Vec<f64>,
     fft_scratch: Vec<c64>,
     values: Vec<f64>,
     /// The tapered overlay and its transform, for [`Windows::signal`].
@@ -1162,40 +1168,51 @@ impl Windows {
             sc.fft_scratch
                 .resize(w.inverse.get_inplace_scratch_len(), ZERO);
             w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
-            coarse.clear();
-            coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+            let out = &mut values[w.offset..w.offset + w.m];
             let d = w.decimate;
-            // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
-            // interval at a time over the samples extended periodically by one before and two
-            // after (`ext[k..k + 4]` are the samples k − 1 … k + 2).
-            let fine: &[f64] = if d == 1 {
-                &coarse[..]
-            } else {
-                let (ext, fine) = (&mut sc.ext, &mut sc.fine);
-                ext.clear();
-                ext.push(coarse[mc - 1]);
-                ext.extend_from_slice(coarse);
-                ext.push(coarse[0]);
-                ext.push(coarse[1 % mc]);
-                fine.clear();
-                fine.resize(w.m, 0.0);
-                for (k, out) in fine.chunks_exact_mut(d).enumerate() {
-                    let c = &ext[k..k + 4];
-                    out[0] = c[1];
-                    for (o, l) in out[1..].iter_mut().zip(&w.lagrange) {
-                        *o = l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
+            if d == 1 {
+                // The band's samples are the fine ones: added where they are formed.
+                for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
+                    *o += (v * t).re;
+                }
+                if let Some(t) = tapered.as_deref_mut() {
+                    let t = &mut t[w.offset..w.offset + w.m];
+                    for (n, (o, (v, tw))) in
+                        t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate()
+                    {
+                        *o += w.taper_at(n) * (v * tw).re;
                     }
                 }
-                fine
-            };
-            for (o, v) in values[w.offset..w.offset + w.m].iter_mut().zip(fine) {
-                *o += v;
+                continue;
+            }
+            // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
+            // interval at a time over the samples extended periodically by one before and two
+            // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
+            coarse.clear();
+            coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
+            coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+            coarse.push(coarse[1]);
+            coarse.push(coarse[2 % (mc + 1)]);
+            for (k, o) in out.chunks_exact_mut(d).enumerate() {
+                let c = &coarse[k..k + 4];
+                o[0] += c[1];
+                for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
+                    *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
+                }
             }
             if let Some(t) = tapered.as_deref_mut() {
-                for (n, v) in fine.iter().enumerate() {
-                    let edge = n.min(w.m - 1 - n);
-                    let taper = w.taper.get(edge).copied().unwrap_or(1.0);
-                    t[w.offset + n] += taper * v;
+                let t = &mut t[w.offset..w.offset + w.m];
+                for (k, o) in t.chunks_exact_mut(d).enumerate() {
+                    let c = &coarse[k..k + 4];
+                    for (r, o) in o.iter_mut().enumerate() {
+                        let v = if r == 0 {
+                            c[1]
+                        } else {
+                            let l = &w.lagrange[r - 1];
+                            l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
+                        };
+                        *o += w.taper_at(k * d + r) * v;
+                    }
                 }
             }
         }

@@ -585,7 +585,9 @@ impl<'d> Setup<'d> {
         let windows = self
             .windows
             .get_or_init(|| Windows::new(&self.grid, bands::train_length(self.design)));
-        let passages = passage_results(design, &self.grid, windows, &self.lower, responses)?;
+        let passages = passage_results(design, &self.grid, windows, &self.lower, responses);
+        windows.release();
+        let passages = passages?;
         emit(SolveEvent::Passage {
             design: &design.name,
             first,
@@ -950,9 +952,9 @@ struct Windows {
     /// `e^{−i·½Δω·n·Δt}` at every sample of the window: the half-step shift of the spectra's
     /// midpoint grid (graded grids only; empty on a single band).
     shift: Vec<c64>,
-    /// Buffers of [`Self::overlay`], reused from history to history and from case to case (each
-    /// is a few window lengths: allocated afresh per history, they were returned to the
-    /// system and faulted in again every time).
+    /// Buffers of [`Self::overlay`], reused from history to history within a batch's passage
+    /// (each is a few window lengths: allocated afresh per history, they were returned to the
+    /// system and faulted in again every time); freed after it ([`Self::release`]).
     scratch: Mutex<Vec<OverlayScratch>>,
 }
 
@@ -992,10 +994,8 @@ struct OverlayScratch {
     /// A decimated band's coarse samples, extended periodically by one before and two after.
     coarse: Vec<f64>,
     fft_scratch: Vec<c64>,
+    /// The history of [`Windows::extremes`].
     values: Vec<f64>,
-    /// The tapered overlay and its transform, for [`Windows::signal`].
-    tapered: Vec<f64>,
-    spectrum: Vec<c64>,
 }
 
 impl Windows {
@@ -1090,6 +1090,14 @@ impl Windows {
             forward: planner.plan_fft_forward(m),
             shift,
             scratch: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// Frees the pooled overlay buffers (after a batch's passage, so that they do not add to
+    /// the next batch's wheel-force iteration).
+    fn release(&self) {
+        if let Ok(mut p) = self.scratch.lock() {
+            p.clear();
         }
     }
 
@@ -1232,22 +1240,21 @@ impl Windows {
                 spectrum: Self::spectrum_of(grid, x.iter().map(|v| v.norm()).collect()),
             };
         }
-        let mut values = Vec::new();
-        let spectrum = self.with_scratch(|sc| {
-            let mut tapered = std::mem::take(&mut sc.tapered);
-            self.overlay(x, &mut values, Some(&mut tapered), sc);
-            let buf = &mut sc.spectrum;
-            buf.clear();
-            buf.extend(tapered.iter().zip(&self.shift).map(|(&v, e)| v * e));
-            sc.tapered = tapered;
-            sc.fft_scratch
-                .resize(self.forward.get_inplace_scratch_len(), ZERO);
-            self.forward.process_with_scratch(buf, &mut sc.fft_scratch);
-            buf[..grid.n_omega.min(buf.len())]
-                .iter()
-                .map(|v| v.norm() * self.dt)
-                .collect()
-        });
+        let (mut values, mut tapered) = (Vec::new(), Vec::new());
+        self.with_scratch(|sc| self.overlay(x, &mut values, Some(&mut tapered), sc));
+        // The transform's buffers are the window's length: a few a passage, not pooled (they
+        // would stay with the pool through the girder's profile histories).
+        let mut buf: Vec<c64> = tapered
+            .iter()
+            .zip(&self.shift)
+            .map(|(&v, e)| v * e)
+            .collect();
+        drop(tapered);
+        self.forward.process(&mut buf);
+        let spectrum = buf[..grid.n_omega.min(buf.len())]
+            .iter()
+            .map(|v| v.norm() * self.dt)
+            .collect();
         let history = Series {
             start: self.t_start,
             step: self.dt,

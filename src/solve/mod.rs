@@ -1132,10 +1132,11 @@ impl Windows {
     /// The largest and smallest value of the history of `x` and their times, without keeping
     /// the history.
     fn extremes(&self, x: &[c64]) -> [(f64, f64); 2] {
-        self.with_scratch(|sc| self.extremes_with(x, sc))
+        self.with_scratch(|sc| self.extremes_in(x, sc))
     }
 
-    fn extremes_with(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
+    /// [`Self::extremes`] in the buffers `sc`.
+    fn extremes_in(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
         let mut values = std::mem::take(&mut sc.values);
         self.overlay(x, &mut values, None, sc);
         // The extremes first (in lanes the compiler vectorises), then their first
@@ -1199,8 +1200,9 @@ impl Windows {
             coarse.clear();
             coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
             coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+            // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
             coarse.push(coarse[1]);
-            coarse.push(coarse[2 % (mc + 1)]);
+            coarse.push(coarse[1 + 1 % mc]);
             for (k, o) in out.chunks_exact_mut(d).enumerate() {
                 let c = &coarse[k..k + 4];
                 o[0] += c[1];
@@ -1255,15 +1257,13 @@ impl Windows {
             .iter()
             .map(|v| v.norm() * self.dt)
             .collect();
-        let history = Series {
-            start: self.t_start,
-            step: self.dt,
-            values,
-        };
-        let values = spectrum;
         Signal {
-            history,
-            spectrum: Self::spectrum_of(grid, values),
+            history: Series {
+                start: self.t_start,
+                step: self.dt,
+                values,
+            },
+            spectrum: Self::spectrum_of(grid, spectrum),
         }
     }
 

@@ -172,10 +172,7 @@ impl Measured {
 
     /// The values of `metric` (an entry of [`METRICS`]) on each realisation.
     pub fn metric(&self, metric: &dyn Metric) -> Result<&[Measurement], Unavailable> {
-        let i = METRICS
-            .iter()
-            .position(|m| m.id() == metric.id())
-            .expect("a registered metric");
+        let i = position(metric.id()).expect("a registered metric");
         self.metrics[i]
             .as_ref()
             .map(Vec::as_slice)
@@ -226,6 +223,12 @@ pub fn first_non_finite_measured(
 /// The metric with this id.
 pub fn find(id: &str) -> Option<&'static dyn Metric> {
     METRICS.iter().copied().find(|m| m.id() == id)
+}
+
+/// The position in [`METRICS`] of the metric with this id: the index of its entry in
+/// [`Measured`]'s metrics and in a sweep point's values.
+pub fn position(id: &str) -> Option<usize> {
+    METRICS.iter().position(|m| m.id() == id)
 }
 
 /// The registered id closest to `id` (Jaro–Winkler similarity above 0.8), for "did you mean".

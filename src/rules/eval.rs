@@ -375,7 +375,7 @@ fn evaluate_samples(
     baseline: Option<usize>,
     deny_warnings: bool,
 ) -> Evaluation {
-    let metric_index = |id: &str| metrics::METRICS.iter().position(|m| m.id() == id).unwrap();
+    let metric_index = |id: &str| metrics::position(id).unwrap();
     // The rule's statistic of a sample: the value judged, with the realisations' values.
     let judged = |rule: &Rule, sample: &Sample| -> Result<Judged, String> {
         let sample = sample

@@ -27,7 +27,7 @@ pub fn metric_vs_speed(
     rules: &RuleSet,
     metric: &str,
 ) -> Option<Figure> {
-    let mi = metrics::METRICS.iter().position(|m| m.id() == metric)?;
+    let mi = metrics::position(metric)?;
     let m = metrics::METRICS[mi];
     let unit = m.unit();
     let symbol = match unit.display_symbol() {
@@ -221,10 +221,7 @@ mod tests {
         let mut b = rpfs_design(NAME_B);
         b.kind = TrackKind::Sleeper;
         let mm = [[2.0, 3.0, 5.0], [1.0, 1.5, 2.5]];
-        let mi = metrics::METRICS
-            .iter()
-            .position(|m| m.id() == "rail.displacement.max")
-            .unwrap();
+        let mi = metrics::position("rail.displacement.max").unwrap();
         let mut points = Vec::new();
         for (d, design) in [&a, &b].into_iter().enumerate() {
             for (k, kmh) in [60.0, 90.0, 120.0].into_iter().enumerate() {

@@ -289,10 +289,7 @@ impl Runner<'_> {
             .map(|r| ev.get(0, r).and_then(|f| f.utilisation))
             .collect();
         let objective = match self.objective {
-            Some(m) => metrics::METRICS
-                .iter()
-                .position(|r| r.id() == m.id())
-                .and_then(|i| values[i]),
+            Some(m) => metrics::position(m.id()).and_then(|i| values[i]),
             None => ev.worst_utilisation(0).map(|w| w.0),
         };
         let s = Sample {

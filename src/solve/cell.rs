@@ -550,6 +550,7 @@ impl Scratch {
                 d: vec![ZERO; grid.n * r_n],
                 apply: ApplyBuffers::default(),
                 g: Vec::new(),
+                t: vec![ZERO; grid.n * r_n],
             },
             group_s: vec![ZERO; group * grid.slots() * r_n],
             group_bracket: vec![ZERO; group * grid.slots() * r_n],
@@ -567,6 +568,7 @@ impl Scratch {
         let (n, g) = (grid.n * r_n, group * grid.slots() * r_n);
         grow(&mut self.cell.b, n);
         grow(&mut self.cell.d, n);
+        grow(&mut self.cell.t, n);
         grow(&mut self.group_s, g);
         grow(&mut self.group_bracket, g);
     }
@@ -580,6 +582,8 @@ struct CellBuffers {
     apply: ApplyBuffers,
     /// `Ĝ(β_m, ω)` of the point's band.
     g: Vec<c64>,
+    /// `B` or `D` bin-major (`N × R` row-major) while the harmonics are added to or read from it.
+    t: Vec<c64>,
 }
 
 /// The load sums `S_{m,r}` of one ω for the harmonics of its band and `r_n` load sets, at
@@ -604,21 +608,178 @@ fn fold_and_solve(
     let (n, r_n) = (grid.n, loads.r_n);
     pt.g_band(grid, &mut cb.g);
     let (b, d) = (&mut cb.b[..n * r_n], &mut cb.d[..n * r_n]);
-    b.fill(ZERO);
-    for r in 0..r_n {
-        let col = &mut b[r * n..(r + 1) * n];
-        let mut bin = pt.m_lo.rem_euclid(n as i64) as usize;
-        for (i, (gm, h)) in cb.g.iter().zip(half).enumerate() {
-            col[bin] += gm * loads.s[i * loads.stride + r] * h;
-            bin += 1;
-            if bin == n {
-                bin = 0;
-            }
+    let bin0 = pt.m_lo.rem_euclid(n as i64) as usize;
+    // Bin-major (`N × R` row-major) while the harmonics are added, so that the load sets of a
+    // harmonic are one contiguous run; then into `b`'s column-major layout.
+    let t = &mut cb.t[..n * r_n];
+    fold_rows(&cb.g, half, loads.s, loads.stride, r_n, n, bin0, t);
+    for (bin, row) in t.chunks_exact(r_n).enumerate() {
+        for (r, v) in row.iter().enumerate() {
+            b[r * n + bin] = *v;
         }
     }
     pt.a_tilde
         .apply(b, r_n, 1.0 / grid.c, &tables.sym_phase, d, &mut cb.apply);
 }
+
+/// The scalars of a point's brackets: `1/c`, `1/L` and the quadrature weight.
+#[derive(Clone, Copy)]
+struct BracketScales {
+    inv_c: f64,
+    inv_l: f64,
+    weight: f64,
+}
+
+/// `t[bin·R + r] += Ĝ_m·S_{m,r}·e^{iπm/N}` for the harmonics of a band in order (`bin` from
+/// `bin0`, wrapping at `n`), `t` zeroed first: the fold of [`fold_and_solve`]. Runs the widest
+/// vector instructions the processor has (chosen at run time); every variant performs the same
+/// operations in the same order, so the sums are the same to the bit.
+#[allow(clippy::too_many_arguments)]
+fn fold_rows(
+    g: &[c64],
+    half: &[c64],
+    s: &[c64],
+    stride: usize,
+    r_n: usize,
+    n: usize,
+    bin0: usize,
+    t: &mut [c64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
+            unsafe { fold_avx512(g, half, s, stride, r_n, n, bin0, t) };
+            return;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
+            unsafe { fold_avx2(g, half, s, stride, r_n, n, bin0, t) };
+            return;
+        }
+    }
+    fold_kernel(g, half, s, stride, r_n, n, bin0, t);
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fold_kernel(
+    g: &[c64],
+    half: &[c64],
+    s: &[c64],
+    stride: usize,
+    r_n: usize,
+    n: usize,
+    bin0: usize,
+    t: &mut [c64],
+) {
+    t.fill(ZERO);
+    let mut bin = bin0;
+    for (i, (gm, h)) in g.iter().zip(half).enumerate() {
+        let loads = &s[i * stride..i * stride + r_n];
+        let row = &mut t[bin * r_n..(bin + 1) * r_n];
+        for (o, sv) in row.iter_mut().zip(loads) {
+            *o += gm * sv * h;
+        }
+        bin += 1;
+        if bin == n {
+            bin = 0;
+        }
+    }
+}
+
+/// `bracket[i·R + r] = Ĝ_m·(S_{m,r}/c − e^{−iπm/N}·D_{m mod N, r}/L)·w` for the harmonics `i` of a
+/// band (`d` bin-major, `bin` from `bin0`): the bracket of [`apply_group`], vectorised over the
+/// load sets as [`fold_rows`] is.
+fn bracket_rows(
+    g: &[c64],
+    half: &[c64],
+    s: &[c64],
+    d: &[c64],
+    (r_n, n, bin0): (usize, usize, usize),
+    sc: BracketScales,
+    bracket: &mut [c64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
+            unsafe { bracket_avx512(g, half, s, d, (r_n, n, bin0), sc, bracket) };
+            return;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
+            unsafe { bracket_avx2(g, half, s, d, (r_n, n, bin0), sc, bracket) };
+            return;
+        }
+    }
+    bracket_kernel(g, half, s, d, (r_n, n, bin0), sc, bracket);
+}
+
+#[inline(always)]
+fn bracket_kernel(
+    g: &[c64],
+    half: &[c64],
+    s: &[c64],
+    d: &[c64],
+    (r_n, n, bin0): (usize, usize, usize),
+    sc: BracketScales,
+    bracket: &mut [c64],
+) {
+    let mut bin = bin0;
+    for (i, (gm, h)) in g.iter().zip(half).enumerate() {
+        let lh = sc.inv_l * h.conj();
+        let out = &mut bracket[i * r_n..(i + 1) * r_n];
+        let loads = &s[i * r_n..(i + 1) * r_n];
+        let cell = &d[bin * r_n..(bin + 1) * r_n];
+        for ((o, sv), dv) in out.iter_mut().zip(loads).zip(cell) {
+            *o = gm * (sv * sc.inv_c - lh * dv) * sc.weight;
+        }
+        bin += 1;
+        if bin == n {
+            bin = 0;
+        }
+    }
+}
+
+/// Instruction-set variants of the fold and bracket loops: the same loops compiled with
+/// `$features`.
+macro_rules! band_loop_variants {
+    ($fold:ident, $bracket:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn $fold(
+            g: &[c64],
+            half: &[c64],
+            s: &[c64],
+            stride: usize,
+            r_n: usize,
+            n: usize,
+            bin0: usize,
+            t: &mut [c64],
+        ) {
+            fold_kernel(g, half, s, stride, r_n, n, bin0, t)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $bracket(
+            g: &[c64],
+            half: &[c64],
+            s: &[c64],
+            d: &[c64],
+            dims: (usize, usize, usize),
+            sc: BracketScales,
+            bracket: &mut [c64],
+        ) {
+            bracket_kernel(g, half, s, d, dims, sc, bracket)
+        }
+    };
+}
+band_loop_variants!(fold_avx512, bracket_avx512, "avx512f,avx2,fma");
+band_loop_variants!(fold_avx2, bracket_avx2, "avx2,fma");
 
 /// The load sums `S_{m,r}(ω) = Σ_l P̃_{r,l,m}·e^{iβ*s_l}` of the consecutive grid points `pts`
 /// for every harmonic of the union `lo..lo + width` of their bands and every load set, as one
@@ -748,20 +909,29 @@ pub(crate) fn apply_group(
                 &mut sc.phase,
             ));
         }
-        let w = pt.weight;
-        for r in 0..r_n {
-            let d = &sc.cell.d[r * n..(r + 1) * n];
-            let mut bin = pt.m_lo.rem_euclid(n as i64) as usize;
-            for (i, (gm, h)) in sc.cell.g.iter().zip(half).enumerate() {
-                let at = (c0 + i) * r_n + r;
-                let sv = s[i * r_n + r];
-                bracket[at] = gm * (sv * inv_c - inv_l * h.conj() * d[bin]) * w;
-                bin += 1;
-                if bin == n {
-                    bin = 0;
-                }
+        // The cell solutions bin-major, as the fold's sums: one contiguous run per bin.
+        let cb = &mut sc.cell;
+        let t = &mut cb.t[..n * r_n];
+        for (r, col) in cb.d[..n * r_n].chunks_exact(n).enumerate() {
+            for (bin, v) in col.iter().enumerate() {
+                t[bin * r_n + r] = *v;
             }
         }
+        let bin0 = pt.m_lo.rem_euclid(n as i64) as usize;
+        let scales = BracketScales {
+            inv_c,
+            inv_l,
+            weight: pt.weight,
+        };
+        bracket_rows(
+            &cb.g,
+            half,
+            s,
+            t,
+            (r_n, n, bin0),
+            scales,
+            &mut bracket[c0 * r_n..c1 * r_n],
+        );
     }
     let bracket_t =
         faer::MatRef::from_column_major_slice(&sc.group_bracket[..rows * g_n], rows, g_n);

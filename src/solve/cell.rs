@@ -537,8 +537,21 @@ pub(crate) struct Scratch {
     /// (one contiguous column per grid point).
     group_s: Vec<c64>,
     group_bracket: Vec<c64>,
-    /// The fastener phases of [`respond_point`].
+    /// Buffers of [`respond_point`].
+    respond: RespondBuffers,
+}
+
+/// Buffers of [`respond_point`], reused from point to point.
+#[derive(Default)]
+struct RespondBuffers {
+    /// The fastener phases.
     phase: Vec<c64>,
+    /// The transforms' scratch.
+    fft: Vec<c64>,
+    /// The fastener forces of every load set, fastener-major.
+    forces: Vec<c64>,
+    /// The observed quantities of every load set, quantity-major.
+    sums: Vec<c64>,
 }
 
 impl Scratch {
@@ -554,7 +567,7 @@ impl Scratch {
             },
             group_s: vec![ZERO; group * grid.slots() * r_n],
             group_bracket: vec![ZERO; group * grid.slots() * r_n],
-            phase: Vec::new(),
+            respond: RespondBuffers::default(),
         }
     }
 
@@ -676,6 +689,17 @@ fn fold_kernel(
 ) {
     t.fill(ZERO);
     let mut bin = bin0;
+    if r_n == 1 {
+        // One load set: the same sums without the inner runs of one.
+        for ((gm, h), sv) in g.iter().zip(half).zip(s.iter().step_by(stride)) {
+            t[bin] += gm * sv * h;
+            bin += 1;
+            if bin == n {
+                bin = 0;
+            }
+        }
+        return;
+    }
     for (i, (gm, h)) in g.iter().zip(half).enumerate() {
         let loads = &s[i * stride..i * stride + r_n];
         let row = &mut t[bin * r_n..(bin + 1) * r_n];
@@ -729,6 +753,17 @@ fn bracket_kernel(
     bracket: &mut [c64],
 ) {
     let mut bin = bin0;
+    if r_n == 1 {
+        // One load set: the same brackets without the inner runs of one.
+        for (((gm, h), sv), o) in g.iter().zip(half).zip(s).zip(bracket.iter_mut()) {
+            *o = gm * (sv * sc.inv_c - sc.inv_l * h.conj() * d[bin]) * sc.weight;
+            bin += 1;
+            if bin == n {
+                bin = 0;
+            }
+        }
+        return;
+    }
     for (i, (gm, h)) in g.iter().zip(half).enumerate() {
         let lh = sc.inv_l * h.conj();
         let out = &mut bracket[i * r_n..(i + 1) * r_n];
@@ -906,7 +941,7 @@ pub(crate) fn apply_group(
                 pt,
                 r_n,
                 &sc.cell,
-                &mut sc.phase,
+                &mut sc.respond,
             ));
         }
         // The cell solutions bin-major, as the fold's sums: one contiguous run per bin.
@@ -1029,15 +1064,15 @@ pub(crate) struct PointResponse {
 }
 
 /// The responses at one ω from the folded loads `B` and cell solutions `D` of `r_n` load sets
-/// in `cb` ([`fold_and_solve`]); `phase` is a buffer for the fastener phases `e^{−iβ*x_i}`,
-/// evaluated once for all load sets.
+/// in `cb` ([`fold_and_solve`]), with the buffers `rb` (the fastener phases `e^{−iβ*x_i}`,
+/// evaluated once for all load sets, and the transforms' scratch).
 fn respond_point(
     grid: &Grid,
     tables: &Tables,
     pt: &Point,
     r_n: usize,
     cb: &CellBuffers,
-    phase: &mut Vec<c64>,
+    rb: &mut RespondBuffers,
 ) -> Vec<PointResponse> {
     let n = grid.n;
     let inv_n = 1.0 / n as f64;
@@ -1047,41 +1082,120 @@ fn respond_point(
         beta_star,
         c64::from_polar(1.0, beta_star * grid.d),
         grid,
-        phase,
+        &mut rb.phase,
     );
-    let rows = &mirror_rows();
-    (0..r_n)
+    rb.fft
+        .resize(tables.fft_inv.get_inplace_scratch_len(), ZERO);
+    let mut out: Vec<PointResponse> = (0..r_n)
         .map(|r| {
             let (b, d) = (&cb.b[r * n..(r + 1) * n], &cb.d[r * n..(r + 1) * n]);
-            let mut observed = [ZERO; N_OBS];
             let mut f: Vec<c64> = d.iter().map(|d| d * inv_n).collect();
             let mut ws: Vec<c64> = (0..n)
                 .map(|k| b[k] / grid.c - (pt.kf_inv + pt.lambda[k]) * d[k] * inv_n)
                 .collect();
-            tables.fft_inv.process(&mut f);
-            tables.fft_inv.process(&mut ws);
-            for ((f, ws), e) in f.iter_mut().zip(ws.iter_mut()).zip(phase.iter()) {
+            tables.fft_inv.process_with_scratch(&mut f, &mut rb.fft);
+            tables.fft_inv.process_with_scratch(&mut ws, &mut rb.fft);
+            for ((f, ws), e) in f.iter_mut().zip(ws.iter_mut()).zip(rb.phase.iter()) {
                 let e = e.conj();
                 *f *= e;
                 *ws *= e;
             }
-            if !pt.transfer.is_empty() {
-                for (v, &(row, reversed)) in observed.iter_mut().zip(rows) {
-                    let t = &pt.transfer[row * n..(row + 1) * n];
-                    let at = |i: usize| if reversed { f[n - 1 - i] } else { f[i] };
-                    *v = (0..n)
-                        .map(|i| c64::new(t[i].re as f64, t[i].im as f64) * at(i))
-                        .sum();
-                }
-            }
             PointResponse {
                 fastener: f,
                 under_fastener: ws,
-                observed,
+                observed: [ZERO; N_OBS],
             }
         })
-        .collect()
+        .collect();
+    if !pt.transfer.is_empty() {
+        // The fastener forces fastener-major (all load sets of a fastener together), so that
+        // each observed sum runs over the load sets side by side; every sum still adds its
+        // terms in fastener order from zero.
+        rb.forces.clear();
+        rb.forces.resize(n * r_n, ZERO);
+        for (r, resp) in out.iter().enumerate() {
+            for (i, v) in resp.fastener.iter().enumerate() {
+                rb.forces[i * r_n + r] = *v;
+            }
+        }
+        rb.sums.clear();
+        rb.sums.resize(N_OBS * r_n, ZERO);
+        observed_sums(&pt.transfer, &rb.forces, n, r_n, &mut rb.sums);
+        for (r, resp) in out.iter_mut().enumerate() {
+            for (o, v) in resp.observed.iter_mut().enumerate() {
+                *v = rb.sums[o * r_n + r];
+            }
+        }
+    }
+    out
 }
+
+/// `sums[o·R + r] = Σ_i T_{row(o), i'}·F_{i, r}` for every observed quantity `o` ([`mirror_rows`]:
+/// `i' = i`, or `N − 1 − i` for the mirror image of a stored row), the terms in fastener order:
+/// the observed quantities of every load set from the fastener forces `forces` (fastener-major,
+/// `N × R` row-major).
+fn observed_sums(
+    transfer: &[num_complex::Complex32],
+    forces: &[c64],
+    n: usize,
+    r_n: usize,
+    sums: &mut [c64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
+            unsafe { observed_sums_avx512(transfer, forces, n, r_n, sums) };
+            return;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
+            unsafe { observed_sums_avx2(transfer, forces, n, r_n, sums) };
+            return;
+        }
+    }
+    observed_sums_kernel(transfer, forces, n, r_n, sums);
+}
+
+#[inline(always)]
+fn observed_sums_kernel(
+    transfer: &[num_complex::Complex32],
+    forces: &[c64],
+    n: usize,
+    r_n: usize,
+    sums: &mut [c64],
+) {
+    for (&(row, reversed), acc) in mirror_rows().iter().zip(sums.chunks_exact_mut(r_n)) {
+        let t = &transfer[row * n..(row + 1) * n];
+        for (i, tv) in t.iter().enumerate() {
+            let tv = c64::new(tv.re as f64, tv.im as f64);
+            let at = if reversed { n - 1 - i } else { i };
+            for (a, f) in acc.iter_mut().zip(&forces[at * r_n..(at + 1) * r_n]) {
+                *a += tv * f;
+            }
+        }
+    }
+}
+
+/// One instruction-set variant of [`observed_sums_kernel`].
+macro_rules! observed_sums_variant {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(
+            transfer: &[num_complex::Complex32],
+            forces: &[c64],
+            n: usize,
+            r_n: usize,
+            sums: &mut [c64],
+        ) {
+            observed_sums_kernel(transfer, forces, n, r_n, sums)
+        }
+    };
+}
+observed_sums_variant!(observed_sums_avx512, "avx512f,avx2,fma");
+observed_sums_variant!(observed_sums_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {

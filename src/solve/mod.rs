@@ -977,6 +977,8 @@ struct BandWindow {
     /// The raised-cosine taper of the spectra over the `m/TAPER_PARTS` samples at each end,
     /// from the end inwards.
     taper: Vec<f64>,
+    /// `e^{−iΔω_b·t_b}`: the factor of a conjugate harmonic's entry ([`Windows::overlay_pair`]).
+    mirror: c64,
 }
 
 impl BandWindow {
@@ -994,8 +996,9 @@ struct OverlayScratch {
     /// A decimated band's coarse samples, extended periodically by one before and two after.
     coarse: Vec<f64>,
     fft_scratch: Vec<c64>,
-    /// The history of [`Windows::extremes`].
+    /// The history of [`Windows::extremes`] (and the second of [`Windows::extremes_pair`]).
     values: Vec<f64>,
+    values2: Vec<f64>,
 }
 
 impl Windows {
@@ -1026,6 +1029,7 @@ impl Windows {
                     decimate,
                     offset: (grid.ring - ring) * q / 2,
                     t_start: t_band,
+                    mirror: c64::from_polar(1.0, -step * t_band),
                     step,
                     inverse: planner.plan_fft_inverse(m / decimate),
                     members: grid
@@ -1139,16 +1143,130 @@ impl Windows {
     fn extremes_in(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
         let mut values = std::mem::take(&mut sc.values);
         self.overlay(x, &mut values, None, sc);
+        let out = self.extremes_of(&values);
+        sc.values = values;
+        out
+    }
+
+    /// [`Self::extremes`] of the quantities `0..count` (`spectrum(i)` the spectrum of quantity
+    /// `i`), two at a time ([`Self::extremes_pair`]), in parallel: in the order of `i`.
+    fn extremes_each(
+        &self,
+        count: usize,
+        spectrum: impl Fn(usize) -> Vec<c64> + Sync,
+    ) -> Vec<[(f64, f64); 2]> {
+        let pairs: Vec<Vec<[(f64, f64); 2]>> = (0..count.div_ceil(2))
+            .into_par_iter()
+            .map(|p| {
+                let x1 = spectrum(2 * p);
+                if 2 * p + 1 == count {
+                    return vec![self.extremes(&x1)];
+                }
+                self.extremes_pair(&x1, &spectrum(2 * p + 1)).to_vec()
+            })
+            .collect();
+        pairs.into_iter().flatten().collect()
+    }
+
+    /// [`Self::history`] of the quantities `0..count`, two at a time ([`Self::history_pair`]),
+    /// in parallel: in the order of `i`.
+    fn histories_each(
+        &self,
+        count: usize,
+        spectrum: impl Fn(usize) -> Vec<c64> + Sync,
+    ) -> Vec<Series> {
+        let pairs: Vec<Vec<Series>> = (0..count.div_ceil(2))
+            .into_par_iter()
+            .map(|p| {
+                let x1 = spectrum(2 * p);
+                if 2 * p + 1 == count {
+                    return vec![self.history(&x1)];
+                }
+                self.history_pair(&x1, &spectrum(2 * p + 1)).into()
+            })
+            .collect();
+        pairs.into_iter().flatten().collect()
+    }
+
+    /// [`Self::extremes`] of two quantities, from one transform per band
+    /// ([`Self::overlay_pair`]).
+    fn extremes_pair(&self, x1: &[c64], x2: &[c64]) -> [[(f64, f64); 2]; 2] {
+        self.with_scratch(|sc| {
+            let (mut v1, mut v2) = (
+                std::mem::take(&mut sc.values),
+                std::mem::take(&mut sc.values2),
+            );
+            self.overlay_pair(x1, x2, &mut v1, &mut v2, sc);
+            let out = [self.extremes_of(&v1), self.extremes_of(&v2)];
+            (sc.values, sc.values2) = (v1, v2);
+            out
+        })
+    }
+
+    /// The histories of two quantities, from one transform per band ([`Self::overlay_pair`]).
+    fn history_pair(&self, x1: &[c64], x2: &[c64]) -> [Series; 2] {
+        let (mut v1, mut v2) = (Vec::new(), Vec::new());
+        self.with_scratch(|sc| self.overlay_pair(x1, x2, &mut v1, &mut v2, sc));
+        [v1, v2].map(|values| Series {
+            start: self.t_start,
+            step: self.dt,
+            values,
+        })
+    }
+
+    /// The largest and smallest of a history and their times.
+    fn extremes_of(&self, values: &[f64]) -> [(f64, f64); 2] {
         // The extremes first (in lanes the compiler vectorises), then their first
         // occurrences: the same samples as one branching scan for the first largest and
         // smallest value (the history is finite: the responses were checked).
-        let (max, min) = value_range(&values);
+        let (max, min) = value_range(values);
         let imax = values.iter().position(|&v| v == max).unwrap_or(0);
         let imin = values.iter().position(|&v| v == min).unwrap_or(0);
         let t = |i: usize| self.t_start + i as f64 * self.dt;
-        let out = [(values[imax], t(imax)), (values[imin], t(imin))];
-        sc.values = values;
-        out
+        [(values[imax], t(imax)), (values[imin], t(imin))]
+    }
+
+    /// [`Self::overlay`] of two quantities at once (untapered): each band's two-sided spectra,
+    /// the harmonic `μ` at `μ` and its conjugate at `m_b − 1 − μ` (`e^{−i(μ+½)Δω_b t} =
+    /// e^{i½Δω_b t}·e^{−i(μ+1)Δω_b t}`), are transformed as `X₁ + i·X₂`, whose samples are
+    /// `x₁ + i·x₂` with both histories real: one transform serves the two.
+    fn overlay_pair(
+        &self,
+        x1: &[c64],
+        x2: &[c64],
+        v1: &mut Vec<f64>,
+        v2: &mut Vec<f64>,
+        sc: &mut OverlayScratch,
+    ) {
+        for v in [&mut *v1, &mut *v2] {
+            v.clear();
+            v.resize(self.m, 0.0);
+        }
+        let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
+        let i_unit = c64::new(0.0, 1.0);
+        for w in &self.bands {
+            let mc = w.m / w.decimate;
+            buf.clear();
+            buf.resize(mc, ZERO);
+            for &(i, mu) in &w.members {
+                let (a, b) = (x1[i] * self.factor[i], x2[i] * self.factor[i]);
+                buf[mu] += a + i_unit * b;
+                buf[mc - 1 - mu] += (a.conj() + i_unit * b.conj()) * w.mirror;
+            }
+            sc.fft_scratch
+                .resize(w.inverse.get_inplace_scratch_len(), ZERO);
+            w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
+            // The two-sided sum is twice the one-sided real part: halve (exactly), then the
+            // first history is the real part of the samples and the second that of −i times them.
+            for v in buf.iter_mut() {
+                *v *= 0.5;
+            }
+            add_band(w, buf, coarse, &mut v1[w.offset..w.offset + w.m], None);
+            for v in buf.iter_mut() {
+                *v = c64::new(v.im, -v.re);
+            }
+            add_band(w, buf, coarse, &mut v2[w.offset..w.offset + w.m], None);
+        }
     }
 
     /// Overlays the bands' periods of the history of `x` into `values` (and, if `tapered` is
@@ -1178,53 +1296,10 @@ impl Windows {
                 .resize(w.inverse.get_inplace_scratch_len(), ZERO);
             w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
             let out = &mut values[w.offset..w.offset + w.m];
-            let d = w.decimate;
-            if d == 1 {
-                // The band's samples are the fine ones: added where they are formed.
-                for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
-                    *o += (v * t).re;
-                }
-                if let Some(t) = tapered.as_deref_mut() {
-                    let t = &mut t[w.offset..w.offset + w.m];
-                    for (n, (o, (v, tw))) in
-                        t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate()
-                    {
-                        *o += w.taper_at(n) * (v * tw).re;
-                    }
-                }
-                continue;
-            }
-            // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
-            // interval at a time over the samples extended periodically by one before and two
-            // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
-            coarse.clear();
-            coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
-            coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
-            // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
-            coarse.push(coarse[1]);
-            coarse.push(coarse[1 + 1 % mc]);
-            for (k, o) in out.chunks_exact_mut(d).enumerate() {
-                let c = &coarse[k..k + 4];
-                o[0] += c[1];
-                for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
-                    *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
-                }
-            }
-            if let Some(t) = tapered.as_deref_mut() {
-                let t = &mut t[w.offset..w.offset + w.m];
-                for (k, o) in t.chunks_exact_mut(d).enumerate() {
-                    let c = &coarse[k..k + 4];
-                    for (r, o) in o.iter_mut().enumerate() {
-                        let v = if r == 0 {
-                            c[1]
-                        } else {
-                            let l = &w.lagrange[r - 1];
-                            l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
-                        };
-                        *o += w.taper_at(k * d + r) * v;
-                    }
-                }
-            }
+            let tapered = tapered
+                .as_deref_mut()
+                .map(|t| &mut t[w.offset..w.offset + w.m]);
+            add_band(w, buf, coarse, out, tapered);
         }
     }
 
@@ -1276,9 +1351,138 @@ impl Windows {
     }
 }
 
+/// Adds band `w`'s samples, its transform `buf` (the coarse samples of a decimated band,
+/// interpolated), into its part `out` of the window (and tapered into `tapered`). Runs the widest
+/// vector instructions the processor has (chosen at run time); every variant performs the same
+/// operations in the same order.
+fn add_band(
+    w: &BandWindow,
+    buf: &[c64],
+    coarse: &mut Vec<f64>,
+    out: &mut [f64],
+    tapered: Option<&mut [f64]>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
+            unsafe { add_band_avx512(w, buf, coarse, out, tapered) };
+            return;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
+            unsafe { add_band_avx2(w, buf, coarse, out, tapered) };
+            return;
+        }
+    }
+    add_band_kernel(w, buf, coarse, out, tapered);
+}
+
+/// One instruction-set variant of [`add_band_kernel`].
+macro_rules! add_band_variant {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(
+            w: &BandWindow,
+            buf: &[c64],
+            coarse: &mut Vec<f64>,
+            out: &mut [f64],
+            tapered: Option<&mut [f64]>,
+        ) {
+            add_band_kernel(w, buf, coarse, out, tapered)
+        }
+    };
+}
+add_band_variant!(add_band_avx512, "avx512f,avx2,fma");
+add_band_variant!(add_band_avx2, "avx2,fma");
+
+#[inline(always)]
+fn add_band_kernel(
+    w: &BandWindow,
+    buf: &[c64],
+    coarse: &mut Vec<f64>,
+    out: &mut [f64],
+    tapered: Option<&mut [f64]>,
+) {
+    let mc = w.m / w.decimate;
+    let d = w.decimate;
+    if d == 1 {
+        // The band's samples are the fine ones: added where they are formed.
+        for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
+            *o += (v * t).re;
+        }
+        if let Some(t) = tapered {
+            for (n, (o, (v, tw))) in t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate() {
+                *o += w.taper_at(n) * (v * tw).re;
+            }
+        }
+        return;
+    }
+    // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
+    // interval at a time over the samples extended periodically by one before and two
+    // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
+    coarse.clear();
+    coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
+    coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+    // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
+    coarse.push(coarse[1]);
+    coarse.push(coarse[1 + 1 % mc]);
+    for (k, o) in out.chunks_exact_mut(d).enumerate() {
+        let c = &coarse[k..k + 4];
+        o[0] += c[1];
+        for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
+            *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
+        }
+    }
+    if let Some(t) = tapered {
+        for (k, o) in t.chunks_exact_mut(d).enumerate() {
+            let c = &coarse[k..k + 4];
+            for (r, o) in o.iter_mut().enumerate() {
+                let v = if r == 0 {
+                    c[1]
+                } else {
+                    let l = &w.lagrange[r - 1];
+                    l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
+                };
+                *o += w.taper_at(k * d + r) * v;
+            }
+        }
+    }
+}
+
 /// The largest and the smallest of the finite `values` (−∞ and +∞ for none), in eight
-/// independent lanes.
+/// independent lanes, in the widest vector instructions the processor has.
 fn value_range(values: &[f64]) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, the feature the function enables.
+            return unsafe { value_range_avx512(values) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, the feature the function enables.
+            return unsafe { value_range_avx2(values) };
+        }
+    }
+    value_range_kernel(values)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn value_range_avx512(values: &[f64]) -> (f64, f64) {
+    value_range_kernel(values)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn value_range_avx2(values: &[f64]) -> (f64, f64) {
+    value_range_kernel(values)
+}
+
+#[inline(always)]
+fn value_range_kernel(values: &[f64]) -> (f64, f64) {
     const LANES: usize = 8;
     let (mut hi, mut lo) = ([f64::NEG_INFINITY; LANES], [f64::INFINITY; LANES]);
     let (chunks, rest) = values.as_chunks::<LANES>();
@@ -1354,31 +1558,28 @@ fn passage_one(
             .unwrap_or(0),
     };
     // Each fastener's history gives its envelope; only the observed one is kept.
-    let fastener_envelopes: Vec<FastenerEnvelope> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let x: Vec<c64> = responses.iter().map(|r| r.fastener[i]).collect();
-            let [(max, t_max), (min, t_min)] = windows.extremes(&x);
-            FastenerEnvelope {
-                position: positions[i],
+    let fastener_envelopes: Vec<FastenerEnvelope> = windows
+        .extremes_each(n, |i| responses.iter().map(|r| r.fastener[i]).collect())
+        .into_iter()
+        .zip(&positions)
+        .map(
+            |([(max, t_max), (min, t_min)], &position)| FastenerEnvelope {
+                position,
                 max_compression: max.max(0.0),
                 time_of_max_compression: t_max,
                 max_uplift: (-min).max(0.0),
                 time_of_max_uplift: t_min,
-            }
-        })
+            },
+        )
         .collect();
     let has_slab = design.has_slab_layer();
     let slab_displacement_envelope = has_slab.then(|| {
-        (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let x: Vec<c64> = responses.iter().map(|r| r.under_fastener[i]).collect();
-                let [(max, _), (min, _)] = windows.extremes(&x);
-                max.abs().max(min.abs())
+        windows
+            .extremes_each(n, |i| {
+                responses.iter().map(|r| r.under_fastener[i]).collect()
             })
-            .collect::<Vec<f64>>()
             .into_iter()
+            .map(|[(max, _), (min, _)]| max.abs().max(min.abs()))
             .fold(0.0, f64::max)
     });
     let obs = |o: usize| -> Vec<c64> { responses.iter().map(|r| r.observed[o]).collect() };
@@ -1425,12 +1626,7 @@ fn passage_one(
     } else {
         (None, None, None, None)
     };
-    let profile = has_girder.then(|| {
-        (0..lower::PROFILE)
-            .into_par_iter()
-            .map(|q| windows.history(&obs(3 + q)))
-            .collect::<Vec<_>>()
-    });
+    let profile = has_girder.then(|| windows.histories_each(lower::PROFILE, |q| obs(3 + q)));
     let result = PassageResult {
         observed_fastener: observed,
         observed_fastener_position: positions[observed],
@@ -1487,6 +1683,49 @@ mod tests {
             }
         }
         out
+    }
+
+    /// Two histories from one transform per band (`overlay_pair`: the two-sided spectra as
+    /// `X₁ + i·X₂`) are the histories of the two one at a time, to rounding, on a graded grid
+    /// with a decimated band; and the quantities taken in pairs keep their order and the odd
+    /// last one.
+    #[test]
+    fn paired_histories_are_the_single_ones() {
+        let design = crate::input::load_design(std::path::Path::new("presets/dbb.yaml"))
+            .expect("preset loads")
+            .design;
+        let setup = Setup::new(&design, &SolveOptions::default()).expect("sets up");
+        let windows = Windows::new(&setup.grid, bands::train_length(&design));
+        assert!(windows.bands.len() > 1 && windows.bands.iter().any(|w| w.decimate > 1));
+        let spectrum = |q: usize| -> Vec<c64> {
+            (0..setup.grid.nodes.len())
+                .map(|i| {
+                    let a = (i * (q + 3)) as f64;
+                    c64::new((0.37 * a).sin(), (0.11 * a + q as f64).cos()) * (q as f64 + 1.0)
+                })
+                .collect()
+        };
+        let single: Vec<Series> = (0..5).map(|q| windows.history(&spectrum(q))).collect();
+        let paired = windows.histories_each(5, spectrum);
+        assert_eq!(paired.len(), 5);
+        for (a, b) in single.iter().zip(&paired) {
+            let scale = a.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let worst = a
+                .values
+                .iter()
+                .zip(&b.values)
+                .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                scale > 0.0 && worst <= 1e-12 * scale,
+                "{worst:e} of {scale:e}"
+            );
+        }
+        let extremes = windows.extremes_each(5, spectrum);
+        for (s, [(max, t_max), (min, _)]) in single.iter().zip(extremes) {
+            assert!((s.max() - max).abs() <= 1e-12 * max.abs().max(min.abs()));
+            assert!((s.min() - min).abs() <= 1e-12 * max.abs().max(min.abs()));
+            assert!(t_max >= s.start && t_max <= s.start + s.step * s.values.len() as f64);
+        }
     }
 
     fn largest_change(a: &[(String, f64)], b: &[(String, f64)]) -> (f64, String) {

@@ -181,6 +181,8 @@ pub(crate) struct Tables {
     travel: Vec<c64>,
     /// The phases `s_k` that make the cell matrix symmetric ([`super::cellmat`]).
     pub(crate) sym_phase: Vec<c64>,
+    /// `e^{iπ(a−b)/N}` at `a − b + N − 1`: the phases of [`CellMatrix::entry_phased`].
+    bin_phase: Vec<c64>,
     fft_fwd: Arc<dyn Fft<f64>>,
     fft_inv: Arc<dyn Fft<f64>>,
 }
@@ -209,6 +211,7 @@ impl Tables {
             travel,
             half_phase,
             sym_phase: super::cellmat::symmetrising_phases(grid.n),
+            bin_phase: super::cellmat::difference_phases(grid.n),
             fft_fwd: planner.plan_fft_forward(grid.n),
             fft_inv: planner.plan_fft_inverse(grid.n),
         }
@@ -1010,19 +1013,21 @@ pub(crate) fn self_receptance_terms(
 /// [`self_receptance_terms`] value. `cols` is scratch, reused from call to call.
 pub(crate) fn coupling_terms(
     grid: &Grid,
+    tables: &Tables,
     pt: &Point,
     ks: &[i64],
     cols: &mut Vec<CouplingColumn>,
     out: &mut [c64],
 ) {
-    let n = grid.n as i64;
+    let (n, nn) = (grid.n as i64, grid.n);
     let len = ks.len();
     let scale = pt.weight / grid.c;
     // Ĝ_m (of these harmonics only), Ĝ_m·e^{iπm/N} and the DFT bin of every harmonic.
     cols.clear();
+    let kk = grid.k_max as i64;
     cols.extend(ks.iter().map(|&m| {
         let g = pt.g_hat(grid, m);
-        let h = c64::from_polar(1.0, PI * m as f64 / grid.n as f64);
+        let h = tables.half_phase[(m + kk) as usize];
         CouplingColumn {
             g,
             gh: g * h,
@@ -1038,7 +1043,9 @@ pub(crate) fn coupling_terms(
             out[a * len + b] = if a == b {
                 scale * gk * (1.0 - gk * pt.a_tilde.diagonal(rk) / grid.span)
             } else {
-                -row * gm * pt.a_tilde.entry(rk, rm)
+                -row * gm
+                    * pt.a_tilde
+                        .entry_phased(rk, rm, tables.bin_phase[rk + nn - 1 - rm])
             };
         }
     }

@@ -45,6 +45,15 @@ pub(crate) fn symmetrising_phases(n: usize) -> Vec<c64> {
         .collect()
 }
 
+/// The phases `e^{iπd/N}` of the bin differences `d = a − b`, `−(N−1) ≤ d ≤ N − 1`, at
+/// `d + N − 1`: those of [`CellMatrix::entry`], evaluated once.
+pub(crate) fn difference_phases(n: usize) -> Vec<c64> {
+    let n_i = n as i64;
+    (-(n_i - 1)..n_i)
+        .map(|d| c64::from_polar(1.0, std::f64::consts::PI * d as f64 / n as f64))
+        .collect()
+}
+
 /// `Ã = scale·Â⁻¹` in half storage (see the module documentation).
 pub(crate) struct CellMatrix {
     n: usize,
@@ -157,16 +166,21 @@ impl CellMatrix {
     }
 
     /// `Ã_ab = s_a·C_ab·s̄_b`: the diagonal in double precision, off it the stored single
-    /// precision.
+    /// precision (the solver reads it through [`Self::entry_phased`]).
+    #[cfg(test)]
     pub(crate) fn entry(&self, a: usize, b: usize) -> c64 {
+        let phase = std::f64::consts::PI * (a as f64 - b as f64) / self.n as f64;
+        self.entry_phased(a, b, c64::from_polar(1.0, phase))
+    }
+
+    /// [`Self::entry`] with its phase `e^{iπ(a−b)/N}` given ([`difference_phases`]).
+    pub(crate) fn entry_phased(&self, a: usize, b: usize, phase: c64) -> c64 {
         if a == b {
             return self.diag[a];
         }
         let (i, j) = (a.max(b), a.min(b));
         let at = row_offset(i) + j;
-        let c = c64::new(self.re[at] as f64, self.im[at] as f64);
-        let phase = std::f64::consts::PI * (a as f64 - b as f64) / self.n as f64;
-        c * c64::from_polar(1.0, phase)
+        c64::new(self.re[at] as f64, self.im[at] as f64) * phase
     }
 
     /// `D = scale·Ã·B` for the `r_n` columns of `b` (`N × R` column-major), with `s` the phases

@@ -324,7 +324,7 @@ impl BlockPreconditioner {
             spans
                 .into_par_iter()
                 .map(|span| {
-                    let acc = coupling_sums(grid, points, &near, &phases, &span.hs, nd);
+                    let acc = coupling_sums(grid, tables, points, &near, &phases, &span.hs, nd);
                     let len = span.hs.len();
                     let dim = len * j_n;
                     // e^{i2πk·s_j/L} for the window's harmonics, `a·J + j`.
@@ -422,6 +422,7 @@ fn near_beta_zero(grid: &Grid, pt: &Point, fraction: f64) -> (i64, i64) {
 /// `(±k, ±m)`, `k = hs[a] ≠ m = hs[b]`, over the points where both lie near β = 0.
 fn coupling_sums(
     grid: &Grid,
+    tables: &Tables,
     points: &[Point],
     near: &[(i64, i64)],
     phases: &[Vec<c64>],
@@ -457,7 +458,7 @@ fn coupling_sums(
             if m < 2 {
                 continue;
             }
-            coupling_terms(grid, pt, &ks, &mut cols, &mut terms[..m * m]);
+            coupling_terms(grid, tables, pt, &ks, &mut cols, &mut terms[..m * m]);
             for a in 0..m {
                 for b in 0..m {
                     if a != b {

@@ -21,6 +21,7 @@ use super::cellmat::{ApplyBuffers, CellMatrix, CellMatrixError};
 use super::damping::{DampingLaw, Part};
 use super::lower::{LowerStructure, N_OBS, PROFILE};
 use super::rail::FreeRail;
+use super::simd::simd_variants;
 use super::syminv::SymmetricInverse;
 use crate::model::Design;
 
@@ -646,178 +647,90 @@ struct BracketScales {
     weight: f64,
 }
 
-/// `t[bin·R + r] += Ĝ_m·S_{m,r}·e^{iπm/N}` for the harmonics of a band in order (`bin` from
-/// `bin0`, wrapping at `n`), `t` zeroed first: the fold of [`fold_and_solve`]. Runs the widest
-/// vector instructions the processor has (chosen at run time); every variant performs the same
-/// operations in the same order, so the sums are the same to the bit.
-#[allow(clippy::too_many_arguments)]
-fn fold_rows(
-    g: &[c64],
-    half: &[c64],
-    s: &[c64],
-    stride: usize,
-    r_n: usize,
-    n: usize,
-    bin0: usize,
-    t: &mut [c64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
-            unsafe { fold_avx512(g, half, s, stride, r_n, n, bin0, t) };
+simd_variants! {
+    /// `t[bin·R + r] += Ĝ_m·S_{m,r}·e^{iπm/N}` for the harmonics of a band in order (`bin` from
+    /// `bin0`, wrapping at `n`), `t` zeroed first: the fold of [`fold_and_solve`]. Runs the widest
+    /// vector instructions the processor has (chosen at run time); every variant performs the same
+    /// operations in the same order, so the sums are the same to the bit.
+    #[allow(clippy::too_many_arguments)]
+    fn fold_rows(
+        g: &[c64],
+        half: &[c64],
+        s: &[c64],
+        stride: usize,
+        r_n: usize,
+        n: usize,
+        bin0: usize,
+        t: &mut [c64],
+    ) {
+        t.fill(ZERO);
+        let mut bin = bin0;
+        if r_n == 1 {
+            // One load set: the same sums without the inner runs of one.
+            for ((gm, h), sv) in g.iter().zip(half).zip(s.iter().step_by(stride)) {
+                t[bin] += gm * sv * h;
+                bin += 1;
+                if bin == n {
+                    bin = 0;
+                }
+            }
             return;
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { fold_avx2(g, half, s, stride, r_n, n, bin0, t) };
-            return;
-        }
-    }
-    fold_kernel(g, half, s, stride, r_n, n, bin0, t);
-}
-
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn fold_kernel(
-    g: &[c64],
-    half: &[c64],
-    s: &[c64],
-    stride: usize,
-    r_n: usize,
-    n: usize,
-    bin0: usize,
-    t: &mut [c64],
-) {
-    t.fill(ZERO);
-    let mut bin = bin0;
-    if r_n == 1 {
-        // One load set: the same sums without the inner runs of one.
-        for ((gm, h), sv) in g.iter().zip(half).zip(s.iter().step_by(stride)) {
-            t[bin] += gm * sv * h;
+        for (i, (gm, h)) in g.iter().zip(half).enumerate() {
+            let loads = &s[i * stride..i * stride + r_n];
+            let row = &mut t[bin * r_n..(bin + 1) * r_n];
+            for (o, sv) in row.iter_mut().zip(loads) {
+                *o += gm * sv * h;
+            }
             bin += 1;
             if bin == n {
                 bin = 0;
             }
         }
-        return;
-    }
-    for (i, (gm, h)) in g.iter().zip(half).enumerate() {
-        let loads = &s[i * stride..i * stride + r_n];
-        let row = &mut t[bin * r_n..(bin + 1) * r_n];
-        for (o, sv) in row.iter_mut().zip(loads) {
-            *o += gm * sv * h;
-        }
-        bin += 1;
-        if bin == n {
-            bin = 0;
-        }
     }
 }
 
-/// `bracket[i·R + r] = Ĝ_m·(S_{m,r}/c − e^{−iπm/N}·D_{m mod N, r}/L)·w` for the harmonics `i` of a
-/// band (`d` bin-major, `bin` from `bin0`): the bracket of [`apply_group`], vectorised over the
-/// load sets as [`fold_rows`] is.
-fn bracket_rows(
-    g: &[c64],
-    half: &[c64],
-    s: &[c64],
-    d: &[c64],
-    (r_n, n, bin0): (usize, usize, usize),
-    sc: BracketScales,
-    bracket: &mut [c64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
-            unsafe { bracket_avx512(g, half, s, d, (r_n, n, bin0), sc, bracket) };
+simd_variants! {
+    /// `bracket[i·R + r] = Ĝ_m·(S_{m,r}/c − e^{−iπm/N}·D_{m mod N, r}/L)·w` for the harmonics `i` of a
+    /// band (`d` bin-major, `bin` from `bin0`): the bracket of [`apply_group`], vectorised over the
+    /// load sets as [`fold_rows`] is.
+    fn bracket_rows(
+        g: &[c64],
+        half: &[c64],
+        s: &[c64],
+        d: &[c64],
+        dims: (usize, usize, usize),
+        sc: BracketScales,
+        bracket: &mut [c64],
+    ) {
+        let (r_n, n, bin0) = dims;
+        let mut bin = bin0;
+        if r_n == 1 {
+            // One load set: the same brackets without the inner runs of one.
+            for (((gm, h), sv), o) in g.iter().zip(half).zip(s).zip(bracket.iter_mut()) {
+                *o = gm * (sv * sc.inv_c - sc.inv_l * h.conj() * d[bin]) * sc.weight;
+                bin += 1;
+                if bin == n {
+                    bin = 0;
+                }
+            }
             return;
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { bracket_avx2(g, half, s, d, (r_n, n, bin0), sc, bracket) };
-            return;
-        }
-    }
-    bracket_kernel(g, half, s, d, (r_n, n, bin0), sc, bracket);
-}
-
-#[inline(always)]
-fn bracket_kernel(
-    g: &[c64],
-    half: &[c64],
-    s: &[c64],
-    d: &[c64],
-    (r_n, n, bin0): (usize, usize, usize),
-    sc: BracketScales,
-    bracket: &mut [c64],
-) {
-    let mut bin = bin0;
-    if r_n == 1 {
-        // One load set: the same brackets without the inner runs of one.
-        for (((gm, h), sv), o) in g.iter().zip(half).zip(s).zip(bracket.iter_mut()) {
-            *o = gm * (sv * sc.inv_c - sc.inv_l * h.conj() * d[bin]) * sc.weight;
+        for (i, (gm, h)) in g.iter().zip(half).enumerate() {
+            let lh = sc.inv_l * h.conj();
+            let out = &mut bracket[i * r_n..(i + 1) * r_n];
+            let loads = &s[i * r_n..(i + 1) * r_n];
+            let cell = &d[bin * r_n..(bin + 1) * r_n];
+            for ((o, sv), dv) in out.iter_mut().zip(loads).zip(cell) {
+                *o = gm * (sv * sc.inv_c - lh * dv) * sc.weight;
+            }
             bin += 1;
             if bin == n {
                 bin = 0;
             }
         }
-        return;
-    }
-    for (i, (gm, h)) in g.iter().zip(half).enumerate() {
-        let lh = sc.inv_l * h.conj();
-        let out = &mut bracket[i * r_n..(i + 1) * r_n];
-        let loads = &s[i * r_n..(i + 1) * r_n];
-        let cell = &d[bin * r_n..(bin + 1) * r_n];
-        for ((o, sv), dv) in out.iter_mut().zip(loads).zip(cell) {
-            *o = gm * (sv * sc.inv_c - lh * dv) * sc.weight;
-        }
-        bin += 1;
-        if bin == n {
-            bin = 0;
-        }
     }
 }
-
-/// Instruction-set variants of the fold and bracket loops: the same loops compiled with
-/// `$features`.
-macro_rules! band_loop_variants {
-    ($fold:ident, $bracket:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn $fold(
-            g: &[c64],
-            half: &[c64],
-            s: &[c64],
-            stride: usize,
-            r_n: usize,
-            n: usize,
-            bin0: usize,
-            t: &mut [c64],
-        ) {
-            fold_kernel(g, half, s, stride, r_n, n, bin0, t)
-        }
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $bracket(
-            g: &[c64],
-            half: &[c64],
-            s: &[c64],
-            d: &[c64],
-            dims: (usize, usize, usize),
-            sc: BracketScales,
-            bracket: &mut [c64],
-        ) {
-            bracket_kernel(g, half, s, d, dims, sc, bracket)
-        }
-    };
-}
-band_loop_variants!(fold_avx512, bracket_avx512, "avx512f,avx2,fma");
-band_loop_variants!(fold_avx2, bracket_avx2, "avx2,fma");
 
 /// The load sums `S_{m,r}(ω) = Σ_l P̃_{r,l,m}·e^{iβ*s_l}` of the consecutive grid points `pts`
 /// for every harmonic of the union `lo..lo + width` of their bands and every load set, as one
@@ -1137,72 +1050,30 @@ fn respond_point(
     out
 }
 
-/// `sums[o·R + r] = Σ_i T_{row(o), i'}·F_{i, r}` for every observed quantity `o` ([`mirror_rows`]:
-/// `i' = i`, or `N − 1 − i` for the mirror image of a stored row), the terms in fastener order:
-/// the observed quantities of every load set from the fastener forces `forces` (fastener-major,
-/// `N × R` row-major).
-fn observed_sums(
-    transfer: &[num_complex::Complex32],
-    forces: &[c64],
-    n: usize,
-    r_n: usize,
-    sums: &mut [c64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
-            unsafe { observed_sums_avx512(transfer, forces, n, r_n, sums) };
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { observed_sums_avx2(transfer, forces, n, r_n, sums) };
-            return;
-        }
-    }
-    observed_sums_kernel(transfer, forces, n, r_n, sums);
-}
-
-#[inline(always)]
-fn observed_sums_kernel(
-    transfer: &[num_complex::Complex32],
-    forces: &[c64],
-    n: usize,
-    r_n: usize,
-    sums: &mut [c64],
-) {
-    for (&(row, reversed), acc) in mirror_rows().iter().zip(sums.chunks_exact_mut(r_n)) {
-        let t = &transfer[row * n..(row + 1) * n];
-        for (i, tv) in t.iter().enumerate() {
-            let tv = c64::new(tv.re as f64, tv.im as f64);
-            let at = if reversed { n - 1 - i } else { i };
-            for (a, f) in acc.iter_mut().zip(&forces[at * r_n..(at + 1) * r_n]) {
-                *a += tv * f;
+simd_variants! {
+    /// `sums[o·R + r] = Σ_i T_{row(o), i'}·F_{i, r}` for every observed quantity `o` ([`mirror_rows`]:
+    /// `i' = i`, or `N − 1 − i` for the mirror image of a stored row), the terms in fastener order:
+    /// the observed quantities of every load set from the fastener forces `forces` (fastener-major,
+    /// `N × R` row-major).
+    fn observed_sums(
+        transfer: &[num_complex::Complex32],
+        forces: &[c64],
+        n: usize,
+        r_n: usize,
+        sums: &mut [c64],
+    ) {
+        for (&(row, reversed), acc) in mirror_rows().iter().zip(sums.chunks_exact_mut(r_n)) {
+            let t = &transfer[row * n..(row + 1) * n];
+            for (i, tv) in t.iter().enumerate() {
+                let tv = c64::new(tv.re as f64, tv.im as f64);
+                let at = if reversed { n - 1 - i } else { i };
+                for (a, f) in acc.iter_mut().zip(&forces[at * r_n..(at + 1) * r_n]) {
+                    *a += tv * f;
+                }
             }
         }
     }
 }
-
-/// One instruction-set variant of [`observed_sums_kernel`].
-macro_rules! observed_sums_variant {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(
-            transfer: &[num_complex::Complex32],
-            forces: &[c64],
-            n: usize,
-            r_n: usize,
-            sums: &mut [c64],
-        ) {
-            observed_sums_kernel(transfer, forces, n, r_n, sums)
-        }
-    };
-}
-observed_sums_variant!(observed_sums_avx512, "avx512f,avx2,fma");
-observed_sums_variant!(observed_sums_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {

@@ -21,6 +21,8 @@
 use faer::MatRef;
 use num_complex::Complex64 as c64;
 
+use super::simd::simd_variants;
+
 /// Largest difference of the two halves of `B = Sᴴ·Â·S` (relative to the largest entry of `R̂`),
 /// of `C` (relative to its largest entry, on the LU path) and of mirrored transfer rows,
 /// accepted as rounding. The halves of `B` differ by at most 1.2·10⁻⁹ on the presets, those of
@@ -257,120 +259,74 @@ impl ApplyBuffers {
     }
 }
 
-/// `y += (L + Lᵀ)·b` for the strict lower triangle `L` (split single-precision, row-major
-/// packed) and every column of `b` (`N × R`, split into `br`, `bi`), `y` split into `yr`, `yi`.
-/// Runs the widest vector instructions the processor has (chosen at run time, as faer does);
-/// the fallback is the same loop for any processor.
-fn symmetric_product(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    br: &[f64],
-    bi: &[f64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, the only feature the function enables.
-            unsafe { symmetric_avx512(re, im, n, br, bi, yr, yi) };
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { symmetric_avx2(re, im, n, br, bi, yr, yi) };
-            return;
+simd_variants! {
+    /// `y += (L + Lᵀ)·b` for the strict lower triangle `L` (split single-precision, row-major
+    /// packed) and every column of `b` (`N × R`, split into `br`, `bi`), `y` split into `yr`, `yi`,
+    /// in the widest vector instructions the processor has ([`super::simd`]).
+    ///
+    /// Row `i` of `L`
+    /// gives both `y_i += Σ_{j<i} L_ij·b_j` (a row sum) and `y_j += L_ij·b_i` for `j < i`; the
+    /// padding of the row (zeros) adds zero to `y_j` and to the sum. `b` and `y` hold one column
+    /// per load set, each [`padded`]`(n)` long, the padding of `b` zero.
+    ///
+    /// Both go in one pass over the row (each stored entry is loaded and widened once), with fused
+    /// multiply–adds (`mul_add`: the processor's FMA in the vector variants; the correctly rounded
+    /// software `fma` in the fallback, so every variant gives the same bits). Measured on the
+    /// 2-core machine for `N = 60`: one product 1.59 → 0.78 µs, eight load sets 12.1 → 5.9 µs,
+    /// against the former two passes of separate multiplies and adds.
+    fn symmetric_product(
+        re: &[f32],
+        im: &[f32],
+        n: usize,
+        br: &[f64],
+        bi: &[f64],
+        yr: &mut [f64],
+        yi: &mut [f64],
+    ) {
+        let stride = padded(n);
+        let r_n = br.len() / stride;
+        let mut off = 0;
+        for i in 1..n {
+            let w = padded(i);
+            let (lr, li) = (&re[off..off + w], &im[off..off + w]);
+            off += w;
+            for r in 0..r_n {
+                let base = r * stride;
+                let (bri, bii) = (br[base + i], bi[base + i]);
+                let (cr, ci) = (&br[base..base + w], &bi[base..base + w]);
+                let (yr_row, yi_row) = (&mut yr[base..base + w], &mut yi[base..base + w]);
+                // y_j += L_ij·b_i and Σ_j L_ij·b_j in LANES partial sums, in one pass.
+                let (mut sr, mut si) = ([0.0f64; LANES], [0.0f64; LANES]);
+                for c in (0..w).step_by(LANES) {
+                    let x: &[f32; LANES] = lr[c..c + LANES].try_into().expect("a whole lane");
+                    let z: &[f32; LANES] = li[c..c + LANES].try_into().expect("a whole lane");
+                    let p: &[f64; LANES] = cr[c..c + LANES].try_into().expect("a whole lane");
+                    let q: &[f64; LANES] = ci[c..c + LANES].try_into().expect("a whole lane");
+                    let u: &mut [f64; LANES] = (&mut yr_row[c..c + LANES])
+                        .try_into()
+                        .expect("a whole lane");
+                    let v: &mut [f64; LANES] = (&mut yi_row[c..c + LANES])
+                        .try_into()
+                        .expect("a whole lane");
+                    for l in 0..LANES {
+                        let (x, z) = (x[l] as f64, z[l] as f64);
+                        u[l] = x.mul_add(bri, (-z).mul_add(bii, u[l]));
+                        v[l] = x.mul_add(bii, z.mul_add(bri, v[l]));
+                        sr[l] = x.mul_add(p[l], (-z).mul_add(q[l], sr[l]));
+                        si[l] = x.mul_add(q[l], z.mul_add(p[l], si[l]));
+                    }
+                }
+                yr[base + i] += sr.iter().sum::<f64>();
+                yi[base + i] += si.iter().sum::<f64>();
+            }
         }
     }
-    symmetric_kernel(re, im, n, br, bi, yr, yi);
 }
 
-/// One instruction-set variant of [`symmetric_kernel`]: the same loop compiled with `$features`.
-macro_rules! symmetric_variant {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(
-            re: &[f32],
-            im: &[f32],
-            n: usize,
-            br: &[f64],
-            bi: &[f64],
-            yr: &mut [f64],
-            yi: &mut [f64],
-        ) {
-            symmetric_kernel(re, im, n, br, bi, yr, yi)
-        }
-    };
-}
-symmetric_variant!(symmetric_avx512, "avx512f,avx2,fma");
-symmetric_variant!(symmetric_avx2, "avx2,fma");
-
-/// Lanes of the row sums of [`symmetric_kernel`]: independent partial sums that the compiler
+/// Lanes of the row sums of [`symmetric_product`]: independent partial sums that the compiler
 /// keeps in vector registers (a single running sum could not be vectorised without reordering),
 /// and the padding of the stored rows.
 const LANES: usize = 8;
-
-/// The loop of [`symmetric_product`], inlined into each instruction-set variant. Row `i` of `L`
-/// gives both `y_i += Σ_{j<i} L_ij·b_j` (a row sum) and `y_j += L_ij·b_i` for `j < i`; the
-/// padding of the row (zeros) adds zero to `y_j` and to the sum. `b` and `y` hold one column
-/// per load set, each [`padded`]`(n)` long, the padding of `b` zero.
-///
-/// Both go in one pass over the row (each stored entry is loaded and widened once), with fused
-/// multiply–adds (`mul_add`: the processor's FMA in the vector variants; the correctly rounded
-/// software `fma` in the fallback, so every variant gives the same bits). Measured on the
-/// 2-core machine for `N = 60`: one product 1.59 → 0.78 µs, eight load sets 12.1 → 5.9 µs,
-/// against the former two passes of separate multiplies and adds.
-#[inline(always)]
-fn symmetric_kernel(
-    re: &[f32],
-    im: &[f32],
-    n: usize,
-    br: &[f64],
-    bi: &[f64],
-    yr: &mut [f64],
-    yi: &mut [f64],
-) {
-    let stride = padded(n);
-    let r_n = br.len() / stride;
-    let mut off = 0;
-    for i in 1..n {
-        let w = padded(i);
-        let (lr, li) = (&re[off..off + w], &im[off..off + w]);
-        off += w;
-        for r in 0..r_n {
-            let base = r * stride;
-            let (bri, bii) = (br[base + i], bi[base + i]);
-            let (cr, ci) = (&br[base..base + w], &bi[base..base + w]);
-            let (yr_row, yi_row) = (&mut yr[base..base + w], &mut yi[base..base + w]);
-            // y_j += L_ij·b_i and Σ_j L_ij·b_j in LANES partial sums, in one pass.
-            let (mut sr, mut si) = ([0.0f64; LANES], [0.0f64; LANES]);
-            for c in (0..w).step_by(LANES) {
-                let x: &[f32; LANES] = lr[c..c + LANES].try_into().expect("a whole lane");
-                let z: &[f32; LANES] = li[c..c + LANES].try_into().expect("a whole lane");
-                let p: &[f64; LANES] = cr[c..c + LANES].try_into().expect("a whole lane");
-                let q: &[f64; LANES] = ci[c..c + LANES].try_into().expect("a whole lane");
-                let u: &mut [f64; LANES] = (&mut yr_row[c..c + LANES])
-                    .try_into()
-                    .expect("a whole lane");
-                let v: &mut [f64; LANES] = (&mut yi_row[c..c + LANES])
-                    .try_into()
-                    .expect("a whole lane");
-                for l in 0..LANES {
-                    let (x, z) = (x[l] as f64, z[l] as f64);
-                    u[l] = x.mul_add(bri, (-z).mul_add(bii, u[l]));
-                    v[l] = x.mul_add(bii, z.mul_add(bri, v[l]));
-                    sr[l] = x.mul_add(p[l], (-z).mul_add(q[l], sr[l]));
-                    si[l] = x.mul_add(q[l], z.mul_add(p[l], si[l]));
-                }
-            }
-            yr[base + i] += sr.iter().sum::<f64>();
-            yi[base + i] += si.iter().sum::<f64>();
-        }
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -23,6 +23,7 @@ mod lower;
 mod precond;
 mod rail;
 pub(crate) mod side;
+mod simd;
 mod solution;
 mod syminv;
 mod wheels;
@@ -43,6 +44,7 @@ use crate::model::{Design, Irregularity};
 use cell::{Grid, Point, Scratch, Tables};
 use damping::DampingLaw;
 use lower::LowerStructure;
+use simd::simd_variants;
 
 /// Grid points per parallel work item (fixed, so results do not depend on the thread count).
 const CHUNK: usize = 64;
@@ -1155,17 +1157,12 @@ impl Windows {
         count: usize,
         spectrum: impl Fn(usize) -> Vec<c64> + Sync,
     ) -> Vec<[(f64, f64); 2]> {
-        let pairs: Vec<Vec<[(f64, f64); 2]>> = (0..count.div_ceil(2))
-            .into_par_iter()
-            .map(|p| {
-                let x1 = spectrum(2 * p);
-                if 2 * p + 1 == count {
-                    return vec![self.extremes(&x1)];
-                }
-                self.extremes_pair(&x1, &spectrum(2 * p + 1)).to_vec()
-            })
-            .collect();
-        pairs.into_iter().flatten().collect()
+        in_pairs(
+            count,
+            spectrum,
+            |x| self.extremes(x),
+            |a, b| self.extremes_pair(a, b),
+        )
     }
 
     /// [`Self::history`] of the quantities `0..count`, two at a time ([`Self::history_pair`]),
@@ -1175,17 +1172,12 @@ impl Windows {
         count: usize,
         spectrum: impl Fn(usize) -> Vec<c64> + Sync,
     ) -> Vec<Series> {
-        let pairs: Vec<Vec<Series>> = (0..count.div_ceil(2))
-            .into_par_iter()
-            .map(|p| {
-                let x1 = spectrum(2 * p);
-                if 2 * p + 1 == count {
-                    return vec![self.history(&x1)];
-                }
-                self.history_pair(&x1, &spectrum(2 * p + 1)).into()
-            })
-            .collect();
-        pairs.into_iter().flatten().collect()
+        in_pairs(
+            count,
+            spectrum,
+            |x| self.history(x),
+            |a, b| self.history_pair(a, b),
+        )
     }
 
     /// [`Self::extremes`] of two quantities, from one transform per band
@@ -1351,155 +1343,109 @@ impl Windows {
     }
 }
 
-/// Adds band `w`'s samples, its transform `buf` (the coarse samples of a decimated band,
-/// interpolated), into its part `out` of the window (and tapered into `tapered`). Runs the widest
-/// vector instructions the processor has (chosen at run time); every variant performs the same
-/// operations in the same order.
-fn add_band(
-    w: &BandWindow,
-    buf: &[c64],
-    coarse: &mut Vec<f64>,
-    out: &mut [f64],
-    tapered: Option<&mut [f64]>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, AVX2 and FMA, the features the function enables.
-            unsafe { add_band_avx512(w, buf, coarse, out, tapered) };
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-            unsafe { add_band_avx2(w, buf, coarse, out, tapered) };
-            return;
-        }
-    }
-    add_band_kernel(w, buf, coarse, out, tapered);
+/// `one` or `two` of the quantities `0..count` (`spectrum(i)` the spectrum of quantity `i`),
+/// two at a time (the last alone when `count` is odd), the pairs in parallel: the results in
+/// the order of `i`.
+fn in_pairs<T: Send>(
+    count: usize,
+    spectrum: impl Fn(usize) -> Vec<c64> + Sync,
+    one: impl Fn(&[c64]) -> T + Sync,
+    two: impl Fn(&[c64], &[c64]) -> [T; 2] + Sync,
+) -> Vec<T> {
+    let pairs: Vec<Vec<T>> = (0..count.div_ceil(2))
+        .into_par_iter()
+        .map(|p| {
+            let x1 = spectrum(2 * p);
+            if 2 * p + 1 == count {
+                return vec![one(&x1)];
+            }
+            two(&x1, &spectrum(2 * p + 1)).into()
+        })
+        .collect();
+    pairs.into_iter().flatten().collect()
 }
 
-/// One instruction-set variant of [`add_band_kernel`].
-macro_rules! add_band_variant {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(
-            w: &BandWindow,
-            buf: &[c64],
-            coarse: &mut Vec<f64>,
-            out: &mut [f64],
-            tapered: Option<&mut [f64]>,
-        ) {
-            add_band_kernel(w, buf, coarse, out, tapered)
+simd_variants! {
+    /// Adds band `w`'s samples, its transform `buf` (the coarse samples of a decimated band,
+    /// interpolated), into its part `out` of the window (and tapered into `tapered`). Runs the widest
+    /// vector instructions the processor has (chosen at run time); every variant performs the same
+    /// operations in the same order.
+    fn add_band(
+        w: &BandWindow,
+        buf: &[c64],
+        coarse: &mut Vec<f64>,
+        out: &mut [f64],
+        tapered: Option<&mut [f64]>,
+    ) {
+        let mc = w.m / w.decimate;
+        let d = w.decimate;
+        if d == 1 {
+            // The band's samples are the fine ones: added where they are formed.
+            for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
+                *o += (v * t).re;
+            }
+            if let Some(t) = tapered {
+                for (n, (o, (v, tw))) in t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate() {
+                    *o += w.taper_at(n) * (v * tw).re;
+                }
+            }
+            return;
         }
-    };
-}
-add_band_variant!(add_band_avx512, "avx512f,avx2,fma");
-add_band_variant!(add_band_avx2, "avx2,fma");
-
-#[inline(always)]
-fn add_band_kernel(
-    w: &BandWindow,
-    buf: &[c64],
-    coarse: &mut Vec<f64>,
-    out: &mut [f64],
-    tapered: Option<&mut [f64]>,
-) {
-    let mc = w.m / w.decimate;
-    let d = w.decimate;
-    if d == 1 {
-        // The band's samples are the fine ones: added where they are formed.
-        for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
-            *o += (v * t).re;
+        // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
+        // interval at a time over the samples extended periodically by one before and two
+        // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
+        coarse.clear();
+        coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
+        coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
+        // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
+        coarse.push(coarse[1]);
+        coarse.push(coarse[1 + 1 % mc]);
+        for (k, o) in out.chunks_exact_mut(d).enumerate() {
+            let c = &coarse[k..k + 4];
+            o[0] += c[1];
+            for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
+                *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
+            }
         }
         if let Some(t) = tapered {
-            for (n, (o, (v, tw))) in t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate() {
-                *o += w.taper_at(n) * (v * tw).re;
-            }
-        }
-        return;
-    }
-    // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
-    // interval at a time over the samples extended periodically by one before and two
-    // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
-    coarse.clear();
-    coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
-    coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
-    // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
-    coarse.push(coarse[1]);
-    coarse.push(coarse[1 + 1 % mc]);
-    for (k, o) in out.chunks_exact_mut(d).enumerate() {
-        let c = &coarse[k..k + 4];
-        o[0] += c[1];
-        for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
-            *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
-        }
-    }
-    if let Some(t) = tapered {
-        for (k, o) in t.chunks_exact_mut(d).enumerate() {
-            let c = &coarse[k..k + 4];
-            for (r, o) in o.iter_mut().enumerate() {
-                let v = if r == 0 {
-                    c[1]
-                } else {
-                    let l = &w.lagrange[r - 1];
-                    l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
-                };
-                *o += w.taper_at(k * d + r) * v;
+            for (k, o) in t.chunks_exact_mut(d).enumerate() {
+                let c = &coarse[k..k + 4];
+                for (r, o) in o.iter_mut().enumerate() {
+                    let v = if r == 0 {
+                        c[1]
+                    } else {
+                        let l = &w.lagrange[r - 1];
+                        l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
+                    };
+                    *o += w.taper_at(k * d + r) * v;
+                }
             }
         }
     }
 }
 
-/// The largest and the smallest of the finite `values` (−∞ and +∞ for none), in eight
-/// independent lanes, in the widest vector instructions the processor has.
-fn value_range(values: &[f64]) -> (f64, f64) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, the feature the function enables.
-            return unsafe { value_range_avx512(values) };
+simd_variants! {
+    /// The largest and the smallest of the finite `values` (−∞ and +∞ for none), in eight
+    /// independent lanes, in the widest vector instructions the processor has.
+    fn value_range(values: &[f64]) -> (f64, f64) {
+        const LANES: usize = 8;
+        let (mut hi, mut lo) = ([f64::NEG_INFINITY; LANES], [f64::INFINITY; LANES]);
+        let (chunks, rest) = values.as_chunks::<LANES>();
+        for c in chunks {
+            for l in 0..LANES {
+                hi[l] = if c[l] > hi[l] { c[l] } else { hi[l] };
+                lo[l] = if c[l] < lo[l] { c[l] } else { lo[l] };
+            }
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, the feature the function enables.
-            return unsafe { value_range_avx2(values) };
+        for &v in rest {
+            hi[0] = if v > hi[0] { v } else { hi[0] };
+            lo[0] = if v < lo[0] { v } else { lo[0] };
         }
+        (
+            hi.into_iter().fold(f64::NEG_INFINITY, f64::max),
+            lo.into_iter().fold(f64::INFINITY, f64::min),
+        )
     }
-    value_range_kernel(values)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn value_range_avx512(values: &[f64]) -> (f64, f64) {
-    value_range_kernel(values)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn value_range_avx2(values: &[f64]) -> (f64, f64) {
-    value_range_kernel(values)
-}
-
-#[inline(always)]
-fn value_range_kernel(values: &[f64]) -> (f64, f64) {
-    const LANES: usize = 8;
-    let (mut hi, mut lo) = ([f64::NEG_INFINITY; LANES], [f64::INFINITY; LANES]);
-    let (chunks, rest) = values.as_chunks::<LANES>();
-    for c in chunks {
-        for l in 0..LANES {
-            hi[l] = if c[l] > hi[l] { c[l] } else { hi[l] };
-            lo[l] = if c[l] < lo[l] { c[l] } else { lo[l] };
-        }
-    }
-    for &v in rest {
-        hi[0] = if v > hi[0] { v } else { hi[0] };
-        lo[0] = if v < lo[0] { v } else { lo[0] };
-    }
-    (
-        hi.into_iter().fold(f64::NEG_INFINITY, f64::max),
-        lo.into_iter().fold(f64::INFINITY, f64::min),
-    )
 }
 
 /// The passage results of one load set, with the girder profile histories (when there is a

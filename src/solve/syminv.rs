@@ -28,6 +28,8 @@
 use faer::Mat;
 use num_complex::Complex64 as c64;
 
+use super::simd::simd_variants;
+
 /// Largest element growth `ρ` (module documentation) accepted from the diagonally pivoted
 /// factorisation: a backward error at most this many times that of a stable factorisation,
 /// about 10⁻¹³ of the largest entry for `N = 60`.
@@ -190,20 +192,7 @@ impl SymmetricInverse {
     /// Factors the loaded matrix and forms the lower half of its inverse, or declines (the
     /// matrix is left undefined).
     pub(crate) fn invert(&mut self) -> Result<(), Declined> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the processor has AVX-512F, the only feature the function enables.
-                return unsafe { invert_avx512(self) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: the processor has AVX2 and FMA, the features the function enables.
-                return unsafe { invert_avx2(self) };
-            }
-        }
-        invert_kernel::<false>(self)
+        invert_any(self)
     }
 
     /// The element growth `ρ` of the last factorisation (module documentation).
@@ -220,19 +209,12 @@ impl SymmetricInverse {
     }
 }
 
-/// One instruction-set variant of [`invert_kernel`]: the same code compiled with `$features`,
-/// using fused multiply-adds.
-macro_rules! invert_variant {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(m: &mut SymmetricInverse) -> Result<(), Declined> {
-            invert_kernel::<true>(m)
-        }
-    };
+simd_variants! {
+    /// [`invert_kernel`] in the widest vector instructions the processor has, using fused
+    /// multiply–adds there ([`super::simd`]); the baseline without them.
+    fn invert_any(m: &mut SymmetricInverse) -> Result<(), Declined>
+        => invert_kernel::<true>, fallback invert_kernel::<false>;
 }
-invert_variant!(invert_avx512, "avx512f,avx2,fma");
-invert_variant!(invert_avx2, "avx2,fma");
 
 /// The factorisation, `V` and `P·C·Pᵀ` (module documentation), inlined into each variant.
 #[inline(always)]

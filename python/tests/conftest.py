@@ -16,7 +16,9 @@ def _binary() -> Path:
     exe = os.environ.get("TRACKCHECK_BIN")
     if exe:
         return Path(exe)
-    path = ROOT / "target" / "release" / "trackcheck"
+    # Where cargo puts it: CARGO_TARGET_DIR (relative to the root) if set, else target/.
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+    path = target / "release" / "trackcheck"
     if not path.exists():
         subprocess.run(
             ["cargo", "build", "--release", "--bin", "trackcheck"], cwd=ROOT, check=True

@@ -1051,7 +1051,7 @@ fn respond_point(
 }
 
 simd_variants! {
-    /// `sums[o·R + r] = Σ_i T_{row(o), i'}·F_{i, r}` for every observed quantity `o` ([`mirror_rows`]:
+    /// `sums[o·R + r] = Σ_i T_{row(o), i}·F_{i', r}` for every observed quantity `o` ([`mirror_rows`]:
     /// `i' = i`, or `N − 1 − i` for the mirror image of a stored row), the terms in fastener order:
     /// the observed quantities of every load set from the fastener forces `forces` (fastener-major,
     /// `N × R` row-major).

@@ -984,6 +984,16 @@ struct BandWindow {
 }
 
 impl BandWindow {
+    /// The band's samples (its coarse ones when decimated) in `buf`: `fill` enters the spectrum
+    /// into `buf` (zeroed, one entry per sample), which is then transformed in place.
+    fn samples(&self, buf: &mut Vec<c64>, scratch: &mut Vec<c64>, fill: impl FnOnce(&mut [c64])) {
+        buf.clear();
+        buf.resize(self.m / self.decimate, ZERO);
+        fill(buf);
+        scratch.resize(self.inverse.get_inplace_scratch_len(), ZERO);
+        self.inverse.process_with_scratch(buf, scratch);
+    }
+
     /// The taper of the spectra at sample `n` of the band's period (1 away from its ends).
     fn taper_at(&self, n: usize) -> f64 {
         let edge = n.min(self.m - 1 - n);
@@ -1237,17 +1247,14 @@ impl Windows {
         let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
         let i_unit = c64::new(0.0, 1.0);
         for w in &self.bands {
-            let mc = w.m / w.decimate;
-            buf.clear();
-            buf.resize(mc, ZERO);
-            for &(i, mu) in &w.members {
-                let (a, b) = (x1[i] * self.factor[i], x2[i] * self.factor[i]);
-                buf[mu] += a + i_unit * b;
-                buf[mc - 1 - mu] += (a.conj() + i_unit * b.conj()) * w.mirror;
-            }
-            sc.fft_scratch
-                .resize(w.inverse.get_inplace_scratch_len(), ZERO);
-            w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
+            w.samples(buf, &mut sc.fft_scratch, |buf| {
+                let mc = buf.len();
+                for &(i, mu) in &w.members {
+                    let (a, b) = (x1[i] * self.factor[i], x2[i] * self.factor[i]);
+                    buf[mu] += a + i_unit * b;
+                    buf[mc - 1 - mu] += (a.conj() + i_unit * b.conj()) * w.mirror;
+                }
+            });
             // The two-sided sum is twice the one-sided real part: halve (exactly), then the
             // first history is the real part of the samples and the second that of −i times them.
             for v in buf.iter_mut() {
@@ -1278,15 +1285,11 @@ impl Windows {
         }
         let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
         for w in &self.bands {
-            let mc = w.m / w.decimate;
-            buf.clear();
-            buf.resize(mc, ZERO);
-            for &(i, mu) in &w.members {
-                buf[mu] += x[i] * self.factor[i];
-            }
-            sc.fft_scratch
-                .resize(w.inverse.get_inplace_scratch_len(), ZERO);
-            w.inverse.process_with_scratch(buf, &mut sc.fft_scratch);
+            w.samples(buf, &mut sc.fft_scratch, |buf| {
+                for &(i, mu) in &w.members {
+                    buf[mu] += x[i] * self.factor[i];
+                }
+            });
             let out = &mut values[w.offset..w.offset + w.m];
             let tapered = tapered
                 .as_deref_mut()

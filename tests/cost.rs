@@ -256,9 +256,9 @@ fn dry_run_prints_the_estimate() {
         String::from_utf8_lossy(&out.stderr)
     );
     for want in [
-        " frequency points, 209 harmonics, ring of 12 spans",
+        " frequency points, 209 harmonics, ring of 15 spans",
         "209 harmonics",
-        "ring of 12 spans",
+        "ring of 15 spans",
         "at most",
         "4.00 GiB (fits)",
     ] {

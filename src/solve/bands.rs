@@ -20,7 +20,8 @@ use crate::model::Design;
 
 /// Decay the ring must cover, dB.
 pub(crate) const RING_DECAY_DB: f64 = 60.0;
-/// Free length added to twice the train length in the automatic ring.
+/// Free length added to the train length in the automatic ring: the track's response decays
+/// within it above the slow modes (method.md §3, "Ring size").
 pub(crate) const RING_MARGIN_M: f64 = 30.0;
 /// Smallest automatic ring.
 pub(crate) const RING_MIN: usize = 4;
@@ -210,7 +211,8 @@ impl Plan {
     pub(crate) fn new(design: &Design, law: &DampingLaw, omega0: f64) -> Plan {
         let span = design.span;
         let period = span / design.train.speed;
-        let by_len = count(((2.0 * train_length(design) + RING_MARGIN_M) / span).ceil());
+        let len = train_length(design);
+        let by_len = count(((span + len + RING_MARGIN_M) / span).ceil());
         let ring_min = RING_MIN as f64;
         let ring_by_len = by_len.max(ring_min);
         if let Some(n) = design.solver.ring_spans {
@@ -227,7 +229,7 @@ impl Plan {
             };
         }
         let base_reason = if by_len >= ring_min {
-            format!("ring length at least twice the train length plus {RING_MARGIN_M:.0} m")
+            format!("ring length at least the train length plus {RING_MARGIN_M:.0} m")
         } else {
             "minimum ring size".to_string()
         };
@@ -238,12 +240,16 @@ impl Plan {
         let mut needs: Vec<(f64, f64, String)> = slow_modes(design, law)
             .into_iter()
             .filter_map(|m| {
-                let ring = count((m.t60 / period).ceil());
+                // The mode is excited while the train passes and must have decayed before the
+                // train's image arrives: the ring period covers the passage and the decay.
+                let passage = len / design.train.speed;
+                let ring = count(((m.t60 + passage) / period).ceil());
                 (ring > base).then(|| {
                     let top = TOP_FACTOR * 2.0 * PI * m.f + ramp;
                     let reason = format!(
-                        "{} {:.2} Hz, loss factor {:.3}: {RING_DECAY_DB:.0} dB decay in {:.2} s",
-                        m.name, m.f, m.eta, m.t60
+                        "{} {:.2} Hz, loss factor {:.3}: {RING_DECAY_DB:.0} dB decay in {:.2} s \
+                         after the passage of {:.2} s",
+                        m.name, m.f, m.eta, m.t60, passage
                     );
                     (top, ring, reason)
                 })

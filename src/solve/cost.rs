@@ -840,8 +840,9 @@ fn why(knob: Knob, design: &Design, m: &Dims) -> String {
             )
         }
         Knob::TrainLength => format!(
-            "the train is {} m long with {} wheels: the ring spans twice its length plus {} m \
-             ({} spans), and the tables and products grow with the wheel count",
+            "the train is {} m long with {} wheels: the ring spans its length plus {} m ({} \
+             spans) and every slow mode's decay after its passage, and the tables and products \
+             grow with the wheel count",
             num(train_length(design)),
             design.train.wheels.len(),
             RING_MARGIN_M,

@@ -187,7 +187,7 @@ pub struct SolveInfo {
     pub ring_spans: usize,
     /// Why that ring size, and the rings of the higher bands with where they start (for example
     /// "girder first mode 3.65 Hz, loss factor 0.050: 60 dB decay in 12.06 s; 6 spans above
-    /// 9.21 Hz (ring length at least twice the train length plus 30 m)").
+    /// 9.21 Hz (ring length at least the train length plus 30 m)").
     pub ring_reason: String,
     /// Highest harmonic index `K`.
     pub harmonics: usize,

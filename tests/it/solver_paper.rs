@@ -288,8 +288,9 @@ fn convergence_at_defaults() {
 
 /// The graded ω grid (method.md §3) against the uniform grid of its largest ring, on a lightly
 /// damped girder (viscous damping referenced at 25 Hz: η_eff = 0.007 at the first mode, which
-/// rings for 83 s and needs 80 spans, against 6 for the train): the graded grid uses under a
-/// fifth of the points, and every maximum and the girder's 1/3-octave spectrum agree.
+/// rings for 83 s after the train's passage and needs 82 spans, against 4 for the train): the
+/// graded grid uses under a fifth of the points, and every maximum and the girder's 1/3-octave
+/// spectrum agree.
 #[test]
 fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
     let src = "extends: dbb\nname: dbb-light\n\
@@ -301,7 +302,7 @@ fn graded_grid_matches_the_uniform_grid_of_its_largest_ring() {
         .design;
     let graded = solve(&graded_design).unwrap();
     assert!(
-        graded.info.ring_reason.contains("6 spans above"),
+        graded.info.ring_reason.contains("5 spans above"),
         "{}",
         graded.info.ring_reason
     );

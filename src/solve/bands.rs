@@ -20,8 +20,9 @@ use crate::model::Design;
 
 /// Decay the ring must cover, dB.
 pub(crate) const RING_DECAY_DB: f64 = 60.0;
-/// Free length added to the train length in the automatic ring: the track's response decays
-/// within it above the slow modes (method.md §3, "Ring size").
+/// Free length added to the span and the train length in the automatic ring: the window of the
+/// base band holds the span's loaded time with 15 m to spare at each end, within which the
+/// track's response above the slow modes has decayed (method.md §3, "Ring size").
 pub(crate) const RING_MARGIN_M: f64 = 30.0;
 /// Smallest automatic ring.
 pub(crate) const RING_MIN: usize = 4;
@@ -229,7 +230,7 @@ impl Plan {
             };
         }
         let base_reason = if by_len >= ring_min {
-            format!("ring length at least the train length plus {RING_MARGIN_M:.0} m")
+            format!("ring length at least the span and the train plus {RING_MARGIN_M:.0} m")
         } else {
             "minimum ring size".to_string()
         };

@@ -840,8 +840,8 @@ fn why(knob: Knob, design: &Design, m: &Dims) -> String {
             )
         }
         Knob::TrainLength => format!(
-            "the train is {} m long with {} wheels: the ring spans its length plus {} m ({} \
-             spans) and every slow mode's decay after its passage, and the tables and products \
+            "the train is {} m long with {} wheels: the ring spans the span, its length and {} m \
+             ({} spans) and every slow mode's decay after its passage, and the tables and products \
              grow with the wheel count",
             num(train_length(design)),
             design.train.wheels.len(),

@@ -186,8 +186,9 @@ pub struct SolveInfo {
     /// Ring size `n_B`: the largest ring of the graded grid (the ring of its lowest band).
     pub ring_spans: usize,
     /// Why that ring size, and the rings of the higher bands with where they start (for example
-    /// "girder first mode 3.65 Hz, loss factor 0.050: 60 dB decay in 12.06 s; 6 spans above
-    /// 9.21 Hz (ring length at least the train length plus 30 m)").
+    /// "girder first mode 3.65 Hz, loss factor 0.050: 60 dB decay in 12.06 s after the passage of
+    /// 2.60 s; 6 spans above 9.59 Hz (girder mode 2 …); 5 spans above 31.48 Hz (ring length at
+    /// least the span and the train plus 30 m)").
     pub ring_reason: String,
     /// Highest harmonic index `K`.
     pub harmonics: usize,

@@ -951,6 +951,9 @@ struct Windows {
     /// Per point: `ψ·e^{iμΔω_b t_b}`, the band's phase at the start of its window.
     factor: Vec<c64>,
     forward: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    /// Samples of half a span period: every band's window starts and ends on a multiple of it,
+    /// and so does every decimated band's coarse step ([`Self::extremes_from`]).
+    block: usize,
     /// `e^{−i·½Δω·n·Δt}` at every sample of the window: the half-step shift of the spectra's
     /// midpoint grid (graded grids only; empty on a single band).
     shift: Vec<c64>,
@@ -976,6 +979,9 @@ struct BandWindow {
     twiddle: Vec<c64>,
     /// Lagrange weights of the samples `k−1..=k+2` at `k + r/decimate`, `r = 1..decimate`.
     lagrange: Vec<[f64; 4]>,
+    /// `max(1, max_r Σ_i |lagrange[r][i]|)`: an interpolated value is at most this times the
+    /// largest magnitude of the four samples it is formed from.
+    lebesgue: f64,
     /// The raised-cosine taper of the spectra over the `m/TAPER_PARTS` samples at each end,
     /// from the end inwards.
     taper: Vec<f64>,
@@ -1005,12 +1011,13 @@ impl BandWindow {
 #[derive(Default)]
 struct OverlayScratch {
     buf: Vec<c64>,
-    /// A decimated band's coarse samples, extended periodically by one before and two after.
-    coarse: Vec<f64>,
     fft_scratch: Vec<c64>,
     /// The history of [`Windows::extremes`] (and the second of [`Windows::extremes_pair`]).
     values: Vec<f64>,
     values2: Vec<f64>,
+    /// Each band's samples of the two histories of [`Windows::extremes_pair`] (the first alone
+    /// for [`Windows::extremes`]), as [`band_samples`] forms them.
+    samples: [Vec<Vec<f64>>; 2],
 }
 
 impl Windows {
@@ -1068,6 +1075,7 @@ impl Windows {
                             ]
                         })
                         .collect(),
+                    lebesgue: 1.0,
                     taper: {
                         let ramp = m / TAPER_PARTS;
                         (0..ramp)
@@ -1080,6 +1088,14 @@ impl Windows {
                 }
             })
             .collect();
+        let mut bands = bands;
+        for w in &mut bands {
+            w.lebesgue = w
+                .lagrange
+                .iter()
+                .map(|l| l.iter().map(|v| v.abs()).sum::<f64>())
+                .fold(1.0, f64::max);
+        }
         let factor = grid
             .nodes
             .iter()
@@ -1101,6 +1117,7 @@ impl Windows {
             m,
             dt,
             t_start,
+            block: q / 2,
             bands,
             factor,
             forward: planner.plan_fft_forward(m),
@@ -1153,9 +1170,9 @@ impl Windows {
 
     /// [`Self::extremes`] in the buffers `sc`.
     fn extremes_in(&self, x: &[c64], sc: &mut OverlayScratch) -> [(f64, f64); 2] {
+        self.single_samples(x, sc);
         let mut values = std::mem::take(&mut sc.values);
-        self.overlay(x, &mut values, None, sc);
-        let out = self.extremes_of(&values);
+        let out = self.extremes_from(&sc.samples[0], &mut values);
         sc.values = values;
         out
     }
@@ -1194,15 +1211,92 @@ impl Windows {
     /// ([`Self::overlay_pair`]).
     fn extremes_pair(&self, x1: &[c64], x2: &[c64]) -> [[(f64, f64); 2]; 2] {
         self.with_scratch(|sc| {
+            self.pair_samples(x1, x2, sc);
             let (mut v1, mut v2) = (
                 std::mem::take(&mut sc.values),
                 std::mem::take(&mut sc.values2),
             );
-            self.overlay_pair(x1, x2, &mut v1, &mut v2, sc);
-            let out = [self.extremes_of(&v1), self.extremes_of(&v2)];
+            let out = [
+                self.extremes_from(&sc.samples[0], &mut v1),
+                self.extremes_from(&sc.samples[1], &mut v2),
+            ];
             (sc.values, sc.values2) = (v1, v2);
             out
         })
+    }
+
+    /// [`Self::extremes_of`] the history whose bands' samples are `samples`
+    /// ([`band_samples`]), with `values` as the buffer of the window, forming the history only
+    /// where an extreme can lie.
+    ///
+    /// The window of the last band (the base ring's, the narrowest) is formed whole: every band
+    /// adds to it, and it holds the passage. Outside it only the decimated bands add, and the
+    /// history is formed in blocks of half a span period only where the bound `Σ_b Λ_b·max|c|`
+    /// (`Λ_b` the band's [`BandWindow::lebesgue`], `c` the coarse samples the block is
+    /// interpolated from) reaches the largest value found so far, or its negative the smallest.
+    /// Every value formed is the one [`Self::overlay`] forms (the same bands added in the same
+    /// order), and every value skipped is strictly inside the extremes, so the extremes and
+    /// their first times are those of the whole history.
+    fn extremes_from(&self, samples: &[Vec<f64>], values: &mut Vec<f64>) -> [(f64, f64); 2] {
+        // Only the formed ranges are written (each zeroed first): the rest is never read.
+        values.resize(self.m, 0.0);
+        let form = |values: &mut [f64], lo: usize, hi: usize| {
+            let out = &mut values[lo..hi];
+            out.fill(0.0);
+            for (w, s) in self.bands.iter().zip(samples) {
+                if w.offset <= lo && hi <= w.offset + w.m {
+                    interpolate(w, s, lo - w.offset, out);
+                }
+            }
+        };
+        let last = self.bands.last().expect("a grid has a band");
+        let inner = (last.offset, last.offset + last.m);
+        form(values, inner.0, inner.1);
+        let (mut hi, mut lo) = value_range(&values[inner.0..inner.1]);
+        let mut formed = vec![inner];
+        let block = self.block.max(1);
+        let outer = (0..inner.0)
+            .step_by(block)
+            .chain((inner.1..self.m).step_by(block));
+        for start in outer {
+            let end = (start + block).min(if start < inner.0 { inner.0 } else { self.m });
+            let mut bound = 0.0;
+            for (w, s) in self.bands.iter().zip(samples) {
+                if w.offset <= start && end <= w.offset + w.m {
+                    let (u0, u1) = (start - w.offset, end - w.offset);
+                    let (c, scale) = if w.decimate == 1 {
+                        (&s[u0..u1], 1.0)
+                    } else {
+                        (&s[u0 / w.decimate..u1.div_ceil(w.decimate) + 3], w.lebesgue)
+                    };
+                    let (a, b) = value_range(c);
+                    bound += scale * a.abs().max(b.abs());
+                }
+            }
+            // A margin for the rounding of the interpolation and of the bands' sum.
+            let bound = bound * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+            if bound >= hi || -bound <= lo {
+                form(values, start, end);
+                let (a, b) = value_range(&values[start..end]);
+                (hi, lo) = (hi.max(a), lo.min(b));
+                formed.push((start, end));
+            }
+        }
+        formed.sort_unstable();
+        let first = |target: f64| {
+            formed
+                .iter()
+                .find_map(|&(a, b)| {
+                    values[a..b]
+                        .iter()
+                        .position(|&v| v == target)
+                        .map(|i| a + i)
+                })
+                .unwrap_or(0)
+        };
+        let (imax, imin) = (first(hi), first(lo));
+        let t = |i: usize| self.t_start + i as f64 * self.dt;
+        [(values[imax], t(imax)), (values[imin], t(imin))]
     }
 
     /// The histories of two quantities, from one transform per band ([`Self::overlay_pair`]).
@@ -1216,7 +1310,9 @@ impl Windows {
         })
     }
 
-    /// The largest and smallest of a history and their times.
+    /// The largest and smallest of a whole history and their times (what
+    /// [`Self::extremes_from`] must give).
+    #[cfg(test)]
     fn extremes_of(&self, values: &[f64]) -> [(f64, f64); 2] {
         // The extremes first (in lanes the compiler vectorises), then their first
         // occurrences: the same samples as one branching scan for the first largest and
@@ -1228,25 +1324,18 @@ impl Windows {
         [(values[imax], t(imax)), (values[imin], t(imin))]
     }
 
-    /// [`Self::overlay`] of two quantities at once (untapered): each band's two-sided spectra,
-    /// the harmonic `μ` at `μ` and its conjugate at `m_b − 1 − μ` (`e^{−i(μ+½)Δω_b t} =
-    /// e^{i½Δω_b t}·e^{−i(μ+1)Δω_b t}`), are transformed as `X₁ + i·X₂`, whose samples are
-    /// `x₁ + i·x₂` with both histories real: one transform serves the two.
-    fn overlay_pair(
-        &self,
-        x1: &[c64],
-        x2: &[c64],
-        v1: &mut Vec<f64>,
-        v2: &mut Vec<f64>,
-        sc: &mut OverlayScratch,
-    ) {
-        for v in [&mut *v1, &mut *v2] {
-            v.clear();
-            v.resize(self.m, 0.0);
-        }
-        let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
+    /// Each band's samples ([`band_samples`]) of two quantities at once, into
+    /// `sc.samples`: each band's two-sided spectra, the harmonic `μ` at `μ` and its conjugate
+    /// at `m_b − 1 − μ` (`e^{−i(μ+½)Δω_b t} = e^{i½Δω_b t}·e^{−i(μ+1)Δω_b t}`), are transformed
+    /// as `X₁ + i·X₂`, whose samples are `x₁ + i·x₂` with both histories real: one transform
+    /// serves the two.
+    fn pair_samples(&self, x1: &[c64], x2: &[c64], sc: &mut OverlayScratch) {
         let i_unit = c64::new(0.0, 1.0);
-        for w in &self.bands {
+        let [s1, s2] = &mut sc.samples;
+        s1.resize_with(self.bands.len(), Vec::new);
+        s2.resize_with(self.bands.len(), Vec::new);
+        for (b, w) in self.bands.iter().enumerate() {
+            let buf = &mut sc.buf;
             w.samples(buf, &mut sc.fft_scratch, |buf| {
                 let mc = buf.len();
                 for &(i, mu) in &w.members {
@@ -1256,15 +1345,46 @@ impl Windows {
                 }
             });
             // The two-sided sum is twice the one-sided real part: halve (exactly), then the
-            // first history is the real part of the samples and the second that of −i times them.
+            // first history is the real part of the samples and the second their imaginary part.
             for v in buf.iter_mut() {
                 *v *= 0.5;
             }
-            add_band(w, buf, coarse, &mut v1[w.offset..w.offset + w.m], None);
-            for v in buf.iter_mut() {
-                *v = c64::new(v.im, -v.re);
+            band_samples_pair(w, buf, &mut s1[b], &mut s2[b]);
+        }
+    }
+
+    /// Each band's samples ([`band_samples`]) of the quantity whose spectrum is `x`, into
+    /// `sc.samples[0]`.
+    fn single_samples(&self, x: &[c64], sc: &mut OverlayScratch) {
+        let s1 = &mut sc.samples[0];
+        s1.resize_with(self.bands.len(), Vec::new);
+        for (b, w) in self.bands.iter().enumerate() {
+            w.samples(&mut sc.buf, &mut sc.fft_scratch, |buf| {
+                for &(i, mu) in &w.members {
+                    buf[mu] += x[i] * self.factor[i];
+                }
+            });
+            band_samples(w, &sc.buf, &mut s1[b]);
+        }
+    }
+
+    /// The overlays ([`Self::overlay`], untapered) of two quantities, from one transform per
+    /// band ([`Self::pair_samples`]).
+    fn overlay_pair(
+        &self,
+        x1: &[c64],
+        x2: &[c64],
+        v1: &mut Vec<f64>,
+        v2: &mut Vec<f64>,
+        sc: &mut OverlayScratch,
+    ) {
+        self.pair_samples(x1, x2, sc);
+        for (v, samples) in [&mut *v1, &mut *v2].into_iter().zip(&sc.samples) {
+            v.clear();
+            v.resize(self.m, 0.0);
+            for (w, s) in self.bands.iter().zip(samples) {
+                interpolate(w, s, 0, &mut v[w.offset..w.offset + w.m]);
             }
-            add_band(w, buf, coarse, &mut v2[w.offset..w.offset + w.m], None);
         }
     }
 
@@ -1277,24 +1397,18 @@ impl Windows {
         mut tapered: Option<&mut Vec<f64>>,
         sc: &mut OverlayScratch,
     ) {
+        self.single_samples(x, sc);
         values.clear();
         values.resize(self.m, 0.0);
         if let Some(t) = tapered.as_deref_mut() {
             t.clear();
             t.resize(self.m, 0.0);
         }
-        let (buf, coarse) = (&mut sc.buf, &mut sc.coarse);
-        for w in &self.bands {
-            w.samples(buf, &mut sc.fft_scratch, |buf| {
-                for &(i, mu) in &w.members {
-                    buf[mu] += x[i] * self.factor[i];
-                }
-            });
-            let out = &mut values[w.offset..w.offset + w.m];
-            let tapered = tapered
-                .as_deref_mut()
-                .map(|t| &mut t[w.offset..w.offset + w.m]);
-            add_band(w, buf, coarse, out, tapered);
+        for (w, s) in self.bands.iter().zip(&sc.samples[0]) {
+            interpolate(w, s, 0, &mut values[w.offset..w.offset + w.m]);
+            if let Some(t) = tapered.as_deref_mut() {
+                add_tapered(w, s, &mut t[w.offset..w.offset + w.m]);
+            }
         }
     }
 
@@ -1368,61 +1482,119 @@ fn in_pairs<T: Send>(
     pairs.into_iter().flatten().collect()
 }
 
-simd_variants! {
-    /// Adds band `w`'s samples, its transform `buf` (the coarse samples of a decimated band,
-    /// interpolated), into its part `out` of the window (and tapered into `tapered`). Runs the widest
-    /// vector instructions the processor has (chosen at run time); every variant performs the same
-    /// operations in the same order.
-    fn add_band(
-        w: &BandWindow,
-        buf: &[c64],
-        coarse: &mut Vec<f64>,
-        out: &mut [f64],
-        tapered: Option<&mut [f64]>,
-    ) {
+/// Band `w`'s real samples from its transform `buf` into `out`: the fine samples of an
+/// undecimated band; a decimated band's coarse samples extended periodically by one before and
+/// two after (coarse sample `j` at `out[j + 1]`), which [`interpolate`] reads four at a time.
+fn band_samples(w: &BandWindow, buf: &[c64], out: &mut Vec<f64>) {
+    sized_for(w, out);
+    let core = if w.decimate > 1 { 1 } else { 0 };
+    real_parts(buf, &w.twiddle, &mut out[core..core + buf.len()]);
+    extend_periodically(w, out);
+}
+
+/// [`band_samples`] of the real part (into `out1`) and the imaginary part (into `out2`) of the
+/// product of `buf` with the twiddles: `Re(−i·z) = Im z`, so the second are the samples of
+/// `−i·buf` as [`band_samples`] forms them, bit for bit.
+fn band_samples_pair(w: &BandWindow, buf: &[c64], out1: &mut Vec<f64>, out2: &mut Vec<f64>) {
+    sized_for(w, out1);
+    sized_for(w, out2);
+    let core = if w.decimate > 1 { 1 } else { 0 };
+    let n = buf.len();
+    parts(
+        buf,
+        &w.twiddle,
+        &mut out1[core..core + n],
+        &mut out2[core..core + n],
+    );
+    extend_periodically(w, out1);
+    extend_periodically(w, out2);
+}
+
+/// `out` at the length of band `w`'s samples ([`band_samples`]).
+fn sized_for(w: &BandWindow, out: &mut Vec<f64>) {
+    let mc = w.m / w.decimate;
+    out.resize(if w.decimate > 1 { mc + 3 } else { mc }, 0.0);
+}
+
+/// A decimated band's coarse samples `out[1..=mc]` extended by the last before and the first
+/// two after.
+fn extend_periodically(w: &BandWindow, out: &mut [f64]) {
+    if w.decimate > 1 {
         let mc = w.m / w.decimate;
+        out[0] = out[mc];
+        out[mc + 1] = out[1];
+        out[mc + 2] = out[1 + 1 % mc];
+    }
+}
+
+simd_variants! {
+    /// `Re(z·t)` of every `z` in `buf` and `t` in `twiddle` into `out`, in the widest vector
+    /// instructions the processor has; every variant performs the same operations.
+    fn real_parts(buf: &[c64], twiddle: &[c64], out: &mut [f64]) {
+        for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(twiddle)) {
+            *o = (v * t).re;
+        }
+    }
+}
+
+simd_variants! {
+    /// `Re(z·t)` into `re` and `Im(z·t)` into `im` of every `z` in `buf` and `t` in `twiddle`,
+    /// in the widest vector instructions the processor has; every variant performs the same
+    /// operations.
+    fn parts(buf: &[c64], twiddle: &[c64], re: &mut [f64], im: &mut [f64]) {
+        for ((r, i), (v, t)) in re.iter_mut().zip(im.iter_mut()).zip(buf.iter().zip(twiddle)) {
+            let p = v * t;
+            *r = p.re;
+            *i = p.im;
+        }
+    }
+}
+
+simd_variants! {
+    /// Adds band `w`'s history at its samples `u0..u0 + out.len()` (`u0` and the length
+    /// multiples of its decimation) into `out`, from its samples `s` ([`band_samples`]): a
+    /// decimated band by four-point Lagrange interpolation, one coarse interval at a time. Runs
+    /// the widest vector instructions the processor has (chosen at run time); every variant
+    /// performs the same operations in the same order.
+    fn interpolate(w: &BandWindow, s: &[f64], u0: usize, out: &mut [f64]) {
         let d = w.decimate;
         if d == 1 {
-            // The band's samples are the fine ones: added where they are formed.
-            for (o, (v, t)) in out.iter_mut().zip(buf.iter().zip(&w.twiddle)) {
-                *o += (v * t).re;
-            }
-            if let Some(t) = tapered {
-                for (n, (o, (v, tw))) in t.iter_mut().zip(buf.iter().zip(&w.twiddle)).enumerate() {
-                    *o += w.taper_at(n) * (v * tw).re;
-                }
+            for (o, v) in out.iter_mut().zip(&s[u0..]) {
+                *o += v;
             }
             return;
         }
-        // Four-point Lagrange interpolation of the periodic coarse samples, one coarse
-        // interval at a time over the samples extended periodically by one before and two
-        // after (`coarse[k..k + 4]` are the samples k − 1 … k + 2), added into the window.
-        coarse.clear();
-        coarse.push((buf[mc - 1] * w.twiddle[mc - 1]).re);
-        coarse.extend(buf.iter().zip(&w.twiddle).map(|(v, t)| (v * t).re));
-        // Coarse sample `j` is at `coarse[j + 1]`: samples 0 and 1 again after the last.
-        coarse.push(coarse[1]);
-        coarse.push(coarse[1 + 1 % mc]);
+        let k0 = u0 / d;
         for (k, o) in out.chunks_exact_mut(d).enumerate() {
-            let c = &coarse[k..k + 4];
+            let c = &s[k0 + k..k0 + k + 4];
             o[0] += c[1];
             for (o, l) in o[1..].iter_mut().zip(&w.lagrange) {
                 *o += l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3];
             }
         }
-        if let Some(t) = tapered {
-            for (k, o) in t.chunks_exact_mut(d).enumerate() {
-                let c = &coarse[k..k + 4];
-                for (r, o) in o.iter_mut().enumerate() {
-                    let v = if r == 0 {
-                        c[1]
-                    } else {
-                        let l = &w.lagrange[r - 1];
-                        l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
-                    };
-                    *o += w.taper_at(k * d + r) * v;
-                }
-            }
+    }
+}
+
+/// Adds band `w`'s history tapered at the ends of its period (for the spectrum) into `out`,
+/// from its samples `s` ([`band_samples`]).
+fn add_tapered(w: &BandWindow, s: &[f64], out: &mut [f64]) {
+    let d = w.decimate;
+    if d == 1 {
+        for (n, (o, v)) in out.iter_mut().zip(s).enumerate() {
+            *o += w.taper_at(n) * v;
+        }
+        return;
+    }
+    for (k, o) in out.chunks_exact_mut(d).enumerate() {
+        let c = &s[k..k + 4];
+        for (r, o) in o.iter_mut().enumerate() {
+            let v = if r == 0 {
+                c[1]
+            } else {
+                let l = &w.lagrange[r - 1];
+                l[0] * c[0] + l[1] * c[1] + l[2] * c[2] + l[3] * c[3]
+            };
+            *o += w.taper_at(k * d + r) * v;
         }
     }
 }
@@ -1675,6 +1847,65 @@ mod tests {
             assert!((s.min() - min).abs() <= 1e-12 * max.abs().max(min.abs()));
             assert!(t_max >= s.start && t_max <= s.start + s.step * s.values.len() as f64);
         }
+    }
+
+    /// The extremes formed only where they can lie ([`Windows::extremes_from`]) are those of
+    /// the whole history, to the bit and with the same first times: for spectra over the whole
+    /// grid and for spectra on the lowest band alone, whose history fills the window outside the
+    /// base band's, single and in pairs.
+    #[test]
+    fn pruned_extremes_are_those_of_the_whole_history() {
+        let design = crate::input::load_design(std::path::Path::new("presets/dbb.yaml"))
+            .expect("preset loads")
+            .design;
+        let setup = Setup::new(&design, &SolveOptions::default()).expect("sets up");
+        let grid = &setup.grid;
+        let windows = Windows::new(grid, bands::train_length(&design));
+        assert!(windows.bands.len() > 2, "{} bands", windows.bands.len());
+        let last = windows.bands.last().unwrap();
+        let inner = (
+            windows.t_start + last.offset as f64 * windows.dt,
+            windows.t_start + (last.offset + last.m) as f64 * windows.dt,
+        );
+        let spectrum = |q: usize| -> Vec<c64> {
+            grid.nodes
+                .iter()
+                .enumerate()
+                .map(|(i, node)| {
+                    let a = (i * (q + 3)) as f64;
+                    let v = c64::new((0.37 * a).sin(), (0.11 * a + q as f64).cos());
+                    // Odd q: the lowest band alone, elsewhere a hundredth.
+                    if q % 2 == 1 && node.band != 0 {
+                        v * 0.01
+                    } else {
+                        v
+                    }
+                })
+                .collect()
+        };
+        let mut outside = 0;
+        for q in 0..12 {
+            let x = spectrum(q);
+            let whole = windows.extremes_of(&windows.history(&x).values);
+            assert_eq!(windows.extremes(&x), whole, "spectrum {q}");
+            let y = spectrum(q + 1);
+            let histories = windows.history_pair(&x, &y);
+            let paired = windows.extremes_pair(&x, &y);
+            for (p, h) in paired.iter().zip(&histories) {
+                assert_eq!(
+                    *p,
+                    windows.extremes_of(&h.values),
+                    "spectra {q} and {}",
+                    q + 1
+                );
+            }
+            outside += whole
+                .iter()
+                .filter(|(_, t)| *t < inner.0 || *t >= inner.1)
+                .count();
+        }
+        // Some extremes lie outside the base band's window, where blocks are formed on demand.
+        assert!(outside > 0);
     }
 
     fn largest_change(a: &[(String, f64)], b: &[(String, f64)]) -> (f64, String) {

@@ -951,8 +951,10 @@ struct Windows {
     /// Per point: `ψ·e^{iμΔω_b t_b}`, the band's phase at the start of its window.
     factor: Vec<c64>,
     forward: std::sync::Arc<dyn rustfft::Fft<f64>>,
-    /// Samples of half a span period: every band's window starts and ends on a multiple of it,
-    /// and so does every decimated band's coarse step ([`Self::extremes_from`]).
+    /// Samples of half a span period, the blocks of [`Self::extremes_from`]: every band's
+    /// window starts and ends on a multiple of it. 0 when a band's decimation does not divide
+    /// it (the blocks would split its coarse intervals): the extremes then form the whole
+    /// history.
     block: usize,
     /// `e^{−i·½Δω·n·Δt}` at every sample of the window: the half-step shift of the spectra's
     /// midpoint grid (graded grids only; empty on a single band).
@@ -1117,7 +1119,11 @@ impl Windows {
             m,
             dt,
             t_start,
-            block: q / 2,
+            block: if bands.iter().all(|w| (q / 2).is_multiple_of(w.decimate)) {
+                q / 2
+            } else {
+                0
+            },
             bands,
             factor,
             forward: planner.plan_fft_forward(m),
@@ -1236,7 +1242,8 @@ impl Windows {
     /// interpolated from) reaches the largest value found so far, or its negative the smallest.
     /// Every value formed is the one [`Self::overlay`] forms (the same bands added in the same
     /// order), and every value skipped is strictly inside the extremes, so the extremes and
-    /// their first times are those of the whole history.
+    /// their first times are those of the whole history. (When the blocks would split a band's
+    /// coarse intervals, [`Self::block`] is 0 and the whole history is formed.)
     fn extremes_from(&self, samples: &[Vec<f64>], values: &mut Vec<f64>) -> [(f64, f64); 2] {
         // Only the formed ranges are written (each zeroed first): the rest is never read.
         values.resize(self.m, 0.0);
@@ -1250,7 +1257,11 @@ impl Windows {
             }
         };
         let last = self.bands.last().expect("a grid has a band");
-        let inner = (last.offset, last.offset + last.m);
+        let inner = if self.block == 0 {
+            (0, self.m)
+        } else {
+            (last.offset, last.offset + last.m)
+        };
         form(values, inner.0, inner.1);
         let (mut hi, mut lo) = value_range(&values[inner.0..inner.1]);
         let mut formed = vec![inner];
@@ -1862,6 +1873,7 @@ mod tests {
         let grid = &setup.grid;
         let windows = Windows::new(grid, bands::train_length(&design));
         assert!(windows.bands.len() > 2, "{} bands", windows.bands.len());
+        assert!(windows.block > 0 && windows.bands.iter().any(|w| w.decimate > 1));
         let last = windows.bands.last().unwrap();
         let inner = (
             windows.t_start + last.offset as f64 * windows.dt,

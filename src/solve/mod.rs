@@ -1200,6 +1200,7 @@ impl Windows {
 
     /// [`Self::history`] of the quantities `0..count`, two at a time ([`Self::history_pair`]),
     /// in parallel: in the order of `i`.
+    #[cfg(test)]
     fn histories_each(
         &self,
         count: usize,
@@ -1247,21 +1248,8 @@ impl Windows {
     fn extremes_from(&self, samples: &[Vec<f64>], values: &mut Vec<f64>) -> [(f64, f64); 2] {
         // Only the formed ranges are written (each zeroed first): the rest is never read.
         values.resize(self.m, 0.0);
-        let form = |values: &mut [f64], lo: usize, hi: usize| {
-            let out = &mut values[lo..hi];
-            out.fill(0.0);
-            for (w, s) in self.bands.iter().zip(samples) {
-                if w.offset <= lo && hi <= w.offset + w.m {
-                    interpolate(w, s, lo - w.offset, out);
-                }
-            }
-        };
-        let last = self.bands.last().expect("a grid has a band");
-        let inner = if self.block == 0 {
-            (0, self.m)
-        } else {
-            (last.offset, last.offset + last.m)
-        };
+        let form = |values: &mut [f64], lo: usize, hi: usize| self.form(samples, values, lo, hi);
+        let inner = self.inner();
         form(values, inner.0, inner.1);
         let (mut hi, mut lo) = value_range(&values[inner.0..inner.1]);
         let mut formed = vec![inner];
@@ -1311,6 +1299,7 @@ impl Windows {
     }
 
     /// The histories of two quantities, from one transform per band ([`Self::overlay_pair`]).
+    #[cfg(test)]
     fn history_pair(&self, x1: &[c64], x2: &[c64]) -> [Series; 2] {
         let (mut v1, mut v2) = (Vec::new(), Vec::new());
         self.with_scratch(|sc| self.overlay_pair(x1, x2, &mut v1, &mut v2, sc));
@@ -1319,6 +1308,71 @@ impl Windows {
             step: self.dt,
             values,
         })
+    }
+
+    /// The base band's window `[offset, offset + m)` in the whole window: it holds the span's
+    /// loaded time with 15 m of travel to spare at each end (method.md §3). The whole window
+    /// when there is one band, or when the blocks of [`Self::extremes_from`] would split a
+    /// band's coarse intervals ([`Self::block`] 0).
+    fn inner(&self) -> (usize, usize) {
+        let last = self.bands.last().expect("a grid has a band");
+        if self.block == 0 {
+            (0, self.m)
+        } else {
+            (last.offset, last.offset + last.m)
+        }
+    }
+
+    /// Forms the history whose bands' samples are `samples` at the samples `lo..hi` of the
+    /// window (zeroed first; both on a multiple of [`Self::block`], or the window's ends): the
+    /// bands whose windows cover them added in order, as [`Self::overlay`] adds them.
+    fn form(&self, samples: &[Vec<f64>], values: &mut [f64], lo: usize, hi: usize) {
+        let out = &mut values[lo..hi];
+        out.fill(0.0);
+        for (w, s) in self.bands.iter().zip(samples) {
+            if w.offset <= lo && hi <= w.offset + w.m {
+                interpolate(w, s, lo - w.offset, out);
+            }
+        }
+    }
+
+    /// [`Self::history`] of the quantities `0..count`, two at a time, formed only in the base
+    /// band's window ([`Self::inner`]; zero outside it), for reading within the span's loaded
+    /// time: the girder's profile histories, which give the girder under each wheel while it
+    /// crosses span 0 ([`wheel_results`]). The values formed are those of the whole history.
+    fn loaded_histories_each(
+        &self,
+        count: usize,
+        spectrum: impl Fn(usize) -> Vec<c64> + Sync,
+    ) -> Vec<Series> {
+        let (lo, hi) = self.inner();
+        let series = |values: Vec<f64>| Series {
+            start: self.t_start,
+            step: self.dt,
+            values,
+        };
+        in_pairs(
+            count,
+            spectrum,
+            |x| {
+                self.with_scratch(|sc| {
+                    self.single_samples(x, sc);
+                    let mut v = vec![0.0; self.m];
+                    self.form(&sc.samples[0], &mut v, lo, hi);
+                    series(v)
+                })
+            },
+            |a, b| {
+                self.with_scratch(|sc| {
+                    self.pair_samples(a, b, sc);
+                    sc.samples.each_ref().map(|samples| {
+                        let mut v = vec![0.0; self.m];
+                        self.form(samples, &mut v, lo, hi);
+                        series(v)
+                    })
+                })
+            },
+        )
     }
 
     /// The largest and smallest of a whole history and their times (what
@@ -1381,6 +1435,7 @@ impl Windows {
 
     /// The overlays ([`Self::overlay`], untapered) of two quantities, from one transform per
     /// band ([`Self::pair_samples`]).
+    #[cfg(test)]
     fn overlay_pair(
         &self,
         x1: &[c64],
@@ -1758,7 +1813,7 @@ fn passage_one(
     } else {
         (None, None, None, None)
     };
-    let profile = has_girder.then(|| windows.histories_each(lower::PROFILE, |q| obs(3 + q)));
+    let profile = has_girder.then(|| windows.loaded_histories_each(lower::PROFILE, |q| obs(3 + q)));
     let result = PassageResult {
         observed_fastener: observed,
         observed_fastener_position: positions[observed],
@@ -1821,16 +1876,63 @@ mod tests {
     /// `X₁ + i·X₂`) are the histories of the two one at a time, to rounding, on a graded grid
     /// with a decimated band; and the quantities taken in pairs keep their order and the odd
     /// last one.
-    #[test]
-    fn paired_histories_are_the_single_ones() {
+    /// Runs `f` on the grid and the passage windows of the DBB preset, with its train length.
+    fn with_dbb_windows(f: impl FnOnce(&Grid, &Windows, f64)) {
         let design = crate::input::load_design(std::path::Path::new("presets/dbb.yaml"))
             .expect("preset loads")
             .design;
         let setup = Setup::new(&design, &SolveOptions::default()).expect("sets up");
-        let windows = Windows::new(&setup.grid, bands::train_length(&design));
+        let len = bands::train_length(&design);
+        let windows = Windows::new(&setup.grid, len);
+        f(&setup.grid, &windows, len);
+    }
+
+    /// The profile histories formed in the base band's window alone are the whole histories
+    /// there, to the bit, and that window holds every time the wheels' girder displacement
+    /// reads: the span's loaded time `[0, (L + ℓ)/c]` with both samples of the interpolation.
+    #[test]
+    fn loaded_histories_are_the_whole_ones_over_the_loaded_time() {
+        with_dbb_windows(|grid, windows, len| {
+            let (lo, hi) = windows.inner();
+            assert!(
+                hi - lo < windows.m,
+                "the base band's window is the narrowest"
+            );
+            let spectrum = |q: usize| -> Vec<c64> {
+                (0..grid.nodes.len())
+                    .map(|i| c64::from_polar(1.0 + q as f64, 0.29 * (i * (q + 2)) as f64))
+                    .collect()
+            };
+            let whole = windows.histories_each(5, spectrum);
+            let loaded = windows.loaded_histories_each(5, spectrum);
+            for (a, b) in whole.iter().zip(&loaded) {
+                assert_eq!(a.values[lo..hi], b.values[lo..hi]);
+                assert!(
+                    b.values[..lo]
+                        .iter()
+                        .chain(&b.values[hi..])
+                        .all(|&v| v == 0.0)
+                );
+            }
+            for t in [0.0, (grid.span + len) / grid.c] {
+                let i = ((t - windows.t_start) / windows.dt).floor() as usize;
+                assert!(
+                    lo <= i && i + 1 < hi,
+                    "t = {t} s at sample {i}, window {lo}..{hi}"
+                );
+            }
+        });
+    }
+
+    #[test]
+    fn paired_histories_are_the_single_ones() {
+        with_dbb_windows(|grid, windows, _| paired_histories_on(grid, windows));
+    }
+
+    fn paired_histories_on(grid: &Grid, windows: &Windows) {
         assert!(windows.bands.len() > 1 && windows.bands.iter().any(|w| w.decimate > 1));
         let spectrum = |q: usize| -> Vec<c64> {
-            (0..setup.grid.nodes.len())
+            (0..grid.nodes.len())
                 .map(|i| {
                     let a = (i * (q + 3)) as f64;
                     c64::new((0.37 * a).sin(), (0.11 * a + q as f64).cos()) * (q as f64 + 1.0)
@@ -1866,12 +1968,10 @@ mod tests {
     /// base band's, single and in pairs.
     #[test]
     fn pruned_extremes_are_those_of_the_whole_history() {
-        let design = crate::input::load_design(std::path::Path::new("presets/dbb.yaml"))
-            .expect("preset loads")
-            .design;
-        let setup = Setup::new(&design, &SolveOptions::default()).expect("sets up");
-        let grid = &setup.grid;
-        let windows = Windows::new(grid, bands::train_length(&design));
+        with_dbb_windows(|grid, windows, _| pruned_extremes_on(grid, windows));
+    }
+
+    fn pruned_extremes_on(grid: &Grid, windows: &Windows) {
         assert!(windows.bands.len() > 2, "{} bands", windows.bands.len());
         assert!(windows.block > 0 && windows.bands.iter().any(|w| w.decimate > 1));
         let last = windows.bands.last().unwrap();

@@ -1045,6 +1045,17 @@ impl Windows {
                 let (m, step) = (ring * q, grid.band_step(b));
                 let t_band = centre - 0.5 * ring as f64 * period;
                 let step_t = decimate as f64 * dt;
+                let lagrange: Vec<[f64; 4]> = (1..decimate)
+                    .map(|r| {
+                        let u = r as f64 / decimate as f64;
+                        [
+                            -u * (u - 1.0) * (u - 2.0) / 6.0,
+                            (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
+                            -(u + 1.0) * u * (u - 2.0) / 2.0,
+                            (u + 1.0) * u * (u - 1.0) / 6.0,
+                        ]
+                    })
+                    .collect();
                 BandWindow {
                     m,
                     decimate,
@@ -1066,18 +1077,11 @@ impl Windows {
                             step / PI * c64::from_polar(1.0, 0.5 * step * t)
                         })
                         .collect(),
-                    lagrange: (1..decimate)
-                        .map(|r| {
-                            let u = r as f64 / decimate as f64;
-                            [
-                                -u * (u - 1.0) * (u - 2.0) / 6.0,
-                                (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
-                                -(u + 1.0) * u * (u - 2.0) / 2.0,
-                                (u + 1.0) * u * (u - 1.0) / 6.0,
-                            ]
-                        })
-                        .collect(),
-                    lebesgue: 1.0,
+                    lebesgue: lagrange
+                        .iter()
+                        .map(|l| l.iter().map(|v| v.abs()).sum::<f64>())
+                        .fold(1.0, f64::max),
+                    lagrange,
                     taper: {
                         let ramp = m / TAPER_PARTS;
                         (0..ramp)
@@ -1090,14 +1094,6 @@ impl Windows {
                 }
             })
             .collect();
-        let mut bands = bands;
-        for w in &mut bands {
-            w.lebesgue = w
-                .lagrange
-                .iter()
-                .map(|l| l.iter().map(|v| v.abs()).sum::<f64>())
-                .fold(1.0, f64::max);
-        }
         let factor = grid
             .nodes
             .iter()
@@ -1248,11 +1244,12 @@ impl Windows {
     fn extremes_from(&self, samples: &[Vec<f64>], values: &mut Vec<f64>) -> [(f64, f64); 2] {
         // Only the formed ranges are written (each zeroed first): the rest is never read.
         values.resize(self.m, 0.0);
-        let form = |values: &mut [f64], lo: usize, hi: usize| self.form(samples, values, lo, hi);
         let inner = self.inner();
-        form(values, inner.0, inner.1);
+        self.form(samples, values, inner.0, inner.1);
         let (mut hi, mut lo) = value_range(&values[inner.0..inner.1]);
         let mut formed = vec![inner];
+        // Without blocks the inner range is the whole window and nothing is left outside it
+        // (`max(1)`: `step_by` takes no zero step, even over an empty range).
         let block = self.block.max(1);
         let outer = (0..inner.0)
             .step_by(block)
@@ -1275,7 +1272,7 @@ impl Windows {
             // A margin for the rounding of the interpolation and of the bands' sum.
             let bound = bound * (1.0 + 1e-9) + f64::MIN_POSITIVE;
             if bound >= hi || -bound <= lo {
-                form(values, start, end);
+                self.form(samples, values, start, end);
                 let (a, b) = value_range(&values[start..end]);
                 (hi, lo) = (hi.max(a), lo.min(b));
                 formed.push((start, end));

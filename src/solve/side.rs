@@ -9,7 +9,7 @@
 use std::sync::{Condvar, Mutex, PoisonError, mpsc};
 
 /// Solves run at once, at most (memory permitting): two keep both cores of a 2-core machine
-/// busy through each other's serial parts (README "Performance": the speed sweep benchmark).
+/// busy through each other's serial parts (docs/performance.md: the speed sweep benchmark).
 pub(crate) const SIDE_BY_SIDE: usize = 2;
 
 /// Largest estimated memory, bytes, of two solves run side by side, whatever the limit: large

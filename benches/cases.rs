@@ -6,18 +6,14 @@
 //! ```text
 //! cargo bench --bench cases            # BENCH_DESIGN=rpfs, BENCH_REALISATIONS=20 to change
 //! ```
+mod common;
+use common::peak_rss_mb;
+
 use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
 
 use trackcheck::solve::{SolveEvent, SolveOptions};
-
-fn peak_rss_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
 
 fn main() {
     let name = std::env::var("BENCH_DESIGN").unwrap_or_else(|_| "dbb".into());

@@ -13,16 +13,11 @@
 //! cargo bench --bench load_cases        # BENCH_CASES=FILE for another load-case file
 //! ```
 //! (The realisation cost of one design at one speed is `cargo bench --bench cases`.)
+mod common;
+
 use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn vm_hwm_mb(pid: u32) -> Option<f64> {
-    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
 
 fn main() {
     let cases =
@@ -65,7 +60,7 @@ fn main() {
     });
     let mut peak: f64 = 0.0;
     let status = loop {
-        if let Some(mb) = vm_hwm_mb(pid) {
+        if let Some(mb) = common::vm_hwm_mb(&pid.to_string()) {
             peak = peak.max(mb);
         }
         if let Some(status) = child.try_wait().expect("waits") {

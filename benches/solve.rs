@@ -7,17 +7,13 @@
 //! cargo bench --bench solve
 //! BENCH_TRAIN=sprung cargo bench --bench solve   # the same with the sprung train preset
 //! ```
+mod common;
+use common::peak_rss_mb;
+
 use std::cell::RefCell;
 use std::time::Instant;
 
 use trackcheck::pipeline::{self, Event, Plan, RunOptions};
-
-fn peak_rss_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
 
 fn main() {
     let sprung = std::env::var("BENCH_TRAIN").is_ok_and(|v| v == "sprung");

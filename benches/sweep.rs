@@ -7,17 +7,13 @@
 //! ```text
 //! cargo bench --bench sweep            # SWEEP_SPEEDS=40:160:40 for a shorter run
 //! ```
+mod common;
+use common::peak_rss_mb;
+
 use std::sync::Mutex;
 use std::time::Instant;
 
 use trackcheck::solve::{SolveEvent, SolveOptions};
-
-fn peak_rss_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
 
 /// The seconds of each phase of one solve, from the elapsed times of its events.
 fn phases(design: &trackcheck::model::Design) -> String {

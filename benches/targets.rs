@@ -6,14 +6,10 @@
 //! ```text
 //! cargo bench --bench targets
 //! ```
-use std::time::Instant;
+mod common;
+use common::peak_rss_mb;
 
-fn peak_rss_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
+use std::time::Instant;
 
 const CASES: [(&str, &str); 2] = [
     (

@@ -1869,10 +1869,6 @@ mod tests {
         out
     }
 
-    /// Two histories from one transform per band (`overlay_pair`: the two-sided spectra as
-    /// `X₁ + i·X₂`) are the histories of the two one at a time, to rounding, on a graded grid
-    /// with a decimated band; and the quantities taken in pairs keep their order and the odd
-    /// last one.
     /// Runs `f` on the grid and the passage windows of the DBB preset, with its train length.
     fn with_dbb_windows(f: impl FnOnce(&Grid, &Windows, f64)) {
         let design = crate::input::load_design(std::path::Path::new("presets/dbb.yaml"))
@@ -1921,6 +1917,10 @@ mod tests {
         });
     }
 
+    /// Two histories from one transform per band (`overlay_pair`: the two-sided spectra as
+    /// `X₁ + i·X₂`) are the histories of the two one at a time, to rounding, on a graded grid
+    /// with a decimated band; and the quantities taken in pairs keep their order and the odd
+    /// last one.
     #[test]
     fn paired_histories_are_the_single_ones() {
         with_dbb_windows(|grid, windows, _| paired_histories_on(grid, windows));

@@ -3,6 +3,12 @@
 //! deterministic solve of the same design, with the phases of the solve from the progress
 //! events. Prints wall times, the ratio, and the peak resident memory.
 //!
+//! Then the same 20 realisations at the loosest admissible tolerance, a relative residual of
+//! 0.01 (the design's default is 1e-7): each case takes one search direction and the check
+//! that gives its responses, so every case still pays one response pass and its passage, but
+//! almost no wheel-force iteration. That run is the floor of any method that solves each
+//! realisation exactly and forms its passage: no wheel solver can bring the ratio below it.
+//!
 //! ```text
 //! cargo bench --bench cases            # BENCH_DESIGN=rpfs, BENCH_REALISATIONS=20 to change
 //! ```
@@ -27,6 +33,12 @@ fn main() {
     let random = trackcheck::input::load_design_str(&format!("{name}-german-low.yaml"), &text)
         .expect("spectrum design loads")
         .design;
+    let loose = trackcheck::input::load_design_str(
+        &format!("{name}-german-low-loose.yaml"),
+        &format!("{text}solver:\n  tolerance: 0.01\n"),
+    )
+    .expect("spectrum design at tolerance 0.01 loads")
+    .design;
     let sine = trackcheck::input::load_design(Path::new(&format!("presets/{name}.yaml")))
         .expect("preset loads")
         .design;
@@ -70,6 +82,17 @@ fn main() {
         "{name}, german-low 1–30 m: {} realisations {many:.3} s = {:.2} × one solve",
         sols.len(),
         many / one
+    );
+    for e in events.lock().expect("not poisoned").drain(..) {
+        println!("  {e}");
+    }
+    let t = Instant::now();
+    let floor = trackcheck::solve::solve_realisations(&loose, &options).expect("solves");
+    let least = t.elapsed().as_secs_f64();
+    println!(
+        "{name}, the same at tolerance 0.01 (the floor: one direction and the check a case): {} realisations {least:.3} s = {:.2} × one solve",
+        floor.len(),
+        least / one
     );
     for e in events.lock().expect("not poisoned").drain(..) {
         println!("  {e}");

@@ -1,10 +1,11 @@
 //! The annex figure of a run under a load-case file: one rule's utilisation against train speed
-//! for every design, with the line utilisation = 1 (above it the rule fails).
+//! for every design, with the line utilisation = 1 (above it the rule fails); for a rule whose
+//! limit is zero, which has no utilisation, its governing value against speed with the limit.
 
 use super::Figure;
 use super::svg::{Chart, LimitLine, PALETTE};
 use crate::fmt::slug;
-use crate::rules::Rule;
+use crate::rules::{Limit, Rule};
 
 /// One design's utilisation of a rule at each speed of the load cases (the worst irregularity
 /// case at that speed); `None` where the rule was not judged.
@@ -14,6 +15,9 @@ pub struct Series {
     pub design: String,
     /// Utilisation per speed, in the order of the speeds.
     pub utilisation: Vec<Option<f64>>,
+    /// The measured value (SI) of the worst irregularity case at each speed: what the figure
+    /// shows for a rule without a utilisation (a limit of zero).
+    pub value: Vec<Option<f64>>,
 }
 
 /// The element id of the figure of rule `id`.
@@ -27,6 +31,9 @@ pub fn figure_id(id: &str) -> String {
 /// design has a utilisation at any speed (the rule was never judged, or its scale has no
 /// utilisation).
 pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Figure> {
+    if series.iter().all(|s| s.utilisation.iter().all(Option::is_none)) {
+        return value_figure(rule, speeds_kmh, series);
+    }
     let mut c = Chart {
         id: figure_id(&rule.id),
         title: format!("Utilisation of rule {} against speed", rule.id),
@@ -76,6 +83,75 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
     })
 }
 
+/// The figure of a rule with an absolute limit of zero (no bearing uplift: the reaction with the
+/// dead load at least 0 kN), which has no utilisation: each design's measured value of the
+/// worst irregularity case against speed, in the rule's unit, with the limit line. `None` for
+/// any other rule without a utilisation, or without values.
+fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Figure> {
+    let Limit::Absolute { value: limit } = rule.limit else {
+        return None;
+    };
+    let unit = rule.unit();
+    let shown = |si: f64| unit.to_display(si);
+    let upper = rule.comparison.is_upper();
+    let mut c = Chart {
+        id: figure_id(&rule.id),
+        title: format!("Rule {} against speed", rule.id),
+        x_label: "train speed (km/h)".into(),
+        y_label: crate::report::heading(rule.measure_title(), unit.display_symbol()),
+        include_zero: true,
+        limits: vec![LimitLine {
+            label: format!(
+                "the limit, {} ({} fails)",
+                rule.requirement(),
+                if upper { "above" } else { "below" }
+            ),
+            y: shown(limit),
+            color: "#B00000",
+            x_range: None,
+        }],
+        ..Chart::default()
+    };
+    for (d, s) in series.iter().enumerate() {
+        let points: Vec<(f64, f64)> = speeds_kmh
+            .iter()
+            .zip(&s.value)
+            .filter_map(|(&v, x)| x.map(|x| (v, shown(x))))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        let lim = shown(limit);
+        let beyond: Vec<(f64, f64)> = points
+            .iter()
+            .copied()
+            .filter(|p| if upper { p.1 > lim } else { p.1 < lim })
+            .collect();
+        c.add_series(
+            s.design.clone(),
+            PALETTE[d % PALETTE.len()],
+            points,
+            (format!("{}: beyond the limit", s.design), beyond),
+        );
+    }
+    if c.curves.is_empty() {
+        return None;
+    }
+    Some(Figure {
+        id: c.id.clone(),
+        caption: format!(
+            "Rule {} ({}, {}) against train speed for every design. Its limit is zero, so it \
+             has no utilisation (demand/capacity): the figure shows the measured value of the \
+             worst irregularity case at each speed with the limit line; a cross marks a value \
+             beyond the limit, where the rule fails.",
+            rule.id,
+            rule.title,
+            rule.requirement()
+        ),
+        chart: c,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,10 +182,12 @@ mod tests {
             Series {
                 design: "A".into(),
                 utilisation: vec![Some(0.3), Some(0.6), Some(0.9), Some(1.2)],
+                value: vec![None; 4],
             },
             Series {
                 design: "B <&>".into(),
                 utilisation: vec![Some(0.2), None, Some(0.5), Some(0.7)],
+                value: vec![None; 4],
             },
         ];
         let fig = utilisation_figure(&rule(), &speeds, &series).unwrap();
@@ -164,13 +242,63 @@ mod tests {
         assert_eq!(text_of(&doc, "x-label"), "train speed (km/h)");
     }
 
-    /// No utilisation anywhere: no figure.
+    /// No utilisation and no value anywhere: no figure.
     #[test]
     fn nothing_judged_no_figure() {
         let series = vec![Series {
             design: "A".into(),
             utilisation: vec![None, None],
+            value: vec![None, None],
         }];
         assert!(utilisation_figure(&rule(), &[40.0, 80.0], &series).is_none());
+    }
+
+    /// A rule with a limit of zero has no utilisation: its figure plots the measured values in
+    /// the rule's unit (kN) against speed, crosses the values on the failing side, and draws
+    /// the limit line at 0 kN; its caption says why it is not a utilisation.
+    #[test]
+    fn zero_limit_rule_plots_its_values() {
+        let text = "schema: trackcheck-rules/1\ntitle: test\nrules:\n  - id: uplift\n    \
+                    title: no uplift\n    document: d\n    \
+                    metric: bearing.reaction.min-with-dead-load\n    comparison: \">=\"\n    \
+                    limit: 0 kN\n    severity: deny\n    confidence: project\n    help: h\n";
+        let rule = spec::load(&[("test.yaml".into(), text.into())])
+            .unwrap()
+            .rules
+            .remove(0);
+        let speeds = [40.0, 80.0, 120.0];
+        let series = vec![Series {
+            design: "A".into(),
+            utilisation: vec![None; 3],
+            value: vec![Some(3.5e6), Some(1.2e6), Some(-0.4e6)],
+        }];
+        let fig = utilisation_figure(&rule, &speeds, &series).unwrap();
+        assert!(fig.caption.contains("no utilisation"), "{}", fig.caption);
+        let text = fig.svg();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let (fx, fy) = (reader(&ticks(&doc, true)), reader(&ticks(&doc, false)));
+        let close = |a: f64, b: f64| (a - b).abs() < 0.5;
+        let pts: Vec<(f64, f64)> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("marker"))
+            .map(|c| (fx(num(&c, "data-x")), fy(num(&c, "data-y"))))
+            .collect();
+        let want = [(40.0, 3500.0), (80.0, 1200.0), (120.0, -400.0)];
+        assert_eq!(pts.len(), 3);
+        for (p, w) in pts.iter().zip(&want) {
+            assert!(close(p.0, w.0) && close(p.1, w.1), "{p:?} vs {w:?}");
+        }
+        let crosses: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("cross"))
+            .collect();
+        assert_eq!(crosses.len(), 1);
+        assert!(close(fy(num(&crosses[0], "data-y")), -400.0));
+        let limit = doc
+            .descendants()
+            .find(|n| n.attribute("class") == Some("limit"))
+            .unwrap();
+        let l = limit.children().find(|c| c.has_tag_name("line")).unwrap();
+        assert!(close(fy(num(&l, "y1")), 0.0));
     }
 }

@@ -83,6 +83,9 @@ impl Metric for BearingReactionMin {
     fn signed(&self) -> bool {
         true
     }
+    fn smaller_is_worse(&self) -> bool {
+        true
+    }
     fn id(&self) -> &'static str {
         "bearing.reaction.min"
     }
@@ -112,6 +115,9 @@ impl Metric for BearingReactionMinWithDeadLoad {
     /// A minimum reaction is negative when the bearing unloads (train-induced) or lifts off
     /// (with the dead load).
     fn signed(&self) -> bool {
+        true
+    }
+    fn smaller_is_worse(&self) -> bool {
         true
     }
     fn id(&self) -> &'static str {

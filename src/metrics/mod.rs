@@ -89,6 +89,13 @@ pub trait Metric: Sync {
     fn signed(&self) -> bool {
         self.unit() == Unit::Decibel
     }
+    /// Whether a smaller value is the more severe (a minimum reaction: the bearing unloads or
+    /// lifts off); otherwise a larger one is. Over the realisations of a random irregularity
+    /// the metric tables show the most severe realisation: the largest value, or for these
+    /// the smallest (`p0`).
+    fn smaller_is_worse(&self) -> bool {
+        false
+    }
 }
 
 /// Every metric, in report order.

@@ -870,6 +870,13 @@ pub struct CaseOutcome {
 
 /// How bad a finding is, for the worst case: its status (fail, near, pass, skipped), then its
 /// utilisation, then the smaller margin.
+/// Whether finding `a` is strictly worse than `b` in the verdict's order ([`severity_key`]):
+/// the first of equally bad findings stays the worst.
+fn worse(a: &Finding, b: &Finding) -> bool {
+    let (a, b) = (severity_key(a), severity_key(b));
+    a.0 > b.0 || (a.0 == b.0 && (a.1 > b.1 || (a.1 == b.1 && a.2 > b.2)))
+}
+
 fn severity_key(f: &Finding) -> (u8, f64, f64) {
     let status = match f.status {
         Status::Fail => 3,
@@ -895,9 +902,7 @@ pub(crate) fn worst_cases(per_case: &[Evaluation]) -> (Evaluation, Vec<usize>) {
         for (k, ev) in per_case.iter().enumerate().skip(1) {
             let f = &ev.findings[i];
             debug_assert!(f.design == f0.design && f.rule == f0.rule);
-            let (a, b) = (severity_key(f), severity_key(worst.1));
-            let worse = a.0 > b.0 || (a.0 == b.0 && (a.1 > b.1 || (a.1 == b.1 && a.2 > b.2)));
-            if worse {
+            if worse(f, worst.1) {
                 worst = (k, f);
             }
         }
@@ -939,7 +944,7 @@ fn report_cases(c: &Cases, o: &CaseOutcome) -> report::LoadCases {
                 report::CaseLabel {
                     speed,
                     irregularity: case.to_string(),
-                    statistic: realisations.map(|n| format!("{n} realisations")),
+                    realisations,
                 }
             })
             .collect(),
@@ -973,6 +978,16 @@ fn utilisation_figures(plan: &Plan, c: &Cases, o: &CaseOutcome) -> Vec<Figure> {
                                         .and_then(|f| f.utilisation)
                                 })
                                 .reduce(f64::max)
+                        })
+                        .collect(),
+                    // The value of the worst case at each speed, as the verdict orders them.
+                    value: (0..c.speeds.len())
+                        .map(|s| {
+                            (0..n_cases)
+                                .filter_map(|i| o.per_case[s * n_cases + i].get(d, ri))
+                                .filter(|f| f.measured.is_some())
+                                .reduce(|a, b| if worse(b, a) { b } else { a })
+                                .and_then(|f| f.measured.as_ref().map(|m| m.value))
                         })
                         .collect(),
                 })

@@ -53,6 +53,9 @@ pub fn annotation(report: &Report, f: &FindingRow, file: &str) -> String {
     if let Some(at) = &f.at {
         message.push_str(&format!("\nwhere: {at}"));
     }
+    if let Some(case) = f.judged_on() {
+        message.push_str(&format!("\ncase: {case}"));
+    }
     if let Some(r) = report.rule(&f.rule) {
         message.push_str(&format!("\nhelp: {}", r.help));
     }

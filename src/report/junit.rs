@@ -155,11 +155,15 @@ fn write_report(report: &Report, out: &mut dyn io::Write) -> io::Result<()> {
     writeln!(out, "</testsuites>")
 }
 
-/// A failure's body: the sentence, where, the requirement and the help, one per line.
+/// A failure's body: the sentence, where, the load case or statistic it is judged on, the
+/// requirement and the help, one per line.
 fn details(report: &Report, f: &FindingRow) -> String {
     let mut lines = vec![f.message.clone()];
     if let Some(at) = &f.at {
         lines.push(format!("where: {at}"));
+    }
+    if let Some(case) = f.judged_on() {
+        lines.push(format!("case: {case}"));
     }
     if let Some(r) = report.rule(&f.rule) {
         lines.push(format!("requirement: {}", r.requirement));

@@ -45,7 +45,8 @@ fn statistic_suffix(s: Option<&super::StatisticRow>) -> String {
 }
 
 /// A rule's value for a design in the ranking: the number without its unit (the row heading
-/// has it), `reference`, or `n/a`; marked ✗ when it fails, ! when it warns.
+/// has it), `reference`, `skipped` (measured, not judged), or `n/a`; marked ✗ when it fails,
+/// ! when it warns.
 fn cell_for(report: &Report, rule: &str, design: &str) -> String {
     let Some(f) = report.finding(rule, design) else {
         return "—".into();
@@ -57,6 +58,9 @@ fn cell_for(report: &Report, rule: &str, design: &str) -> String {
     };
     let base = match (&f.reduction, &f.measured) {
         _ if f.effect == "reference" => "reference".to_string(),
+        // Measured but not judged (a relative rule without a reference): the value is not in
+        // the row's unit (a reduction in %), so the cell says so instead.
+        (None, Some(_)) if f.effect == "skipped" => "skipped".to_string(),
         (Some(r), _) => bare(&r.achieved_text, "%"),
         (None, Some(m)) => bare(&m.text, m.unit),
         (None, None) => "n/a".into(),
@@ -102,6 +106,9 @@ fn problem(report: &Report, f: &FindingRow) -> Section {
     if let Some(at) = &f.at {
         fields.push(("  where".to_string(), at.clone()));
     }
+    if let Some(case) = f.judged_on() {
+        fields.push(("  case".to_string(), case.to_string()));
+    }
     if let Some(r) = report.rule(&f.rule) {
         let limit = match (&f.limit, &f.limit_basis) {
             (Some(l), Some(b)) => format!("{} {} ({b})", r.requirement, l.text),
@@ -123,6 +130,7 @@ pub fn sections(report: &Report) -> Vec<Section> {
     let mut out = vec![head(report), ranking(report, true)];
     out.extend(report.rules.iter().map(|r| rule_section(report, r)));
     out.push(metrics(report));
+    out.extend(realisation_statistics(report));
     for b in &report.bands {
         out.push(band_section(
             format!("One-third-octave band levels: {}", b.quantity),
@@ -237,7 +245,8 @@ fn ranking(report: &Report, bullets: bool) -> Section {
         level: 2,
         paragraphs: vec![format!(
             "Per rule: the measured value (relative rules: the reduction against the reference{}); \
-             ✗ fails, ! warns, n/a: the rule does not apply.",
+             ✗ fails, ! warns, n/a: the rule does not apply, skipped: measured but not judged \
+             (a relative rule without its reference; `-v` says why).",
             if il {
                 "; insertion-loss rules: the insertion loss of the worst band of the rule's range"
             } else {
@@ -423,6 +432,66 @@ fn finding_cells(f: &FindingRow, unit: &str) -> Vec<String> {
         }
         .unwrap_or_default(),
     ]
+}
+
+/// Over the realisations of a random irregularity, every metric's summary statistics for each
+/// design, on the severe side (`None` without realisations).
+fn realisation_statistics(report: &Report) -> Option<Section> {
+    let mut rows = Vec::new();
+    for m in &report.metrics {
+        for c in &m.values {
+            let (Some(_), Some(s)) = (&c.value, &c.statistic) else {
+                continue;
+            };
+            // The severe side: the smallest values for a metric whose cell is its `p0`.
+            let low = s.of.statistic == "p0";
+            let [max, min, mean, sd, hi2, lo2, p5, p95] = s.summary();
+            let (spread, quantile) = if low { (lo2, p5) } else { (hi2, p95) };
+            rows.push(vec![
+                m.id.to_string(),
+                c.design.clone(),
+                s.of.realisations.to_string(),
+                format!("{} ({})", if low { &min.text } else { &max.text }, s.of.statistic),
+                mean.text.clone(),
+                sd.text.clone(),
+                spread.text.clone(),
+                quantile.text.clone(),
+            ]);
+        }
+    }
+    if rows.is_empty() {
+        return None;
+    }
+    Some(Section {
+        title: "Metrics over the realisations".into(),
+        level: 2,
+        paragraphs: vec![
+            "Each metric's statistics over the realisations of each design's random \
+             irregularity, on the severe side: for the minimum bearing reactions the smallest \
+             value (p0), mean − 2 sd and the 5 % quantile, for every other metric the largest \
+             value, mean + 2 sd and the 95 % quantile (sd: the sample standard deviation; \
+             quantiles interpolate linearly between order statistics). The JSON report has \
+             both sides and every realisation's value."
+                .into(),
+        ],
+        grid: Some(Grid {
+            header: [
+                "metric",
+                "design",
+                "n",
+                "most severe",
+                "mean",
+                "sd",
+                "mean ± 2 sd",
+                "p95 / p5",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+            numeric: vec![false, false, true, true, true, true, true, true],
+        }),
+        ..Section::default()
+    })
 }
 
 /// Every registered metric for every design.

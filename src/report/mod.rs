@@ -419,6 +419,19 @@ pub struct FindingRow {
     pub governing: Option<GoverningCase>,
 }
 
+impl FindingRow {
+    /// What the value is judged on, in words, for the formats that print a finding as text
+    /// (the terminal's failures, JUnit, GitHub annotations): the governing load case under a
+    /// load-case file (`112 km/h, german-low, mean+2sd of 20 realisations`), else the
+    /// statistic over the design's own realisations (`mean+2sd of 20 realisations`).
+    pub fn judged_on(&self) -> Option<&str> {
+        self.governing
+            .as_ref()
+            .map(|g| g.text.as_str())
+            .or(self.statistic.as_ref().map(|s| s.text.as_str()))
+    }
+}
+
 /// The load case a finding is judged on (its worst), as reports name it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GoverningCase {
@@ -426,9 +439,13 @@ pub struct GoverningCase {
     pub speed: Value,
     /// Irregularity case name.
     pub irregularity: String,
-    /// Statistic over realisations, for random irregularity.
+    /// For a random irregularity: the statistic over its realisations the finding is judged
+    /// on (`mean+2sd`, `p95`, `max`), the rule's own. `None` for the case of the metric tables,
+    /// whose values are each metric's most severe realisation.
     pub statistic: Option<String>,
-    /// `144 km/h, paper-sine`.
+    /// For a random irregularity: the number of realisations.
+    pub realisations: Option<usize>,
+    /// `144 km/h, paper-sine`, or `144 km/h, german-low, mean+2sd of 20 realisations`.
     pub text: String,
 }
 
@@ -439,22 +456,27 @@ pub struct CaseLabel {
     pub speed: f64,
     /// Irregularity case name.
     pub irregularity: String,
-    /// Statistic over realisations, for random irregularity.
-    pub statistic: Option<String>,
+    /// For a random irregularity: the number of realisations.
+    pub realisations: Option<usize>,
 }
 
 impl CaseLabel {
-    /// The case as reports name it.
-    pub fn governing(&self) -> GoverningCase {
+    /// The case as reports name it, judged on `statistic` (a finding's, over the
+    /// realisations of a random irregularity).
+    pub fn governing(&self, statistic: Option<&str>) -> GoverningCase {
         let speed = Value::speed(self.speed);
         let mut text = format!("{}, {}", speed.text, self.irregularity);
-        if let Some(s) = &self.statistic {
-            text.push_str(&format!(", {s}"));
+        let statistic = self.realisations.and(statistic);
+        match (statistic, self.realisations) {
+            (Some(s), Some(n)) => text.push_str(&format!(", {s} of {n} realisations")),
+            (None, Some(n)) => text.push_str(&format!(", {n} realisations")),
+            _ => {}
         }
         GoverningCase {
             speed,
             irregularity: self.irregularity.clone(),
-            statistic: self.statistic.clone(),
+            statistic: statistic.map(str::to_string),
+            realisations: self.realisations,
             text,
         }
     }
@@ -546,7 +568,7 @@ pub struct MetricCell {
     /// Design name.
     pub design: String,
     /// The value, if the metric exists for the design (over the realisations of a random
-    /// irregularity: the largest, see `statistic`).
+    /// irregularity: the most severe, see `statistic`).
     pub value: Option<Value>,
     /// Where it occurs, in words.
     pub at: Option<String>,
@@ -554,22 +576,66 @@ pub struct MetricCell {
     pub location: Option<Place>,
     /// Why there is no value.
     pub unavailable: Option<&'static str>,
-    /// Over the realisations of a random irregularity: `max` and the number of realisations,
-    /// every realisation's value, their mean and standard deviation (left out of JSON for a
-    /// deterministic irregularity).
+    /// Over the realisations of a random irregularity: the statistic of the value and the
+    /// number of realisations, every realisation's value and their summary statistics (left out
+    /// of JSON for a deterministic irregularity).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub statistic: Option<MetricStatistics>,
 }
 
-/// A metric over the realisations of one design.
+/// A metric over the realisations of one design: the statistic of the cell's value, then the
+/// summary statistics of every realisation's value.
 #[derive(Debug, Clone, Serialize)]
 pub struct MetricStatistics {
-    /// The statistic the cell's value is (`max`) and the number of realisations.
+    /// The statistic the cell's value is, the most severe realisation (`max`, or `p0`, the
+    /// smallest, for a metric whose smaller values are the more severe), with the number of
+    /// realisations and every realisation's value.
     pub of: StatisticRow,
+    /// The largest value.
+    pub max: Value,
+    /// The smallest value.
+    pub min: Value,
     /// The mean over the realisations.
     pub mean: Value,
     /// Their sample standard deviation.
     pub sd: Value,
+    /// `mean + 2·sd`.
+    pub mean_plus_2sd: Value,
+    /// `mean − 2·sd`.
+    pub mean_minus_2sd: Value,
+    /// The 5 % sample quantile (linear interpolation between order statistics).
+    pub p5: Value,
+    /// The 95 % sample quantile.
+    pub p95: Value,
+}
+
+/// The summary statistics of [`MetricStatistics`], in its order: JSON key, column heading and
+/// the statistic.
+pub const SUMMARY_STATISTICS: [(&str, Statistic); 8] = [
+    ("max", Statistic::Max),
+    ("min", Statistic::Quantile(0.0)),
+    ("mean", Statistic::Mean),
+    ("sd", Statistic::Sd),
+    ("mean+2sd", Statistic::MeanPlusSd(2.0)),
+    ("mean-2sd", Statistic::MeanPlusSd(-2.0)),
+    ("p5", Statistic::Quantile(0.05)),
+    ("p95", Statistic::Quantile(0.95)),
+];
+
+impl MetricStatistics {
+    /// The summary statistics in the order of [`SUMMARY_STATISTICS`].
+    pub fn summary(&self) -> [&Value; 8] {
+        [
+            &self.max,
+            &self.min,
+            &self.mean,
+            &self.sd,
+            &self.mean_plus_2sd,
+            &self.mean_minus_2sd,
+            &self.p5,
+            &self.p95,
+        ]
+    }
 }
 
 /// One-third-octave band levels of one quantity, bands as rows, designs as columns.
@@ -1018,7 +1084,7 @@ fn cases_summary(c: &LoadCases) -> CasesSummary {
         ),
         [] => String::new(),
     };
-    let shown = c.labels[c.shown].governing();
+    let shown = c.labels[c.shown].governing(None);
     let train = c
         .train
         .as_ref()
@@ -1030,8 +1096,9 @@ fn cases_summary(c: &LoadCases) -> CasesSummary {
         text: format!(
             "Load cases {} ({}): {speed_text} × {} irregularity case{} ({}){train}, {} load \
              cases per design. Each rule is judged on its worst load case (the highest \
-             utilisation), named beside its value; metric and band tables and figures are at \
-             {}, the load case of the highest utilisation.",
+             utilisation): each failure and warning names it, and the rule tables (`-v`, and \
+             every file format) name it beside every value; metric and band tables and figures \
+             are at {}, the load case of the highest utilisation.",
             c.name,
             c.file,
             c.irregularities.len(),
@@ -1312,7 +1379,8 @@ fn finding_row(r: &Ranked<'_>, rule: &Rule, f: &Finding) -> FindingRow {
                     r.ev.findings
                         .iter()
                         .position(|x| x.design == f.design && x.rule == f.rule)?;
-                Some(c.labels[c.governing[i]].governing())
+                let statistic = f.realisations.as_ref().map(|o| o.statistic.to_string());
+                Some(c.labels[c.governing[i]].governing(statistic.as_deref()))
             }),
     }
 }
@@ -1371,7 +1439,7 @@ fn insertion_loss_row(rule: &Rule, f: &Finding) -> Option<InsertionLossRow> {
 }
 
 /// Every registered metric for every design, in ranked order: over the realisations of a
-/// random irregularity the largest value, with the statistics.
+/// random irregularity the most severe value, with the statistics.
 fn metric_rows(designs: &[Design], measured: &[Measured], order: &[usize]) -> Vec<MetricRow> {
     metrics::METRICS
         .iter()
@@ -1389,17 +1457,32 @@ fn metric_rows(designs: &[Design], measured: &[Measured], order: &[usize]) -> Ve
 /// One metric of one design over its realisations.
 fn metric_cell(m: &dyn metrics::Metric, design: &Design, measured: &Measured) -> MetricCell {
     let measured = measured.metric(m);
+    let worst = if m.smaller_is_worse() {
+        Statistic::Quantile(0.0)
+    } else {
+        Statistic::Max
+    };
     let over = measured
         .as_ref()
         .ok()
-        .and_then(|ms| stats::over_realisations(Statistic::Max, ms).ok());
+        .and_then(|ms| stats::over_realisations(worst, ms).ok());
     let unit = m.unit();
     let statistic = over.as_ref().and_then(|(_, o)| o.as_ref()).map(|o| {
+        // The values are finite (the pipeline's finite-number boundary), so every statistic of
+        // them is.
         let of = |s: Statistic| Value::si(s.of(&o.values).unwrap_or(f64::NAN), unit);
+        let [max, min, mean, sd, mean_plus_2sd, mean_minus_2sd, p5, p95] =
+            SUMMARY_STATISTICS.map(|(_, s)| of(s));
         MetricStatistics {
             of: StatisticRow::new(o, unit),
-            mean: of(Statistic::Mean),
-            sd: of(Statistic::Sd),
+            max,
+            min,
+            mean,
+            sd,
+            mean_plus_2sd,
+            mean_minus_2sd,
+            p5,
+            p95,
         }
     });
     MetricCell {

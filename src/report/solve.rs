@@ -56,6 +56,23 @@ pub struct SolveSummary {
     /// Track kind.
     #[serde(skip)]
     pub track: &'static str,
+    /// For a random irregularity (a spectrum's realisations or a profile's cell windows): what
+    /// was solved, `realisation 1 of 20 of german-low, 1–30 m, seed 1`. `solve` and `verify`
+    /// solve the first realisation; `check` and `compare` judge every one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub realisation: Option<String>,
+}
+
+/// `realisation 1 of 20 of german-low, 1–30 m, seed 1` for a design with a random
+/// irregularity, of which a single solve solves the first; `None` for a deterministic one.
+pub fn first_realisation(design: &Design) -> Option<String> {
+    design.realisations.as_ref().map(|r| {
+        format!(
+            "realisation 1 of {} of {} (check and compare judge every realisation)",
+            r.cases.len(),
+            r.origin
+        )
+    })
 }
 
 /// The periodic solver's settings as JSON ([`SolveInfo`] with its quantities as [`Value`]s in
@@ -154,6 +171,7 @@ pub fn summary(design: &Design, s: &Solution) -> SolveSummary {
         solver: s.info.clone(),
         metrics,
         track: design.kind.as_str(),
+        realisation: first_realisation(design),
     }
 }
 
@@ -199,7 +217,12 @@ impl Document for SolveSummary {
                 self.design, self.track, self.speed.text
             ),
             level: 1,
-            fields: vec![("Solver".into(), self.solver_text())],
+            fields: self
+                .realisation
+                .iter()
+                .map(|r| ("Irregularity".to_string(), r.clone()))
+                .chain([("Solver".into(), self.solver_text())])
+                .collect(),
             grid: Some(Grid {
                 header: ["metric", "id", "value", "where"]
                     .map(String::from)

@@ -269,14 +269,16 @@ impl Diagnostic for InvalidCases {
 /// [`InvalidCases`] with every problem of the file, or the reason it cannot be read.
 pub fn load_cases(path: &Path, designs: &[Design]) -> Result<LoadedCases, InvalidCases> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| InvalidCases {
+    let kind = crate::input::InputKind::Cases;
+    let text = crate::input::read_input(path, kind).map_err(|e| InvalidCases {
         path: name.clone(),
-        problems: vec![
-            Problem::error(code::CASES_IO, format!("cannot read {name}: {e}")).help(
-                "check the path; load-case files are YAML starting with \
-                 `schema: trackcheck-cases/1` (docs/input-reference.md, \"Load-case files\")",
-            ),
-        ],
+        problems: vec![e.problem(
+            code::CASES_IO,
+            &name,
+            kind,
+            "check the path; load-case files are YAML starting with \
+             `schema: trackcheck-cases/1` (docs/input-reference.md, \"Load-case files\")",
+        )],
     })?;
     load_cases_str(&name, &text, designs)
 }

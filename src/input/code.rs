@@ -52,6 +52,12 @@ crate::diag::codes! {
     NOT_A_DESIGN = "trackcheck::input::not_a_design",
         "a train preset file given where a design is expected";
     IO = "trackcheck::input::io", "the file, or a profile file it names, cannot be read";
+    NOT_A_FILE = "trackcheck::input::not_a_file",
+        "an input file (design, preset, rule, load-case or profile file) is a directory, FIFO, device or socket, not a regular file";
+    FILE_TOO_LARGE = "trackcheck::input::file_too_large",
+        "an input file is larger than its limit (8 MiB for a YAML file, 256 MiB for a profile file)";
+    NOT_TEXT = "trackcheck::input::not_text",
+        "an input file is not UTF-8 text (the first invalid byte is named by offset, line and column)";
     TEXT = "trackcheck::input::text",
         "an empty design name, or a control character (NUL, BEL, ESC, …) in a name or text field";
     INVALID = "trackcheck::input::invalid",

@@ -839,15 +839,16 @@ fn profile(
         .unwrap_or(Path::new(""))
         .join(&file.value);
     let shown = path.display().to_string();
-    let text = match std::fs::read_to_string(&path) {
+    let kind = crate::input::InputKind::Profile;
+    let text = match crate::input::read_input(&path, kind) {
         Ok(t) => t,
         Err(e) => {
             ctx.error(
-                code::IO,
-                format!("cannot read the profile file {shown}: {e}"),
+                e.code(code::IO),
+                e.message(&shown, kind),
                 file.span,
                 "this file".into(),
-                Some("the path is relative to the design file; a profile is a CSV of position and level, see `docs/input-reference.md`".into()),
+                Some(e.help(kind, "the path is relative to the design file; a profile is a CSV of position and level, see `docs/input-reference.md`")),
             );
             return None;
         }

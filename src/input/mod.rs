@@ -15,6 +15,7 @@ pub mod code;
 mod irregularity;
 pub mod preset;
 pub mod raw;
+pub mod read;
 mod validate;
 pub mod vehicle;
 
@@ -28,6 +29,7 @@ use crate::model::Design;
 use crate::yaml::{self, Node, NodeKind};
 
 pub use code::CODES;
+pub use read::{InputKind, ReadError, read_input};
 pub use validate::GEOMETRY_TOLERANCE;
 pub use validate::{ValueProblem, check_value};
 
@@ -116,12 +118,15 @@ impl Diagnostic for InvalidDesign {
 }
 
 fn read(path: &Path) -> Result<String, InvalidDesign> {
-    std::fs::read_to_string(path).map_err(|e| InvalidDesign {
-        path: path.display().to_string(),
-        problems: vec![
-            Problem::error(code::IO, format!("cannot read {}: {e}", path.display()))
-                .help("check the path; design files are YAML (see `trackcheck init --help`)"),
-        ],
+    let shown = path.display().to_string();
+    read_input(path, InputKind::Design).map_err(|e| InvalidDesign {
+        problems: vec![e.problem(
+            code::IO,
+            &shown,
+            InputKind::Design,
+            "check the path; design files are YAML (see `trackcheck init --help`)",
+        )],
+        path: shown,
     })
 }
 

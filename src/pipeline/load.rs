@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::plan::PlannedDesign;
 use super::{PipelineError, code};
 use crate::diag::{Problem, Span, SrcId};
-use crate::input::{InvalidDesign, LoadedDesign};
+use crate::input::{InputKind, InvalidDesign, LoadedDesign, ReadError, read_input};
 use crate::rules::{RuleSet, spec};
 
 /// Designs that passed validation, in the order given, with their warnings.
@@ -113,9 +113,22 @@ pub fn load_rules(paths: &[PathBuf]) -> Result<RuleSet, PipelineError> {
     }
     let mut files = Vec::new();
     for p in paths {
-        let text = std::fs::read_to_string(p).map_err(|e| PipelineError::ReadRules {
-            path: p.display().to_string(),
-            reason: e.to_string(),
+        let shown = p.display().to_string();
+        let kind = InputKind::Rules;
+        let text = read_input(p, kind).map_err(|e| match e {
+            ReadError::Io(e) => PipelineError::ReadRules {
+                path: shown.clone(),
+                reason: e.to_string(),
+            },
+            e => PipelineError::InvalidRules(crate::diag::Problems {
+                name: shown.clone(),
+                problems: vec![e.problem(
+                    crate::input::code::IO,
+                    &shown,
+                    kind,
+                    "check the path; rule files are YAML (docs/rule-reference.md)",
+                )],
+            }),
         })?;
         files.push((p.display().to_string(), text));
     }
@@ -139,7 +152,7 @@ pub fn load_cases(
 /// key itself where the file sets it, else of its `extends:` (the value comes from the
 /// preset), else `None` (also when the file cannot be read or parsed).
 pub fn line_of(path: &str, key: &str) -> Option<usize> {
-    let text = std::fs::read_to_string(path).ok()?;
+    let text = read_input(Path::new(path), InputKind::Design).ok()?;
     let mut sources = crate::diag::SourceMap::new();
     let src = sources.add(path, &text);
     let root = crate::yaml::parse_tree(&sources, src).ok()?;

@@ -9,7 +9,10 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{Diagnostic, LabeledSpan, NamedSource, Severity, SourceCode, SourceSpan};
+use miette::{
+    Diagnostic, LabeledSpan, MietteError, MietteSpanContents, NamedSource, Severity, SourceCode,
+    SourceSpan, SpanContents,
+};
 
 /// Index of a source file in a [`SourceMap`].
 pub type SrcId = u16;
@@ -60,16 +63,130 @@ impl SourceMap {
         &self.files[id as usize].1
     }
 
-    /// The miette source of a file, for a diagnostic's `source_code`.
-    pub fn named_source(&self, id: SrcId) -> NamedSource<Arc<str>> {
+    /// The miette source of a file, for a diagnostic's `source_code` (long lines shown as a
+    /// window around the label, see [`Snippet`]).
+    pub fn named_source(&self, id: SrcId) -> Snippet {
         let (name, text) = &self.files[id as usize];
-        NamedSource::new(name.clone(), text.clone()).with_language("yaml")
+        Snippet {
+            source: NamedSource::new(name.clone(), text.clone()).with_language("yaml"),
+            text: text.clone(),
+        }
     }
 
     /// The text a span covers (empty if the span is out of range).
     pub fn slice(&self, span: Span) -> &str {
         let text = self.text(span.src);
         text.get(span.offset..span.offset + span.len).unwrap_or("")
+    }
+}
+
+/// A line longer than this (bytes) is shown in a diagnostic's snippet as a window of about
+/// 160 bytes around the label, not whole (a 200 KB line of a flow sequence, a CSV line).
+pub const LONG_LINE: usize = 240;
+
+/// On a line longer than [`LONG_LINE`] a label covers at most this many bytes.
+pub const LONG_LABEL: usize = 40;
+
+/// Bytes of a long line shown before and after the label.
+const WINDOW_BEFORE: usize = 60;
+const WINDOW_AFTER: usize = 100;
+
+/// The start and end (the `\n` or the end of the text) of the line holding `offset`.
+fn line_bounds(text: &str, offset: usize) -> (usize, usize) {
+    let start = text.as_bytes()[..offset]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let end = text.as_bytes()[offset..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(text.len(), |i| offset + i);
+    (start, end)
+}
+
+fn floor_boundary(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+fn ceil_boundary(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i += 1;
+    }
+    i
+}
+
+/// `span`, cut to [`LONG_LABEL`] bytes on its first line when it starts on, or runs over, a
+/// line longer than [`LONG_LINE`].
+fn clamp_on_long_line(text: &str, span: Span) -> Span {
+    let off = span.offset.min(text.len());
+    if span.len <= LONG_LABEL {
+        return span;
+    }
+    let (start, end) = line_bounds(text, off);
+    let covered = text
+        .get(off..(off + span.len).min(text.len()))
+        .unwrap_or("");
+    if end - start <= LONG_LINE && !covered.split('\n').any(|l| l.len() > LONG_LINE) {
+        return span;
+    }
+    let e = floor_boundary(text, (off + LONG_LABEL).min(end).max(off));
+    Span {
+        len: e - off,
+        ..span
+    }
+}
+
+/// A diagnostic's source file: miette's named source, except that a snippet touching a line
+/// longer than [`LONG_LINE`] shows only a window of that line around the label (its line and
+/// column numbers stay those of the file).
+#[derive(Debug, Clone)]
+pub struct Snippet {
+    source: NamedSource<Arc<str>>,
+    text: Arc<str>,
+}
+
+impl SourceCode for Snippet {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let contents = self
+            .source
+            .read_span(span, context_lines_before, context_lines_after)?;
+        if !contents
+            .data()
+            .split(|&b| b == b'\n')
+            .any(|l| l.len() > LONG_LINE)
+        {
+            return Ok(contents);
+        }
+        let text: &str = &self.text;
+        let off = span.offset().min(text.len());
+        let (start, end) = line_bounds(text, off);
+        let a = floor_boundary(text, off.saturating_sub(WINDOW_BEFORE).max(start));
+        let b = ceil_boundary(
+            text,
+            (off + span.len().min(LONG_LABEL) + WINDOW_AFTER)
+                .min(end)
+                .max(a),
+        );
+        let line = text.as_bytes()[..a].iter().filter(|&&c| c == b'\n').count();
+        Ok(Box::new(
+            MietteSpanContents::new_named(
+                self.source.name().to_string(),
+                &text.as_bytes()[a..b],
+                SourceSpan::new(a.into(), b - a),
+                line,
+                a - start,
+                line + 1,
+            )
+            .with_language("yaml"),
+        ))
     }
 }
 
@@ -88,7 +205,7 @@ pub struct Problem {
     /// How to fix it.
     pub help: Option<String>,
     /// The file the labels point into.
-    pub source: Option<NamedSource<Arc<str>>>,
+    pub source: Option<Snippet>,
     /// The file of the primary label, to decide whether further labels fit.
     pub src: Option<SrcId>,
     /// Primary byte offset, for sorting.
@@ -124,7 +241,10 @@ impl Problem {
     }
 
     /// Points the problem at `span` with a label (the primary label; sets the source file).
+    /// On a line longer than [`LONG_LINE`] bytes the label covers at most [`LONG_LABEL`] bytes
+    /// of it (the snippet shows a window of the line, not all of it).
     pub fn at(mut self, sources: &SourceMap, span: Span, label: impl Into<String>) -> Problem {
+        let span = clamp_on_long_line(sources.text(span.src), span);
         self.source = Some(sources.named_source(span.src));
         self.src = Some(span.src);
         self.offset = span.offset;
@@ -137,7 +257,10 @@ impl Problem {
 
     /// Adds a secondary label, if `span` is in the same file as the primary label.
     pub fn also(mut self, span: Span, label: impl Into<String>) -> Problem {
-        if self.src == Some(span.src) {
+        if self.src == Some(span.src)
+            && let Some(source) = &self.source
+        {
+            let span = clamp_on_long_line(&source.text, span);
             self.labels.push(LabeledSpan::new_with_span(
                 Some(label.into()),
                 span.source_span(),

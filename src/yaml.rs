@@ -72,6 +72,8 @@ pub mod code {
         MISSING_KEY = "trackcheck::yaml::missing_key",
             "a key that a mapping of this kind must have is missing";
         UNIT = "trackcheck::yaml::unit", "an unknown unit, or a unit of the wrong dimension";
+        LIMIT = "trackcheck::yaml::limit",
+            "the file exceeds a limit of the YAML reader: more than 250 000 nodes, nesting deeper than 64 levels, too many aliases or documents";
     }
 }
 pub use code::CODES;
@@ -369,7 +371,18 @@ fn convert(raw: RawNode, src: SrcId, text: &str) -> Node {
 #[allow(clippy::result_large_err)]
 pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
     let text = sources.text(src).clone();
-    let opts = serde_saphyr::options! { with_snippet: false, strict_booleans: true };
+    let opts = serde_saphyr::options! {
+        with_snippet: false,
+        strict_booleans: true,
+        budget: serde_saphyr::budget! {
+            max_nodes: MAX_NODES,
+            max_depth: MAX_DEPTH,
+            flow_nesting_limit: MAX_DEPTH,
+            max_events: MAX_EVENTS,
+            max_aliases: MAX_ALIASES,
+            max_anchors: MAX_ALIASES,
+        },
+    };
     match serde_saphyr::from_str_with_options::<Option<RawNode>>(&text, opts) {
         Ok(Some(raw)) => {
             let mut n = convert(raw, src, &text);
@@ -403,6 +416,29 @@ pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
                         .help("each key may appear once in a mapping; remove one of the two"),
                 );
             }
+            // The breach, also behind alias wrappers (an alias bomb breaches while an alias
+            // is replayed).
+            let mut inner = &e;
+            while let serde_saphyr::Error::AliasError { error, .. }
+            | serde_saphyr::Error::WithSnippet { error, .. } = inner
+            {
+                inner = error;
+            }
+            if let serde_saphyr::Error::Budget { breach, .. } = inner {
+                return Err(budget_problem(breach, sources, span));
+            }
+            // Flow collections (`[[[…`) are nested by the scanner, which stops at
+            // `flow_nesting_limit` with this error of the parser (granit-parser's
+            // `RecursionLimitExceeded`, not reachable through serde-saphyr's error type).
+            if inner.to_string().starts_with("recursion limit exceeded") {
+                return Err(budget_problem(
+                    &serde_saphyr::budget::BudgetBreach::Depth {
+                        depth: MAX_DEPTH + 1,
+                    },
+                    sources,
+                    span,
+                ));
+            }
             let msg = e.without_snippet().to_string();
             // serde-saphyr appends " at line L column C"; the label shows that already.
             let msg = match msg.find(" at line ") {
@@ -414,6 +450,138 @@ pub fn parse_tree(sources: &SourceMap, src: SrcId) -> Result<Node, Problem> {
                 .help("check the indentation and quoting around this point; values with `:` or `#` need quotes"))
         }
     }
+}
+
+/// The most YAML nodes (scalars, sequences and mappings) a file may have: 250 000. A design,
+/// rule or load-case file has hundreds to a few thousand; the limit stops a runaway file (a
+/// table of hundreds of thousands of points, an alias bomb) before it costs memory and time.
+pub const MAX_NODES: usize = 250_000;
+
+/// The deepest nesting of sequences and mappings a file may have: 64 levels (trackcheck's
+/// files nest at most about 6; the limit protects the parser's stack).
+pub const MAX_DEPTH: usize = 64;
+
+/// The most parser events a file may produce: 1 000 000 (about four per node).
+pub const MAX_EVENTS: usize = 1_000_000;
+
+/// The most aliases (`*name`), and the most anchors (`&name`), a file may have: 50 000 (and
+/// once there are 100 aliases, at most ten per anchor).
+pub const MAX_ALIASES: usize = 50_000;
+
+/// The problem of a file that breaches a limit of the YAML reader, at `span` (where the
+/// reader stopped).
+fn budget_problem(
+    breach: &serde_saphyr::budget::BudgetBreach,
+    sources: &SourceMap,
+    span: Span,
+) -> Problem {
+    use serde_saphyr::budget::BudgetBreach as B;
+    let alias_help = "write the values out, or share settings with `extends:` (a preset); a file \
+                      of aliases that expand into many copies (an alias bomb) is refused";
+    let (message, label, help) = match breach {
+        B::Nodes { .. } => (
+            format!(
+                "the file has more than {} YAML nodes (values, lists and mappings), \
+                 trackcheck's limit for one file",
+                fmt_count(MAX_NODES)
+            ),
+            "the limit is reached here".to_string(),
+            "a design, rule or load-case file has at most a few thousand values: thin a long \
+             table (a PSD table needs tens, not tens of thousands, of points), put a measured \
+             record into a profile CSV file (`irregularity.profile.file`), and check that \
+             aliases (`*name`) do not expand into many copies"
+                .to_string(),
+        ),
+        B::Events { .. } => (
+            format!(
+                "the file has more than {} YAML parser events, trackcheck's limit for one file",
+                fmt_count(MAX_EVENTS)
+            ),
+            "the limit is reached here".to_string(),
+            "a design, rule or load-case file has at most a few thousand values: shorten the \
+             file (long tables belong in a profile CSV file, `irregularity.profile.file`)"
+                .to_string(),
+        ),
+        B::Depth { .. } => (
+            format!(
+                "the file nests lists and mappings deeper than {MAX_DEPTH} levels, \
+                 trackcheck's limit"
+            ),
+            format!("level {} starts here", MAX_DEPTH + 1),
+            "trackcheck's files nest at most about 6 levels: check for unclosed `[` or `{` \
+             and for a generated file that nests every value"
+                .to_string(),
+        ),
+        B::Aliases { .. } => (
+            format!(
+                "the file has more than {} YAML aliases (`*name`), trackcheck's limit",
+                fmt_count(MAX_ALIASES)
+            ),
+            "the limit is reached here".to_string(),
+            alias_help.to_string(),
+        ),
+        B::Anchors { .. } => (
+            format!(
+                "the file has more than {} YAML anchors (`&name`), trackcheck's limit",
+                fmt_count(MAX_ALIASES)
+            ),
+            "the limit is reached here".to_string(),
+            alias_help.to_string(),
+        ),
+        B::AliasAnchorRatio { aliases, anchors } => (
+            format!(
+                "the file uses its YAML anchors {aliases} times through aliases (`*name`), \
+                 more than ten times its {anchors} anchors (`&name`), trackcheck's limit"
+            ),
+            "here".to_string(),
+            alias_help.to_string(),
+        ),
+        B::RecordedAnchorEvents { .. } | B::RecordedAnchorBytes { .. } | B::MergeKeys { .. } => (
+            "the file's YAML anchors and aliases (`&name`, `*name`, `<<`) expand beyond \
+             trackcheck's limits"
+                .to_string(),
+            "the limit is reached here".to_string(),
+            alias_help.to_string(),
+        ),
+        B::Documents { .. } => (
+            "the file holds too many YAML documents (`---` separators); trackcheck reads one"
+                .to_string(),
+            "a further document starts here".to_string(),
+            "remove the `---` separator and what follows it, or split the file into one file \
+             per document"
+                .to_string(),
+        ),
+        B::ScalarBytes { .. } | B::InputBytes { .. } => (
+            "the file's values are larger than trackcheck's YAML reader accepts".to_string(),
+            "the limit is reached here".to_string(),
+            "a design, rule or load-case file is a few kilobytes: check that the path names \
+             the right file (docs/input-reference.md, \"File limits\")"
+                .to_string(),
+        ),
+        _ => (
+            "the file exceeds a structural limit of trackcheck's YAML reader".to_string(),
+            "the limit is reached here".to_string(),
+            "simplify the file: no anchors or aliases, no includes, one document, at most a few \
+             thousand values (docs/input-reference.md, \"File limits\")"
+                .to_string(),
+        ),
+    };
+    Problem::error(code::LIMIT, message)
+        .at(sources, span, label)
+        .help(help)
+}
+
+/// `250 000`: a count with thin groups of three digits.
+fn fmt_count(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
 }
 
 // ---------------------------------------------------------------------------------------------

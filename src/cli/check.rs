@@ -55,9 +55,10 @@ pub struct CheckArgs {
 /// Runs `trackcheck check`.
 pub fn run(args: &CheckArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.report.memory.limit()?;
-    let rules = pipeline::load_rules(&args.report.rules)?;
     let mut files = vec![args.design.clone()];
     files.extend(args.baseline.clone());
+    args.report.check_outputs(&files, &[])?;
+    let rules = pipeline::load_rules(&args.report.rules)?;
     let loaded = pipeline::load_designs(&files)?;
     ui.warnings(&loaded.warnings);
     let mut designs = loaded.designs.into_iter();

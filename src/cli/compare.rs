@@ -120,6 +120,13 @@ fn baseline(name: &str, designs: &[PlannedDesign]) -> Result<usize> {
 /// Runs `trackcheck compare`.
 pub fn run(args: &CompareArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.report.memory.limit()?;
+    let figure: Vec<_> = args
+        .figure
+        .as_deref()
+        .map(|p| super::clobber::Output::File("--figure", p))
+        .into_iter()
+        .collect();
+    args.report.check_outputs(&args.designs, &figure)?;
     let rules = pipeline::load_rules(&args.report.rules)?;
     let quantity = figure_quantity(args, &rules)?;
     let loaded = pipeline::load_designs(&args.designs)?;

@@ -104,6 +104,26 @@ impl ReportArgs {
         Ok(())
     }
 
+    /// Refuses outputs (`--output`, `--report`, and `extra`, such as `--figure`) that are
+    /// inputs of the run: `designs`, the rule files, the load-case file and the profile files
+    /// they name.
+    pub fn check_outputs(
+        &self,
+        designs: &[std::path::PathBuf],
+        extra: &[super::clobber::Output<'_>],
+    ) -> super::Result<()> {
+        use super::clobber::{self, Output};
+        let inputs = clobber::inputs(designs.iter().chain(&self.rules).chain(&self.cases));
+        let mut outputs: Vec<Output<'_>> = extra.to_vec();
+        outputs.extend(self.output.as_deref().map(|p| Output::File("--output", p)));
+        outputs.extend(
+            self.report_dir
+                .as_deref()
+                .map(|p| Output::Dir("--report", p)),
+        );
+        clobber::check(&inputs, &outputs)
+    }
+
     /// The plan options these arguments ask for.
     pub fn plan_options(&self) -> PlanOptions {
         PlanOptions {

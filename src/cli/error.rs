@@ -163,13 +163,17 @@ pub(crate) mod code {
         TOLERANCE = "trackcheck::cli::tolerance",
             "`--tolerance` out of range (`tune`: from 1e-6 to 0.5; `verify`: a positive percentage)";
         VERIFY_SETTINGS = "trackcheck::cli::verify_settings",
-            "`--rail-elements` below 1, `--max-element` not positive, or `--steps-per-cycle` below 8";
+            "`--rail-elements` outside 1 to 64, `--max-element` outside 0.05 m to 100 m, or `--steps-per-cycle` outside 8 to 1000";
+        VERIFY_TOO_LARGE = "trackcheck::cli::verify_too_large",
+            "the estimated peak memory of `verify`'s time-domain solve exceeds `--max-memory` (the argument that drives it is named)";
         UNKNOWN_PRESET = "trackcheck::cli::unknown_preset",
             "`presets NAME` or `init --preset NAME` names no preset (with a suggestion)";
         UNKNOWN_ID = "trackcheck::cli::unknown_id",
             "`explain ID` names no rule or metric (with a suggestion)";
         EXISTS = "trackcheck::cli::exists",
             "the output file of `init` exists (use `--force`)";
+        OVERWRITES_INPUT = "trackcheck::cli::overwrites_input",
+            "an output (`--output`, `--figure`, `--report`, `solve --out`) is, or would replace, a file the run reads (both are named; nothing is written)";
         WRITE = "trackcheck::cli::write",
             "stdout or an output file cannot be written (a closed pipe is not an error; the annex has its own codes)";
         DENIED_WARNINGS = "trackcheck::cli::denied_warnings",

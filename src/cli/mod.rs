@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 mod budget;
 pub mod check;
+mod clobber;
 pub mod compare;
 mod emit;
 mod error;

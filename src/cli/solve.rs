@@ -51,9 +51,28 @@ pub struct SolveArgs {
     pub memory: super::MemoryArgs,
 }
 
+/// Every file `--out DIR` may write (checked against the inputs before solving).
+const RESULT_FILES: &[&str] = &[
+    "wheel-force.csv",
+    "wheel-rail-displacement.csv",
+    "wheel-girder-displacement.csv",
+    "wheel-force-spectrum.csv",
+    "passage.csv",
+    "passage-spectrum.csv",
+    "fastener-envelope.csv",
+    "car-body-acceleration.csv",
+    "car-body-acceleration-spectrum.csv",
+    "bogie-acceleration.csv",
+    "suspension-force.csv",
+];
+
 fn write_files(dir: &Path, s: &crate::solve::Solution) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     for (name, table) in crate::report::solve::result_files(s) {
+        debug_assert!(
+            RESULT_FILES.contains(&name),
+            "{name} is not in RESULT_FILES"
+        );
         let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(name))?);
         crate::report::emit::write_csv(&table, &mut f)?;
     }
@@ -63,6 +82,13 @@ fn write_files(dir: &Path, s: &crate::solve::Solution) -> std::io::Result<()> {
 /// Runs `trackcheck solve`.
 pub fn run(args: &SolveArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.memory.limit()?;
+    if let Some(dir) = &args.out {
+        let inputs = super::clobber::inputs([&args.design]);
+        super::clobber::check(
+            &inputs,
+            &[super::clobber::Output::FilesIn("--out", dir, RESULT_FILES)],
+        )?;
+    }
     let loaded = pipeline::load_designs(std::slice::from_ref(&args.design))?;
     ui.warnings(&loaded.warnings);
     let planned = &loaded.designs[0];

@@ -97,6 +97,10 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> Result<ExitStatus> {
             Some(format!("{hint}`trackcheck rules --metrics` lists them")),
         ));
     }
+    super::clobber::check_files(
+        args.designs.iter().chain(&args.rules),
+        &[("--output", &args.output), ("--figure", &args.figure)],
+    )?;
     let rules = pipeline::load_rules(&args.rules)?;
     super::study::check_values(
         ui,

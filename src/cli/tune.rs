@@ -161,6 +161,10 @@ pub fn run(args: &TuneArgs, ui: &Ui) -> Result<ExitStatus> {
         ));
     }
     super::study::check_values(ui, "--vary", param.key, param.dim, &[lo, hi])?;
+    super::clobber::check_files(
+        std::iter::once(&args.design).chain(&args.rules),
+        &[("--output", &args.output), ("--figure", &args.figure)],
+    )?;
     let rules = pipeline::load_rules(&args.rules)?;
     let loaded = pipeline::load_designs(std::slice::from_ref(&args.design))?;
     ui.warnings(&loaded.warnings);

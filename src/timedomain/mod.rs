@@ -44,6 +44,7 @@
 
 pub mod band;
 pub mod compare;
+pub mod estimate;
 mod mesh;
 mod results;
 mod vehicle;

@@ -20,6 +20,7 @@ mod cli_verify;
 mod codes;
 mod compare_paper;
 mod input;
+mod input_files;
 mod input_schema;
 mod insertion_loss;
 mod irregularity;

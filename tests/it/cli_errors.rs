@@ -181,7 +181,7 @@ fn argument_errors_are_coded() {
         (
             &["verify", SHENG, "--steps-per-cycle", "4"],
             "trackcheck::cli::verify_settings",
-            "at least 8",
+            "must be from 8 to 1000",
         ),
         (
             &["explain", "rail-displacment"],

@@ -276,7 +276,8 @@ mod tests {
         assert!(fig.caption.contains("no utilisation"), "{}", fig.caption);
         let text = fig.svg();
         let doc = roxmltree::Document::parse(&text).unwrap();
-        let (fx, fy) = (reader(&ticks(&doc, true)), reader(&ticks(&doc, false)));
+        let (xt, yt) = (ticks(&doc, true), ticks(&doc, false));
+        let (fx, fy) = (reader(&xt), reader(&yt));
         let close = |a: f64, b: f64| (a - b).abs() < 0.5;
         let pts: Vec<(f64, f64)> = doc
             .descendants()

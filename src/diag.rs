@@ -60,10 +60,27 @@ impl SourceMap {
         &self.files[id as usize].1
     }
 
-    /// The miette source of a file, for a diagnostic's `source_code`.
+    /// The miette source of a file, for a diagnostic's `source_code`: its name as a path is
+    /// shown ([`crate::fmt::escape::path`]) and its text with each control character (but line
+    /// breaks and tabs) and each character that reorders or hides text replaced by as many `?`
+    /// as it has bytes, so that the excerpt sends nothing to the terminal and every span still
+    /// points at the same bytes.
     pub fn named_source(&self, id: SrcId) -> NamedSource<Arc<str>> {
         let (name, text) = &self.files[id as usize];
-        NamedSource::new(name.clone(), text.clone()).with_language("yaml")
+        let hidden = |c: char| crate::fmt::escape::is_hidden(c) && !matches!(c, '\n' | '\r' | '\t');
+        let text = if text.chars().any(hidden) {
+            let shown: String = text
+                .chars()
+                .flat_map(|c| {
+                    let n = if hidden(c) { c.len_utf8() } else { 0 };
+                    std::iter::repeat_n('?', n).chain((n == 0).then_some(c))
+                })
+                .collect();
+            Arc::from(shown)
+        } else {
+            text.clone()
+        };
+        NamedSource::new(crate::fmt::escape::path(name), text).with_language("yaml")
     }
 
     /// The text a span covers (empty if the span is out of range).
@@ -97,11 +114,16 @@ pub struct Problem {
 
 impl Problem {
     /// A new error with a registered code (see [`Code`]) and a message, pointing nowhere yet.
+    ///
+    /// The message, labels and help are shown on the terminal as written but for control
+    /// characters (but line breaks) and characters that reorder or hide text, which are
+    /// escaped ([`crate::fmt::escape::visible_lines`]): a value quoted back from an input file cannot send
+    /// escape sequences.
     pub fn error(code: Code, message: impl Into<String>) -> Problem {
         Problem {
             severity: Severity::Error,
             code: code.id.to_string(),
-            message: message.into(),
+            message: visible(message.into()),
             labels: Vec::new(),
             help: None,
             source: None,
@@ -130,7 +152,7 @@ impl Problem {
         self.offset = span.offset;
         self.labels.insert(
             0,
-            LabeledSpan::new_primary_with_span(Some(label.into()), span.source_span()),
+            LabeledSpan::new_primary_with_span(Some(visible(label.into())), span.source_span()),
         );
         self
     }
@@ -139,7 +161,7 @@ impl Problem {
     pub fn also(mut self, span: Span, label: impl Into<String>) -> Problem {
         if self.src == Some(span.src) {
             self.labels.push(LabeledSpan::new_with_span(
-                Some(label.into()),
+                Some(visible(label.into())),
                 span.source_span(),
             ));
         }
@@ -148,8 +170,16 @@ impl Problem {
 
     /// Sets the help line.
     pub fn help(mut self, help: impl Into<String>) -> Problem {
-        self.help = Some(help.into());
+        self.help = Some(visible(help.into()));
         self
+    }
+}
+
+/// `s` as a diagnostic shows it ([`crate::fmt::escape::visible_lines`]).
+fn visible(s: String) -> String {
+    match crate::fmt::escape::visible_lines(&s) {
+        std::borrow::Cow::Borrowed(_) => s,
+        std::borrow::Cow::Owned(v) => v,
     }
 }
 
@@ -216,7 +246,12 @@ pub fn summary(problems: &[Problem]) -> String {
 
 impl fmt::Display for Problems {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.name, summary(&self.problems))
+        write!(
+            f,
+            "{}: {}",
+            crate::fmt::escape::path(&self.name),
+            summary(&self.problems)
+        )
     }
 }
 
@@ -306,3 +341,36 @@ macro_rules! codes {
     };
 }
 pub(crate) use codes;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagnostic sends no control character to the terminal: the file name, the quoted
+    /// value and the excerpt of the file are escaped (the excerpt byte for byte, so the label
+    /// still points at the value).
+    #[test]
+    fn rendered_diagnostics_hold_no_control_characters() {
+        let mut sources = SourceMap::new();
+        let text = "name: \"a\u{1b}[31mb\u{202e}c\"\n";
+        let id = sources.add("p\u{1b}]0;T\u{7}.yaml", text);
+        let span = Span {
+            src: id,
+            offset: 6,
+            len: text.len() - 7,
+        };
+        let p = Problem::error(crate::input::code::TEXT, "value `a\u{1b}[31mb`")
+            .at(&sources, span, "here \u{7}")
+            .help("see\n\u{202e}x");
+        let out = render(&p, false, 80);
+        assert!(
+            !out.chars()
+                .any(|c| crate::fmt::escape::is_hidden(c) && c != '\n'),
+            "{out:?}"
+        );
+        assert!(out.contains(r"p\u{1b}]0;T\u{7}.yaml"), "{out}");
+        assert!(out.contains(r"value `a\u{1b}[31mb`"), "{out}");
+        assert!(out.contains("name: \"a?[31mb???c\""), "{out}");
+        assert_eq!(p.help.as_deref(), Some("see\n\\u{202e}x"));
+    }
+}

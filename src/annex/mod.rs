@@ -407,7 +407,10 @@ pub const MARKER: &str = ".trackcheck-annex";
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum AnnexError {
     /// The target directory holds files that are not an earlier annex.
-    #[error("{} is not empty and is not an annex written by trackcheck", dir.display())]
+    #[error(
+        "{} is not empty and is not an annex written by trackcheck",
+        crate::fmt::escape::path(dir)
+    )]
     #[diagnostic(
         code(trackcheck::annex::not_an_annex),
         help(
@@ -420,7 +423,10 @@ pub enum AnnexError {
         dir: PathBuf,
     },
     /// A file or directory could not be written; nothing is left at the target.
-    #[error("cannot write the annex to {}: {source}", dir.display())]
+    #[error(
+        "cannot write the annex to {}: {source}",
+        crate::fmt::escape::path(dir)
+    )]
     #[diagnostic(
         code(trackcheck::annex::io),
         help("check that the parent directory exists and is writable, and that there is space")

@@ -161,7 +161,7 @@ pub fn outcome(ui: &Ui, outcome: &Outcome, args: &ReportArgs) -> Result<ExitStat
             .map_err(Failure::new)?;
         ui.note(&format!(
             "wrote {} ({} files)",
-            dir.join("index.html").display(),
+            crate::fmt::escape::path(dir.join("index.html")),
             files.len()
         ));
     }

@@ -6,6 +6,7 @@ use clap::Args;
 
 use super::error::{At, code};
 use super::{ExitStatus, Failure, Result, Ui};
+use crate::fmt::escape;
 use crate::input::preset::{self, PresetKind};
 
 /// Long help of the command.
@@ -73,17 +74,17 @@ pub fn run(args: &InitArgs, ui: &Ui) -> Result<ExitStatus> {
             if path.exists() && !args.force {
                 return Err(Failure::arg(
                     code::EXISTS,
-                    format!("{} exists", path.display()),
+                    format!("{} exists", escape::path(path)),
                     Some("use --force to overwrite it".into()),
                 ));
             }
             std::fs::write(path, &text)
-                .map_err(|e| Failure::write(format!("cannot write {}: {e}", path.display())))?;
+                .map_err(|e| Failure::write(format!("cannot write {}: {e}", escape::path(path))))?;
             ui.note(&format!(
                 "wrote {} (from preset `{}`); check it with `trackcheck validate {}`",
-                path.display(),
+                escape::path(path),
                 args.preset,
-                path.display()
+                escape::path(path)
             ));
         }
     }

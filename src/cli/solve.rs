@@ -76,10 +76,13 @@ pub fn run(args: &SolveArgs, ui: &Ui) -> Result<ExitStatus> {
         write_files(dir, &s).map_err(|e| {
             Failure::write(format!(
                 "cannot write the result files to {}: {e}",
-                dir.display()
+                crate::fmt::escape::path(dir)
             ))
         })?;
-        ui.note(&format!("wrote histories and spectra to {}", dir.display()));
+        ui.note(&format!(
+            "wrote histories and spectra to {}",
+            crate::fmt::escape::path(dir)
+        ));
     }
     Ok(ExitStatus::Pass)
 }

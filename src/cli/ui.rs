@@ -187,9 +187,10 @@ impl Ui {
 
     /// Writes a file and says so on stderr.
     pub fn write_file(&self, path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
-        std::fs::write(path, contents)
-            .map_err(|e| Failure::write(format!("cannot write {}: {e}", path.display())))?;
-        self.note(&format!("wrote {}", path.display()));
+        std::fs::write(path, contents).map_err(|e| {
+            Failure::write(format!("cannot write {}: {e}", fmt::escape::path(path)))
+        })?;
+        self.note(&format!("wrote {}", fmt::escape::path(path)));
         Ok(())
     }
 

@@ -7,6 +7,7 @@ use clap::Args;
 use super::error::code;
 use super::{ExitStatus, Failure, Result, Ui};
 use crate::diag::Problem;
+use crate::fmt::escape;
 use crate::input::{self, FileKind};
 
 /// Long help of the command.
@@ -57,7 +58,10 @@ pub fn run(args: &ValidateArgs, ui: &Ui) -> Result<ExitStatus> {
                 if warned && args.deny_warnings {
                     denied.push(Problem::error(
                         code::DENIED_WARNINGS,
-                        format!("{}: {summary} (denied by --deny-warnings)", path.display()),
+                        format!(
+                            "{}: {summary} (denied by --deny-warnings)",
+                            escape::path(path)
+                        ),
                     ));
                 } else {
                     let note = if warned {
@@ -65,7 +69,8 @@ pub fn run(args: &ValidateArgs, ui: &Ui) -> Result<ExitStatus> {
                     } else {
                         String::new()
                     };
-                    ui.out(format!("ok: {}: valid {kind}{note}\n", path.display()).as_bytes())?;
+                    let shown = escape::path(path);
+                    ui.out(format!("ok: {shown}: valid {kind}{note}\n").as_bytes())?;
                 }
             }
             Err(invalid) => {

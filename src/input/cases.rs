@@ -28,6 +28,7 @@ use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::raw::{Q, RawIrregularity, RawTrain, S};
+use super::validate::text::{self, Text};
 use super::validate::{self, Ctx};
 use crate::diag::{Problem, SourceMap, Span};
 use crate::fmt as tfmt;
@@ -244,7 +245,8 @@ impl InvalidCases {
 
 impl fmt::Display for InvalidCases {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, crate::diag::summary(&self.problems))
+        let path = tfmt::escape::path(&self.path);
+        write!(f, "{path}: {}", crate::diag::summary(&self.problems))
     }
 }
 
@@ -272,7 +274,11 @@ pub fn load_cases(path: &Path, designs: &[Design]) -> Result<LoadedCases, Invali
     let text = std::fs::read_to_string(path).map_err(|e| InvalidCases {
         path: name.clone(),
         problems: vec![
-            Problem::error(code::CASES_IO, format!("cannot read {name}: {e}")).help(
+            Problem::error(
+                code::CASES_IO,
+                format!("cannot read {}: {e}", tfmt::escape::path(&name)),
+            )
+            .help(
                 "check the path; load-case files are YAML starting with \
                  `schema: trackcheck-cases/1` (docs/input-reference.md, \"Load-case files\")",
             ),
@@ -347,7 +353,17 @@ fn validate_cases(ctx: &mut Ctx, raw: &RawCases, file: &str, designs: &[Design])
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| file.to_string())
         });
+    let texts_ok = [
+        match &raw.name {
+            Some(n) => text::check(ctx, n, "name", Text::Line),
+            None => text::file_name(ctx, &name, file, "load-case file"),
+        },
+        raw.description
+            .as_ref()
+            .is_none_or(|d| text::check(ctx, d, "description", Text::Free)),
+    ];
     schema_ok?;
+    texts_ok.iter().all(|&ok| ok).then_some(())?;
     Some(Cases {
         file: file.to_string(),
         name,
@@ -619,6 +635,7 @@ fn cases(
                 );
                 None
             }
+            Some(n) if !text::check(ctx, n, &format!("cases[{i}].name"), Text::Line) => None,
             Some(n) => {
                 if let Some((_, first)) = names.iter().find(|(m, _)| *m == n.value) {
                     ctx.error(

@@ -53,7 +53,7 @@ crate::diag::codes! {
         "a train preset file given where a design is expected";
     IO = "trackcheck::input::io", "the file, or a profile file it names, cannot be read";
     TEXT = "trackcheck::input::text",
-        "an empty design name, or a control character (NUL, BEL, ESC, …) in a name or text field";
+        "an empty design name, or a control character (NUL, BEL, ESC, …) or a character that reorders or hides text (U+202E, U+200B, …) in a name or text field of a design, load-case or rule file";
     INVALID = "trackcheck::input::invalid",
         "the summary of a file with at least one error (the problems follow it)";
 }

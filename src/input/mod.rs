@@ -34,6 +34,7 @@ pub use validate::{ValueProblem, check_value};
 use preset::{Preset, PresetKind};
 use raw::{RawDesign, RawTrainPreset};
 use validate::Ctx;
+pub(crate) use validate::text;
 
 /// Groups of keys of which a design sets only one; when a design sets one, the preset's
 /// alternatives are dropped before merging (`(mapping path, keys)`).
@@ -97,7 +98,12 @@ impl InvalidDesign {
 
 impl fmt::Display for InvalidDesign {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, crate::diag::summary(&self.problems))
+        write!(
+            f,
+            "{}: {}",
+            crate::fmt::escape::path(&self.path),
+            crate::diag::summary(&self.problems)
+        )
     }
 }
 
@@ -119,8 +125,11 @@ fn read(path: &Path) -> Result<String, InvalidDesign> {
     std::fs::read_to_string(path).map_err(|e| InvalidDesign {
         path: path.display().to_string(),
         problems: vec![
-            Problem::error(code::IO, format!("cannot read {}: {e}", path.display()))
-                .help("check the path; design files are YAML (see `trackcheck init --help`)"),
+            Problem::error(
+                code::IO,
+                format!("cannot read {}: {e}", crate::fmt::escape::path(path)),
+            )
+            .help("check the path; design files are YAML (see `trackcheck init --help`)"),
         ],
     })
 }
@@ -307,6 +316,9 @@ fn design_from_tree(
         removed: &r.removed,
         top: top(id),
     };
+    if raw.name.is_none() {
+        text::file_name(&mut ctx, &design_name, name, "design");
+    }
     let design = validate::design(&mut ctx, &raw, design_name);
     let problems = ctx.problems;
     (design, problems, sources)

@@ -14,7 +14,7 @@ mod geometry;
 mod girder;
 mod ranges;
 mod settings;
-mod text;
+pub(crate) mod text;
 mod track;
 mod train;
 

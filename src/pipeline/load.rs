@@ -114,10 +114,11 @@ pub fn load_rules(paths: &[PathBuf]) -> Result<RuleSet, PipelineError> {
     let mut files = Vec::new();
     for p in paths {
         let text = std::fs::read_to_string(p).map_err(|e| PipelineError::ReadRules {
-            path: p.display().to_string(),
+            path: crate::fmt::escape::path(p),
             reason: e.to_string(),
         })?;
-        files.push((p.display().to_string(), text));
+        // A rule file's name is only shown (in diagnostics, reports and rule listings).
+        files.push((crate::fmt::escape::path(p), text));
     }
     spec::load(&files).map_err(PipelineError::InvalidRules)
 }

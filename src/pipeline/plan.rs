@@ -192,7 +192,9 @@ impl Plan {
             {
                 return bad(format!(
                     "design `{}` of {} has the same name as the design of {}",
-                    d.design.name, d.file, first.file
+                    d.design.name,
+                    crate::fmt::escape::path(&d.file),
+                    crate::fmt::escape::path(&first.file)
                 ));
             }
         }

@@ -153,7 +153,8 @@ impl RunOptions<'_> {
             .into_iter()
             .filter_map(|(origin, d)| {
                 self.estimate(d.borrow()).check(limit).err().map(|mut e| {
-                    e.origin = origin;
+                    // The origin names a file: shown as paths are.
+                    e.origin = origin.map(|o| fmt::escape::visible(&o).into_owned());
                     e
                 })
             })
@@ -827,7 +828,11 @@ impl Judged {
             exit_code: gate.exit_code(),
             load_cases: load_cases.as_ref(),
         });
-        report.locate_fixes(&super::load::line_of);
+        // The report shows each file as paths are shown; the lines are read from the file.
+        report.locate_fixes(&|shown, key| {
+            let file = files.iter().find(|f| fmt::escape::path(f) == shown)?;
+            super::load::line_of(file, key)
+        });
         let insertion_loss_figure = match (plan.options.insertion_loss_figure, plan.baseline) {
             (Some(q), Some(b)) => {
                 figures::insertion_loss_figure(&designs, &solutions, b, q, Some(rules))
@@ -917,7 +922,7 @@ pub(crate) fn worst_cases(per_case: &[Evaluation]) -> (Evaluation, Vec<usize>) {
 /// The report's view of the load cases.
 fn report_cases(c: &Cases, o: &CaseOutcome) -> report::LoadCases {
     report::LoadCases {
-        file: c.file.clone(),
+        file: fmt::escape::path(&c.file),
         name: c.name.clone(),
         speeds: c.speeds.clone(),
         irregularities: c.irregularities.iter().map(|i| i.name.clone()).collect(),

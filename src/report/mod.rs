@@ -947,7 +947,12 @@ pub fn build(input: BuildInput<'_>) -> Report {
         baseline: ev.baseline.map(|b| designs[b].name.clone()),
         judge_baseline,
     };
-    let file = |d: usize| files.get(d).cloned().unwrap_or_default();
+    let file = |d: usize| {
+        files
+            .get(d)
+            .map(crate::fmt::escape::path)
+            .unwrap_or_default()
+    };
     let design_rows = design_rows(&r, &file);
     let rule_rows = rule_rows(&r, measured.iter().any(|m| m.count > 1));
     let findings = finding_rows(&r);

@@ -16,6 +16,7 @@ use super::{
     StatisticFrom, code,
 };
 use crate::diag::{Code, Problem, Problems, SourceMap, Span};
+use crate::input::text::{self as input_text, Text};
 use crate::metrics;
 use crate::model::TrackKind;
 use crate::units::{Quantity, dim};
@@ -35,11 +36,9 @@ pub fn json_schema() -> serde_json::Value {
 struct RawFile {
     schema: Option<Spanned<String>>,
     /// Shown by no report yet; read so that it is type-checked.
-    #[serde(rename = "title")]
-    _title: Option<String>,
+    title: Option<Spanned<String>>,
     /// As `title`.
-    #[serde(rename = "description")]
-    _description: Option<String>,
+    description: Option<Spanned<String>>,
     /// The default statistic of the file's rules.
     statistic: Option<Spanned<RawStatistic>>,
     rules: Option<Spanned<Vec<Spanned<RawRule>>>>,
@@ -272,6 +271,19 @@ impl Ctx<'_> {
         self.problems.push(p);
     }
 
+    /// The check of input text (`trackcheck::input::text`, as for design files) on the text at
+    /// the dotted `path`: no control character (line breaks and tabs allowed in free text), no
+    /// character that reorders or hides text. Whether it passed.
+    fn text(&mut self, v: &Spanned<String>, path: &str, kind: Text) -> bool {
+        match input_text::problem(path, &v.value, kind) {
+            Some(p) => {
+                self.err(p.code, p.message, v.span, p.label, Some(p.help));
+                false
+            }
+            None => true,
+        }
+    }
+
     /// Whether the structural pass already reported the entry at `path`.
     fn was_removed(&self, path: &str) -> bool {
         self.removed.iter().any(|p| p == path)
@@ -300,6 +312,14 @@ pub fn parse_file(name: &str, text: &str, taken: &[Rule]) -> Result<Vec<Rule>, P
     };
     if let Some(file) = r.value {
         schema(&mut cx, &file.schema);
+        for (key, v, kind) in [
+            ("title", &file.title, Text::Line),
+            ("description", &file.description, Text::Free),
+        ] {
+            if let Some(v) = v {
+                cx.text(v, key, kind);
+            }
+        }
         if let Some(s) = statistic(&mut cx, &file.statistic, StatisticFrom::File) {
             cx.statistic = s;
         }
@@ -351,7 +371,9 @@ fn rule(cx: &mut Ctx<'_>, raw: Spanned<RawRule>, prefix: &str) -> Option<Rule> {
     let before = cx.problems.len();
     let il = limit::insertion_loss_map(cx, &r, prefix).is_some();
     required_keys(cx, &r, il, at, prefix);
-    rule_id(cx, &r.id);
+    if texts(cx, &r, prefix) {
+        rule_id(cx, &r.id);
+    }
     let metric = metric(cx, &r.metric, il);
     let comparison = comparison(cx, &r.comparison);
     let severity = severity(cx, &r.severity);
@@ -402,6 +424,28 @@ fn rule(cx: &mut Ctx<'_>, raw: Spanned<RawRule>, prefix: &str) -> Option<Rule> {
         help: text(&r.help)?,
         file: cx.file.to_string(),
     })
+}
+
+/// The text fields of a rule by the check of input text ([`Ctx::text`]): one line for the
+/// id, title, document and clause (table cells and headings), free text for the source, notes
+/// and help. Whether the id passed (its kebab-case check follows).
+fn texts(cx: &mut Ctx<'_>, r: &RawRule, prefix: &str) -> bool {
+    let mut id_ok = true;
+    for (key, v, kind) in [
+        ("id", &r.id, Text::Line),
+        ("title", &r.title, Text::Line),
+        ("document", &r.document, Text::Line),
+        ("clause", &r.clause, Text::Line),
+        ("source", &r.source, Text::Free),
+        ("notes", &r.notes, Text::Free),
+        ("help", &r.help, Text::Free),
+    ] {
+        if let Some(v) = v {
+            let ok = cx.text(v, &format!("{prefix}.{key}"), kind);
+            id_ok &= ok || key != "id";
+        }
+    }
+    id_ok
 }
 
 /// The keys every rule has (`metric` except for an insertion-loss limit, `il`).
@@ -587,6 +631,11 @@ fn statistic(
                 );
                 return None;
             };
+            if let Some(r) = &m.reason
+                && !cx.text(r, "statistic.reason", Text::Free)
+            {
+                return None;
+            }
             let confidence = match &m.confidence {
                 None => None,
                 c => Some(confidence(cx, c)?),

@@ -19,6 +19,7 @@ mod cli_errors;
 mod cli_verify;
 mod codes;
 mod compare_paper;
+mod hostile_text;
 mod input;
 mod input_schema;
 mod insertion_loss;

@@ -165,3 +165,68 @@ fn a_failed_write_leaves_nothing() {
     assert_eq!(leftovers(&parent, ""), vec!["file".to_string()]);
     std::fs::remove_dir_all(&parent).unwrap();
 }
+
+/// Text from input files is never markup and a path never carries a control character, in any
+/// format or annex file: design B is named with every Markdown special, and the files have
+/// ESC, BEL and a right-to-left override in their names (paths are not validated, they are
+/// shown escaped). No output holds a control character but line breaks (and tabs, CR where
+/// the format allows them); Markdown shows the name as text, with each special escaped.
+#[test]
+fn hostile_names_and_paths_stay_text_in_every_output() {
+    const NAME: &str = "a|b **bold** <u>u</u> [link](http://x) `code` _em_ ~~del~~ \\| end";
+    let (mut plan, sols) = synthetic_plan(4.2e-3, crate::rules::spec::default_rules());
+    plan.designs[0].file = "p\u{1b}]0;TITLE\u{7},x:y%%.yaml".into();
+    plan.designs[1].file = "q\u{202e}lmay.yaml".into();
+    plan.designs[1].design.name = NAME.into();
+    plan.options.annex_figures = true;
+    let outcome = judge(&plan, sols).unwrap();
+    let clean = |what: &str, text: &str| {
+        let bad: Vec<char> = text
+            .chars()
+            .filter(|&c| crate::fmt::escape::is_hidden(c) && !matches!(c, '\n' | '\t' | '\r'))
+            .collect();
+        assert!(bad.is_empty(), "{what} holds {bad:?}");
+    };
+    use crate::report::Format;
+    for f in [
+        Format::Table,
+        Format::Markdown,
+        Format::Csv,
+        Format::Json,
+        Format::Html,
+        Format::Latex,
+        Format::Junit,
+        Format::Github,
+    ] {
+        let text = String::from_utf8(f.render(&outcome.report).unwrap()).unwrap();
+        clean(&format!("{f:?}"), &text);
+        match f {
+            // JSON escapes the backslash of the shown path once more.
+            Format::Json => assert!(
+                text.contains(r#""p\\u{1b}]0;TITLE\\u{7},x:y%%.yaml""#),
+                "{text}"
+            ),
+            // Design B fails: its annotation names its file, as shown.
+            Format::Github => assert!(text.contains(r"file=q\u{202e}lmay.yaml"), "{text}"),
+            Format::Markdown => {
+                let escaped = r"a\|b \*\*bold\*\* &lt;u&gt;u&lt;/u&gt; \[link\](http://x) \`code\` \_em\_ \~\~del\~\~ \\\| end";
+                assert!(text.contains(escaped), "{text}");
+                assert!(
+                    !text.contains("**bold**") && !text.contains("[link]"),
+                    "{text}"
+                );
+            }
+            _ => {}
+        }
+    }
+    let dir = scratch("hostile");
+    let files = write_dir(&dir, &outcome.annex_input().unwrap(), true).unwrap();
+    for f in &files {
+        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if matches!(ext, "md" | "html" | "tex" | "csv" | "svg") {
+            let text = std::fs::read_to_string(dir.join(f)).unwrap();
+            clean(&f.display().to_string(), &text);
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -59,7 +59,7 @@ crate::diag::codes! {
     NOT_TEXT = "trackcheck::input::not_text",
         "an input file is not UTF-8 text (the first invalid byte is named by offset, line and column)";
     TEXT = "trackcheck::input::text",
-        "an empty design name, or a control character (NUL, BEL, ESC, …) in a name or text field";
+        "an empty design name, or a control character (NUL, BEL, ESC, …) or a character that reorders or hides text (U+202E, U+200B, …) in a name or text field of a design, load-case or rule file";
     INVALID = "trackcheck::input::invalid",
         "the summary of a file with at least one error (the problems follow it)";
 }

@@ -36,6 +36,7 @@ pub use validate::{ValueProblem, check_value};
 use preset::{Preset, PresetKind};
 use raw::{RawDesign, RawTrainPreset};
 use validate::Ctx;
+pub(crate) use validate::text;
 
 /// Groups of keys of which a design sets only one; when a design sets one, the preset's
 /// alternatives are dropped before merging (`(mapping path, keys)`).
@@ -99,7 +100,12 @@ impl InvalidDesign {
 
 impl fmt::Display for InvalidDesign {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, crate::diag::summary(&self.problems))
+        write!(
+            f,
+            "{}: {}",
+            crate::fmt::escape::path(&self.path),
+            crate::diag::summary(&self.problems)
+        )
     }
 }
 
@@ -118,7 +124,7 @@ impl Diagnostic for InvalidDesign {
 }
 
 fn read(path: &Path) -> Result<String, InvalidDesign> {
-    let shown = path.display().to_string();
+    let shown = crate::fmt::escape::path(path);
     read_input(path, InputKind::Design).map_err(|e| InvalidDesign {
         problems: vec![e.problem(
             code::IO,
@@ -312,6 +318,9 @@ fn design_from_tree(
         removed: &r.removed,
         top: top(id),
     };
+    if raw.name.is_none() {
+        text::file_name(&mut ctx, &design_name, name, "design");
+    }
     let design = validate::design(&mut ctx, &raw, design_name);
     let problems = ctx.problems;
     (design, problems, sources)

@@ -113,7 +113,7 @@ pub fn load_rules(paths: &[PathBuf]) -> Result<RuleSet, PipelineError> {
     }
     let mut files = Vec::new();
     for p in paths {
-        let shown = p.display().to_string();
+        let shown = crate::fmt::escape::path(p);
         let kind = InputKind::Rules;
         let text = read_input(p, kind).map_err(|e| match e {
             ReadError::Io(e) => PipelineError::ReadRules {
@@ -130,7 +130,8 @@ pub fn load_rules(paths: &[PathBuf]) -> Result<RuleSet, PipelineError> {
                 )],
             }),
         })?;
-        files.push((p.display().to_string(), text));
+        // A rule file's name is only shown (in diagnostics, reports and rule listings).
+        files.push((crate::fmt::escape::path(p), text));
     }
     spec::load(&files).map_err(PipelineError::InvalidRules)
 }

@@ -284,8 +284,8 @@ fn study_arguments_pass_the_same_validation() {
         ),
         (
             &["sweep", "presets/rpfs.yaml", "--speed", "1e9"],
-            "trackcheck::solve::too_large",
-            "presets/rpfs.yaml at ",
+            "trackcheck::cli::speed",
+            "out of range",
         ),
     ];
     for (args, code, want) in cases {

@@ -39,6 +39,68 @@ impl MemoryArgs {
     }
 }
 
+/// The limit on the solves of a run (`check`, `compare`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct SolvesArgs {
+    /// Refuse (exit 2), before solving anything, a run that takes more than N solves, counting
+    /// each design under each load case and each irregularity realisation (a `--cases` file of
+    /// 14 speeds and a case of 20 realisations and one sine on three designs takes
+    /// 14 × 21 × 3 = 882). Default: 5000.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub max_solves: Option<String>,
+}
+
+impl SolvesArgs {
+    /// The limit (`None`: the default, `pipeline::DEFAULT_MAX_SOLVES`).
+    ///
+    /// # Errors
+    /// `trackcheck::cli::max_solves`, pointing at the value, when N is not a whole number ≥ 1.
+    pub fn limit(&self) -> Result<Option<u64>> {
+        let Some(text) = &self.max_solves else {
+            return Ok(None);
+        };
+        parse_solves(text).map(Some).map_err(|e| {
+            Failure::arg_at(
+                code::MAX_SOLVES,
+                At::Option("--max-solves"),
+                format!("--max-solves: {}", e.reason),
+                e.label,
+                Some("write a whole number of solves ≥ 1, for example 20000".to_string()),
+            )
+        })
+    }
+}
+
+/// Parses a solve count: a whole number ≥ 1 (`20000`, `2e4`, `20_000`).
+///
+/// # Errors
+/// [`SizeError`] saying what is wrong.
+pub fn parse_solves(text: &str) -> std::result::Result<u64, SizeError> {
+    let t = text.trim().replace('_', "");
+    let v: f64 = t.parse().map_err(|_| {
+        size_error(
+            format!("expected a whole number, got `{}`", text.trim()),
+            "not a number",
+        )
+    })?;
+    if !v.is_finite() || v >= u64::MAX as f64 {
+        return Err(size_error(
+            format!("`{}` is too large", text.trim()),
+            "too large",
+        ));
+    }
+    if v < 1.0 || v.fract() != 0.0 {
+        return Err(size_error(
+            format!(
+                "the limit must be a whole number ≥ 1, got `{}`",
+                text.trim()
+            ),
+            "not a whole number ≥ 1",
+        ));
+    }
+    Ok(v as u64)
+}
+
 /// Why a `--max-memory` value is not a size.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SizeError {
@@ -144,6 +206,25 @@ mod tests {
         assert_eq!(parse_size("1e9").unwrap(), 1_000_000_000);
         assert_eq!(parse_size(" 100 kB ").unwrap(), 100_000);
         assert!(parse_size("1EiB").is_err());
+    }
+
+    /// Solve counts: whole numbers ≥ 1 only.
+    #[test]
+    fn solve_counts_parse() {
+        assert_eq!(parse_solves("20000").unwrap(), 20_000);
+        assert_eq!(parse_solves("2e4").unwrap(), 20_000);
+        assert_eq!(parse_solves(" 20_000 ").unwrap(), 20_000);
+        for (bad, label) in [
+            ("", "not a number"),
+            ("many", "not a number"),
+            ("0", "not a whole number ≥ 1"),
+            ("-5", "not a whole number ≥ 1"),
+            ("1.5", "not a whole number ≥ 1"),
+            ("1e30", "too large"),
+            ("inf", "too large"),
+        ] {
+            assert_eq!(parse_solves(bad).expect_err(bad).label, label, "{bad}");
+        }
     }
 
     /// Every bad size is an error that says what is wrong.

@@ -55,6 +55,7 @@ pub struct CheckArgs {
 /// Runs `trackcheck check`.
 pub fn run(args: &CheckArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.report.memory.limit()?;
+    let max_solves = args.report.solves.limit()?;
     let rules = pipeline::load_rules(&args.report.rules)?;
     let mut files = vec![args.design.clone()];
     files.extend(args.baseline.clone());
@@ -70,6 +71,6 @@ pub fn run(args: &CheckArgs, ui: &Ui) -> Result<ExitStatus> {
     plan.options = args.report.plan_options();
     plan.options.baseline_choice = choice;
     args.report.load_cases(&mut plan, ui)?;
-    let outcome = ui.with_limits(limit, |o| pipeline::run(&plan, o))?;
+    let outcome = ui.with_run_limits(limit, max_solves, |o| pipeline::run(&plan, o))?;
     super::emit::outcome(ui, &outcome, &args.report)
 }

@@ -120,6 +120,7 @@ fn baseline(name: &str, designs: &[PlannedDesign]) -> Result<usize> {
 /// Runs `trackcheck compare`.
 pub fn run(args: &CompareArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.report.memory.limit()?;
+    let max_solves = args.report.solves.limit()?;
     let rules = pipeline::load_rules(&args.report.rules)?;
     let quantity = figure_quantity(args, &rules)?;
     let loaded = pipeline::load_designs(&args.designs)?;
@@ -139,7 +140,7 @@ pub fn run(args: &CompareArgs, ui: &Ui) -> Result<ExitStatus> {
     plan.options.baseline_choice = choice;
     plan.options.insertion_loss_figure = args.figure.as_ref().map(|_| quantity);
     args.report.load_cases(&mut plan, ui)?;
-    let outcome = ui.with_limits(limit, |o| pipeline::run(&plan, o))?;
+    let outcome = ui.with_run_limits(limit, max_solves, |o| pipeline::run(&plan, o))?;
     if let Some(path) = &args.figure {
         match &outcome.insertion_loss_figure {
             Some(fig) => ui.write_file(path, fig.svg())?,

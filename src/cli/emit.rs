@@ -69,6 +69,10 @@ pub struct ReportArgs {
     #[command(flatten)]
     pub memory: super::MemoryArgs,
 
+    /// Solve limit (the whole run is checked before the first solve).
+    #[command(flatten)]
+    pub solves: super::SolvesArgs,
+
     /// Solve every design under the load cases of FILE (`schema: trackcheck-cases/1`: speeds,
     /// irregularity cases, optionally a train) instead of its own speed and irregularity; each
     /// rule is judged on its worst case, which the report names (docs/input-reference.md,

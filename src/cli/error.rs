@@ -176,6 +176,8 @@ pub(crate) mod code {
             "`validate --deny-warnings`: a file has warnings";
         MAX_MEMORY = "trackcheck::cli::max_memory",
             "`--max-memory` is not a size such as `512MiB`, `1GiB` or `2GB`";
+        MAX_SOLVES = "trackcheck::cli::max_solves",
+            "`--max-solves` is not a whole number ≥ 1";
         SOLVE_FAILED = "trackcheck::cli::solve_failed",
             "a solve of `sweep` or `tune` failed; the solver's diagnostic follows";
     }

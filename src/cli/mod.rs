@@ -30,7 +30,7 @@ pub mod validate;
 pub mod verify;
 
 pub use crate::pipeline::ExitStatus;
-pub use budget::MemoryArgs;
+pub use budget::{MemoryArgs, SolvesArgs};
 pub use emit::ReportArgs;
 pub use error::{CODES, Failure, Result};
 pub use ui::Ui;

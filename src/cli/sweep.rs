@@ -97,6 +97,19 @@ pub fn run(args: &SweepArgs, ui: &Ui) -> Result<ExitStatus> {
             Some(format!("{hint}`trackcheck rules --metrics` lists them")),
         ));
     }
+    // The same rule as a load-case file's `speeds:` list.
+    if let Some(p) = speeds
+        .windows(2)
+        .find_map(|w| crate::input::speed_order(w[0], w[1]))
+    {
+        return Err(Failure::arg_at(
+            code::SPEED,
+            At::Option("--speed"),
+            format!("--speed: {}", p.message),
+            &p.label,
+            Some(p.help),
+        ));
+    }
     let rules = pipeline::load_rules(&args.rules)?;
     super::study::check_values(
         ui,

@@ -324,6 +324,16 @@ impl Ui {
         max_memory: Option<u64>,
         f: impl FnOnce(&RunOptions<'_>) -> T,
     ) -> T {
+        self.with_run_limits(max_memory, None, f)
+    }
+
+    /// [`Ui::with_limits`] with a limit on the solves of the run too (`--max-solves`).
+    pub fn with_run_limits<T>(
+        &self,
+        max_memory: Option<u64>,
+        max_solves: Option<u64>,
+        f: impl FnOnce(&RunOptions<'_>) -> T,
+    ) -> T {
         let progress = |e: &Event<'_>| self.progress(e);
         let failed = &self.stderr_failed;
         let timing = move |e: &SolveEvent<'_>| write_stderr(failed, &timing_line(e));
@@ -331,6 +341,7 @@ impl Ui {
             progress: Some(&progress),
             threads: None,
             max_memory,
+            max_solves,
             solver_events: std::env::var_os("TRACKCHECK_TIMING")
                 .is_some()
                 .then_some(&timing as &(dyn Fn(&SolveEvent<'_>) + Sync)),

@@ -137,7 +137,12 @@ pub fn frequency(hz: f64) -> String {
 
 /// A speed given in m/s, shown in km/h: `120 km/h`.
 pub fn speed(m_per_s: f64) -> String {
-    format!("{} km/h", number(m_per_s * 3.6))
+    let kmh = m_per_s * 3.6;
+    if kmh != 0.0 && kmh.is_finite() && !(1e-3..1e7).contains(&kmh.abs()) {
+        // An absurd speed in a diagnostic: short, not 309 digits or `0`.
+        return format!("{} km/h", significant(kmh, 3));
+    }
+    format!("{} km/h", number(kmh))
 }
 
 /// A fixed number of decimals, with no negative zero.

@@ -66,6 +66,10 @@ pub const MAX_SPEEDS: usize = 200;
 /// Most irregularity cases a load-case file may name.
 pub const MAX_CASES: usize = 50;
 
+/// Most harmonics (orders × realisations, over every case and design) a load-case file may
+/// realise: about 96 MB, checked before any is generated.
+pub const MAX_FILE_HARMONICS: u64 = 4 * super::irregularity::MAX_REALISED_HARMONICS;
+
 /// Relative tolerance with which a speed range's step must reach `to`.
 const STEP_TOLERANCE: f64 = 1e-6;
 
@@ -199,7 +203,9 @@ impl Cases {
     pub fn apply(&self, design: &Design, d: usize, k: usize) -> Design {
         let n = self.irregularities.len();
         let (s, c) = (k / n, k % n);
-        let mut out = design.clone();
+        // Not `design.clone()`: its own realisations are replaced, so they are not copied.
+        let none = crate::solve::Load::of_cases(&Irregularity::default(), &[]);
+        let mut out = crate::solve::skeleton(design, &none);
         if let Some(t) = &self.train {
             out.train = t.clone();
         }
@@ -208,6 +214,19 @@ impl Cases {
         out.irregularity = case.irregularity.clone();
         out.realisations = case.realisations.clone();
         out
+    }
+
+    /// The counts of the irregularity cases of load case `k` on design `d`, for the cost
+    /// model (without copying them).
+    pub fn load(&self, d: usize, k: usize) -> crate::solve::Load {
+        let case = &self.irregularities[k % self.irregularities.len()].per_design[d];
+        match &case.realisations {
+            Some(r) => crate::solve::Load::of_cases(&case.irregularity, &r.cases),
+            None => crate::solve::Load::of_cases(
+                &case.irregularity,
+                std::slice::from_ref(&case.irregularity),
+            ),
+        }
     }
 
     /// The speed (m/s) and irregularity case name of load case `k`.
@@ -300,6 +319,23 @@ pub fn load_cases_str(
         }
     };
     let tree = yaml::parse_tree(&sources, id).map_err(|p| fail(vec![p]))?;
+    if !matches!(tree.kind, yaml::NodeKind::Map(_) | yaml::NodeKind::Null) {
+        let what = match tree.kind {
+            yaml::NodeKind::Seq(_) => "a list",
+            _ => "a single value",
+        };
+        return Err(fail(vec![
+            Problem::error(
+                yaml::code::WRONG_TYPE,
+                format!("a load-case file is a mapping of keys, not {what}"),
+            )
+            .at(&sources, tree.span, format!("{what} at the top level"))
+            .help(format!(
+                "start the file with `schema: {SCHEMA}` and give `speeds:` and `cases:` as keys \
+                 (docs/input-reference.md, \"Load-case files\")"
+            )),
+        ]));
+    }
     let r = yaml::from_tree::<RawCases>(tree, &sources);
     let Some(raw) = r.value else {
         return Err(fail(r.problems));
@@ -432,6 +468,11 @@ fn speeds(ctx: &mut Ctx, raw: &S<RawSpeeds>) -> Option<(Vec<f64>, Span)> {
 }
 
 fn speed_list(ctx: &mut Ctx, list: &[Spanned<Quantity<dim::Speed>>], at: Span) -> Option<Vec<f64>> {
+    // Speeds the structural pass removed (a wrong unit) were reported there.
+    let removed = ctx.removed.iter().any(|r| r.starts_with("speeds["));
+    if list.is_empty() && removed {
+        return None;
+    }
     if list.is_empty() {
         ctx.error(
             code::CASES_SPEEDS,
@@ -445,18 +486,12 @@ fn speed_list(ctx: &mut Ctx, list: &[Spanned<Quantity<dim::Speed>>], at: Span) -
     let mut out = Vec::with_capacity(list.len());
     let mut ok = true;
     for (i, q) in list.iter().enumerate() {
-        match ctx.check_pos(q, &format!("speeds[{i}]")) {
+        match speed_value(ctx, q, &format!("speeds[{i}]")) {
             Some(c) => {
                 if let Some(&prev) = out.last()
-                    && c <= prev
+                    && let Some(e) = crate::input::speed_order(prev, c)
                 {
-                    ctx.error(
-                        code::CASES_SPEEDS,
-                        "the speeds are not increasing".into(),
-                        q.span,
-                        format!("{} after {}", tfmt::speed(c), tfmt::speed(prev)),
-                        Some("list the speeds from the slowest to the fastest, each once".into()),
-                    );
+                    ctx.error(code::CASES_SPEEDS, e.message, q.span, e.label, Some(e.help));
                     ok = false;
                 }
                 out.push(c);
@@ -464,17 +499,29 @@ fn speed_list(ctx: &mut Ctx, list: &[Spanned<Quantity<dim::Speed>>], at: Span) -
             None => ok = false,
         }
     }
-    ok.then_some(out)
+    (ok && !removed).then_some(out)
+}
+
+/// A speed of the file, checked as a design's `train.speed` is (positive, in the hard range,
+/// a warning outside the usual range), every problem naming `path`.
+fn speed_value(ctx: &mut Ctx, q: &Spanned<Quantity<dim::Speed>>, path: &str) -> Option<f64> {
+    let mut ok = true;
+    for p in crate::input::check_value_as(path, "train.speed", crate::units::Dim::SPEED, q.value.si)
+    {
+        ok &= p.warning;
+        ctx.report(p, q.span);
+    }
+    ok.then_some(q.value.si)
 }
 
 fn speed_range(ctx: &mut Ctx, r: &RawRange, at: Span) -> Option<Vec<f64>> {
     let what = "a speed, for example `40 km/h`";
     let from = ctx
         .req(&r.from, "speeds.from", at, what)
-        .and_then(|q| ctx.check_pos(q, "speeds.from"));
+        .and_then(|q| speed_value(ctx, q, "speeds.from"));
     let to = ctx
         .req(&r.to, "speeds.to", at, what)
-        .and_then(|q| ctx.check_pos(q, "speeds.to"));
+        .and_then(|q| speed_value(ctx, q, "speeds.to"));
     let step = ctx
         .req(&r.step, "speeds.step", at, what)
         .and_then(|q| ctx.check_pos(q, "speeds.step"));
@@ -538,6 +585,7 @@ fn speed_range(ctx: &mut Ctx, r: &RawRange, at: Span) -> Option<Vec<f64>> {
 /// The train, a design's `train:` section without `speed` (validated with `first` as its speed;
 /// each load case sets its own).
 fn train(ctx: &mut Ctx, t: &Spanned<RawTrain>, first: Option<f64>) -> Option<Train> {
+    let has_speed = t.value.speed.is_some();
     if let Some(sp) = &t.value.speed {
         ctx.error(
             code::CASES_TRAIN_SPEED,
@@ -546,17 +594,24 @@ fn train(ctx: &mut Ctx, t: &Spanned<RawTrain>, first: Option<f64>) -> Option<Tra
             "the speeds come from `speeds:`".into(),
             Some("remove `speed:` here and list the speeds under `speeds:`".into()),
         );
-        return None;
     }
-    let first = first?;
+    // The rest of the train is validated either way (at the first speed, or at a reference
+    // speed when the speeds are invalid), so that every problem of it is reported.
     let mut with_speed = t.clone();
     with_speed.value.speed = Some(Spanned {
-        value: Quantity::new(first),
+        value: Quantity::new(first.unwrap_or(REFERENCE_SPEED)),
         span: t.span,
         key: None,
     });
-    validate::train_section(ctx, &Some(with_speed))
+    let train = validate::train_section(ctx, &Some(with_speed));
+    if has_speed || first.is_none() {
+        return None;
+    }
+    train
 }
+
+/// The speed a load-case file's train is validated at when `speeds:` is invalid, m/s.
+const REFERENCE_SPEED: f64 = 120.0 / 3.6;
 
 /// Every irregularity case, validated on every design's cell (at the highest speed, for the
 /// speed-dependent checks).
@@ -583,16 +638,33 @@ fn cases(
         }
         return None;
     };
-    if list.value.is_empty() || list.value.len() > MAX_CASES {
+    // Cases the structural pass removed (not a mapping, an unknown key) were reported there.
+    let removed = ctx.removed.iter().any(|r| r.starts_with("cases["));
+    if list.value.is_empty() {
+        if !removed {
+            ctx.error(
+                code::CASES_NAME,
+                "no irregularity cases".into(),
+                list.key_or_value(),
+                "an empty list".into(),
+                Some("add `- {name: sine, irregularity: {sine: {amplitude: 50 um, wavelength: 0.552 m}}}`".into()),
+            );
+        }
+        return None;
+    }
+    if list.value.len() > MAX_CASES {
         ctx.error(
             code::CASES_NAME,
             format!(
-                "{} irregularity cases; give 1 to {MAX_CASES}",
+                "{} irregularity cases, more than the {MAX_CASES} a load-case file may name",
                 list.value.len()
             ),
             list.key_or_value(),
-            "no case".into(),
-            Some("add `- {name: sine, irregularity: {sine: {amplitude: 50 um, wavelength: 0.552 m}}}`".into()),
+            format!("{} cases", list.value.len()),
+            Some(format!(
+                "keep at most {MAX_CASES}: every case is solved at every speed on every design; \
+                 split the study into several load-case files"
+            )),
         );
         return None;
     }
@@ -600,6 +672,8 @@ fn cases(
     let mut out = Vec::new();
     let mut ok = true;
     let mut names: Vec<(String, Span)> = Vec::new();
+    // Harmonics realised so far, over every case and design.
+    let mut realised = 0u64;
     for (i, case) in list.value.iter().enumerate() {
         let at = case.span;
         let name = ctx.req(
@@ -646,30 +720,96 @@ fn cases(
             at,
             "an `irregularity:` section as in a design file (`sine`, `harmonics`, …)",
         );
-        let per_design = irr.and_then(|irr| per_design(ctx, irr, designs, top_speed));
+        let per_design = irr.and_then(|irr| {
+            // The realisations of every case on every design are bounded before any is
+            // generated (each section alone by its own validation).
+            let planned: Vec<u64> = designs
+                .iter()
+                .map(|d| super::irregularity::realised_harmonics(&irr.value, d.span))
+                .collect();
+            let each_fits = planned
+                .iter()
+                .all(|&h| h <= super::irregularity::MAX_REALISED_HARMONICS);
+            let total: u64 = planned.iter().sum();
+            if each_fits && realised.saturating_add(total) > MAX_FILE_HARMONICS {
+                over_budget(ctx, case, i, (realised, total));
+                // Its other problems, on one realisation.
+                let mut one = irr.clone();
+                if let Some(sp) = one.value.spectrum.as_mut() {
+                    sp.value.realisations = None;
+                }
+                per_design(ctx, &one, i, designs, top_speed);
+                return None;
+            }
+            realised = realised.saturating_add(total);
+            per_design(ctx, irr, i, designs, top_speed)
+        });
         match (name, per_design) {
             (Some(name), Some(per_design)) => out.push(IrregularityCase { name, per_design }),
             _ => ok = false,
         }
     }
-    ok.then_some(out)
+    (ok && !removed).then_some(out)
 }
 
-/// One case's irregularity on each design's cell, by the design files' validation. A problem
-/// every design has is reported once; one that only some have names them.
+/// Reports case `i` as realising more harmonics than a load-case file may (`(before, its)`:
+/// the harmonics of the cases before it and its own, over every design).
+fn over_budget(ctx: &mut Ctx, case: &Spanned<RawCase>, i: usize, (before, its): (u64, u64)) {
+    let spectrum = case
+        .value
+        .irregularity
+        .as_ref()
+        .and_then(|irr| irr.value.spectrum.as_ref());
+    let at = spectrum
+        .and_then(|sp| sp.value.realisations.as_ref().map(|q| q.span))
+        .or(spectrum.map(|sp| sp.key_or_value()))
+        .unwrap_or(case.span);
+    let name = case
+        .value
+        .name
+        .as_ref()
+        .map_or(format!("cases[{i}]"), |n| format!("case `{}`", n.value));
+    ctx.error(
+        crate::input::code::TOO_LARGE,
+        format!(
+            "{name} realises {its} harmonics (orders × realisations over the designs), \
+             {before} before it: more than the {MAX_FILE_HARMONICS} a load-case file may \
+             realise"
+        ),
+        at,
+        format!("{its} harmonics"),
+        Some(
+            "ask for fewer realisations (the statistics of 20 to 100 are usually stable to a few \
+             per cent), narrow the bands, or split the cases over several load-case files"
+                .into(),
+        ),
+    );
+}
+
+/// One case's irregularity (case `i`) on each design's cell, by the design files' validation.
+/// A problem every design has is reported once; one that only some have names them.
 fn per_design(
     ctx: &mut Ctx,
     irr: &Spanned<RawIrregularity>,
+    i: usize,
     designs: &[Design],
     speed: Option<f64>,
 ) -> Option<Vec<CaseIrregularity>> {
+    // The section's validation knows its paths from `irregularity`; the structural pass
+    // removed them under `cases[i].`.
+    let prefix = format!("cases[{i}].");
+    let removed: Vec<String> = ctx
+        .removed
+        .iter()
+        .filter_map(|r| r.strip_prefix(&prefix).map(str::to_string))
+        .collect();
     let mut results = Vec::with_capacity(designs.len());
     let mut problems: Vec<Vec<Problem>> = Vec::with_capacity(designs.len());
     for d in designs {
         let mut sub = Ctx {
             sources: ctx.sources,
             problems: Vec::new(),
-            removed: ctx.removed,
+            removed: &removed,
             top: ctx.top,
         };
         let r = validate::irregularity_on_cell(&mut sub, irr, d, speed);

@@ -36,6 +36,8 @@ crate::diag::codes! {
     SOLVER = "trackcheck::input::solver", "a solver setting outside its range";
     IMPLAUSIBLE = "trackcheck::input::implausible",
         "warning: a value outside the range the literature gives for it (the range and its source are cited)";
+    SPEED_RANGE = "trackcheck::input::speed_range",
+        "a train speed outside 0.1 to 1000 km/h (`train.speed`, a load-case file's `speeds`; `sweep --speed` and `tune --vary train.speed` report it as `trackcheck::cli::speed` and `trackcheck::cli::vary`)";
     TOO_LARGE = "trackcheck::input::too_large",
         "more than 10 000 fasteners per cell, more than 400 wheels, or more than 1000 realisations";
     CONFLICT = "trackcheck::input::conflict", "two keys that exclude each other";

@@ -24,6 +24,11 @@ use super::validate::{Cell, Ctx, GEOMETRY_TOLERANCE};
 /// Most realisations a spectrum may ask for (a bound on solve time and memory).
 pub const MAX_REALISATIONS: usize = 1000;
 
+/// Most harmonics (orders × realisations) one spectrum may realise on a cell, checked before
+/// any is generated: 10⁶ harmonics are 24 MB (a band of 30 orders with 1000 realisations is
+/// 30 000; the bound is reached only by bands reaching down to millimetre wavelengths).
+pub const MAX_REALISED_HARMONICS: u64 = 1_000_000;
+
 /// The validated section: the irregularity the single-case path solves and, for a spectrum or
 /// a profile, all realisations (the first of which is `irregularity`).
 #[derive(Debug, Clone, Default)]
@@ -174,6 +179,33 @@ pub(super) fn forms(
         return profile(ctx, p, cell, cutoff);
     }
     Some(Section::default())
+}
+
+/// The harmonics a spectrum `irr` would realise on a cell of `length` m (orders ×
+/// realisations), from the values as written; 0 for any other form, or when the band or the
+/// count is invalid (its validation reports that).
+pub(crate) fn realised_harmonics(irr: &RawIrregularity, length: f64) -> u64 {
+    let Some(sp) = &irr.spectrum else {
+        return 0;
+    };
+    let band = sp.value.band.as_ref().and_then(|b| {
+        let from = b.value.from.as_ref()?.value.si;
+        let to = b.value.to.as_ref()?.value.si;
+        (from > 0.0 && to > from).then_some(Band {
+            shortest: from,
+            longest: to,
+        })
+    });
+    let Some(Ok(orders)) = band.map(|b| realise::orders(length, b)) else {
+        return 0;
+    };
+    let n = sp
+        .value
+        .realisations
+        .as_ref()
+        .map_or(1, |q| u64::try_from(q.value.0).unwrap_or(0))
+        .min(MAX_REALISATIONS as u64);
+    (u64::from(orders.end() - orders.start()) + 1).saturating_mul(n)
 }
 
 /// The solver's frequency cut-off and the train speed.
@@ -699,6 +731,40 @@ fn spectrum(
         }
         (Some(sb), Some(_)) => band(ctx, sb, "irregularity.spectrum.std-band").map(Some),
     };
+    // Bounded before anything is generated: the realisations are orders × realisations
+    // harmonics, copied into every design solved under them.
+    if let (Some(b), Some(orders), Some(n)) = (&b, &orders, realisations) {
+        let count = u64::from(orders.end() - orders.start()) + 1;
+        let total = count.saturating_mul(n as u64);
+        if total > MAX_REALISED_HARMONICS {
+            let most = (MAX_REALISED_HARMONICS / count).max(1);
+            // The shortest wavelength at which `n` realisations fit.
+            let fit_orders = (MAX_REALISED_HARMONICS / n as u64).max(1);
+            let shortest = 1.005 * cell.length / (*orders.start() as f64 + fit_orders as f64 - 1.0);
+            let at = v.realisations.as_ref().map_or(b.from, |q| q.span);
+            ctx.error(
+                code::TOO_LARGE,
+                format!(
+                    "`irregularity.spectrum` realises {count} orders × {n} realisations = {total} \
+                     harmonics on the {} of {} m, more than {MAX_REALISED_HARMONICS}",
+                    cell.what,
+                    fmt::echo(cell.length)
+                ),
+                at,
+                format!("{n} realisations of {count} orders"),
+                Some(format!(
+                    "ask for at most {most} realisations of this band, or start the band at {} m \
+                     or longer for {n} (every realisation is solved; the statistics of 20 to 100 \
+                     realisations are usually stable to a few per cent)",
+                    fmt::significant(shortest, 3)
+                )),
+            );
+            if v.realisations.is_some() {
+                ctx.also_last(b.from, format!("{count} orders from here to `to`"));
+            }
+            return None;
+        }
+    }
     let (psd, b, orders, realisations, seed, std, std_band) =
         (psd?, b?, orders?, realisations?, seed?, std?, std_band?);
     let target_std = std.map(|std| TargetStd {

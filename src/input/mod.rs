@@ -29,7 +29,7 @@ use crate::yaml::{self, Node, NodeKind};
 
 pub use code::CODES;
 pub use validate::GEOMETRY_TOLERANCE;
-pub use validate::{ValueProblem, check_value};
+pub use validate::{ValueProblem, check_value, check_value_as, speed_order};
 
 use preset::{Preset, PresetKind};
 use raw::{RawDesign, RawTrainPreset};

@@ -26,7 +26,7 @@ use super::irregularity;
 use super::raw::*;
 
 pub(crate) use ctx::{Ctx, Range};
-pub use ctx::{ValueProblem, check_value};
+pub use ctx::{ValueProblem, check_value, check_value_as, speed_order};
 pub(crate) use train::{Layout, consist, wheel_list};
 
 /// Relative tolerance of the geometric checks (tiling, slab in its bay, supports on their

@@ -78,6 +78,28 @@ pub enum PipelineError {
     #[diagnostic(code(trackcheck::pipeline::too_large))]
     TooLarge(#[related] Vec<TooLarge>),
 
+    /// Load cases of a load-case file that cannot be run within the limits: over the solve
+    /// limit, or too large to solve within the memory limit (each problem points into the
+    /// file).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    CasesRefused(Problems),
+
+    /// A run of designs of their own load case with more solves than the limit.
+    #[error(
+        "the run takes {solves} solves (designs × irregularity realisations), more than the limit of {limit}"
+    )]
+    #[diagnostic(
+        code(trackcheck::pipeline::too_many_solves),
+        help("solve fewer designs or realisations, or allow more with --max-solves N")
+    )]
+    TooManySolves {
+        /// Solves the run takes.
+        solves: u64,
+        /// The limit.
+        limit: u64,
+    },
+
     /// A metric that cannot be computed as a finite number.
     #[error("metric `{metric}` of design `{design}` cannot be computed: it is {value}")]
     #[diagnostic(
@@ -139,6 +161,9 @@ impl PipelineError {
                 .chain(files.into_iter().map(miette::Report::new))
                 .collect(),
             PipelineError::InvalidCases(file) => vec![miette::Report::new(*file)],
+            PipelineError::CasesRefused(p) => {
+                p.problems.into_iter().map(miette::Report::new).collect()
+            }
             PipelineError::Solve(failures) => {
                 failures.into_iter().map(miette::Report::new).collect()
             }

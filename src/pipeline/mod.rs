@@ -15,6 +15,7 @@
 //!
 //! See docs/architecture.md for the data flow and where new pieces go.
 
+mod budget;
 mod error;
 mod load;
 mod plan;
@@ -22,6 +23,7 @@ mod replace;
 mod run;
 mod verify;
 
+pub use budget::DEFAULT_MAX_SOLVES;
 pub use error::{PipelineError, SolveFailure};
 pub use load::{Loaded, line_of, load_cases, load_designs, load_rules};
 pub use plan::{LoadCase, Plan, PlanOptions, PlannedDesign};
@@ -87,6 +89,10 @@ pub mod code {
             "a plan does not hold together (no designs, a baseline or rule that does not exist)";
         TOO_LARGE = "trackcheck::pipeline::too_large",
             "designs of a run are too large to solve within the memory limit; each design's diagnostic follows";
+        CASES_TOO_LARGE = "trackcheck::pipeline::cases_too_large",
+            "load cases of a `--cases` file too large to solve within the memory limit: one diagnostic per design and driving setting, naming the file, the worst case and speed and pointing at the value to change";
+        TOO_MANY_SOLVES = "trackcheck::pipeline::too_many_solves",
+            "a run takes more solves (designs × load cases × irregularity realisations) than `--max-solves` allows";
         THREADS = "trackcheck::pipeline::threads",
             "the thread pool for the solves cannot be created";
         VERIFY_SETTINGS = "trackcheck::pipeline::verify_settings",

@@ -53,6 +53,37 @@ impl LoadCase {
             .collect()
     }
 
+    /// Design `d` of the plan under load case `k`.
+    pub fn design_of(&self, plan: &Plan, d: usize, k: usize) -> Design {
+        let pd = &plan.designs[d];
+        match self {
+            LoadCase::OwnTrain => pd.design.clone(),
+            LoadCase::Cases(c) => c.apply(&pd.design, d, k),
+        }
+    }
+
+    /// Design `d` of the plan under load case `k` as the cost model and the planning of a run
+    /// see it, without copying its realisations: a [`crate::solve::skeleton`] with the load
+    /// case's train and speed, and the counts of its irregularity cases.
+    pub fn light_of(&self, plan: &Plan, d: usize, k: usize) -> (Design, crate::solve::Load) {
+        let pd = &plan.designs[d].design;
+        match self {
+            LoadCase::OwnTrain => {
+                let load = crate::solve::Load::of(pd);
+                (crate::solve::skeleton(pd, &load), load)
+            }
+            LoadCase::Cases(c) => {
+                let load = c.load(d, k);
+                let mut out = crate::solve::skeleton(pd, &load);
+                if let Some(t) = &c.train {
+                    out.train = t.clone();
+                }
+                out.train.speed = c.label(k).0;
+                (out, load)
+            }
+        }
+    }
+
     /// The plan's designs under load case `k`, plan order.
     pub fn designs_of_case(&self, plan: &Plan, k: usize) -> Vec<Design> {
         match self {

@@ -104,6 +104,10 @@ pub struct RunOptions<'a> {
     /// solves, passage; [`solve::SolveEvent`]), from the thread the solve runs on (a worker
     /// of the pool when `threads` is set), hence `Sync`. `None`: no solver events.
     pub solver_events: Option<&'a (dyn Fn(&solve::SolveEvent<'_>) + Sync)>,
+    /// Most solves a run may take, counting every design under every load case and every
+    /// irregularity realisation (`--max-solves`; `None`: [`super::DEFAULT_MAX_SOLVES`]). A run
+    /// over the limit is refused before anything is solved.
+    pub max_solves: Option<u64>,
 }
 
 impl std::fmt::Debug for RunOptions<'_> {
@@ -113,6 +117,7 @@ impl std::fmt::Debug for RunOptions<'_> {
             .field("threads", &self.threads)
             .field("max_memory", &self.max_memory)
             .field("solver_events", &self.solver_events.map(|_| "callback"))
+            .field("max_solves", &self.max_solves)
             .finish()
     }
 }
@@ -129,12 +134,33 @@ impl RunOptions<'_> {
         self.max_memory.unwrap_or_else(solve::default_max_memory)
     }
 
+    /// The limit on the solves of a run ([`RunOptions::max_solves`] or the default).
+    pub fn solve_limit(&self) -> u64 {
+        self.max_solves.unwrap_or(super::DEFAULT_MAX_SOLVES)
+    }
+
+    /// The thread count the estimates assume.
+    pub(super) fn thread_count(&self) -> usize {
+        self.threads
+            .map_or_else(rayon::current_num_threads, NonZeroUsize::get)
+    }
+
     /// The resource estimate of solving `design` with these options (on their thread count).
     pub fn estimate(&self, design: &Design) -> solve::Estimate {
-        let threads = self
-            .threads
-            .map_or_else(rayon::current_num_threads, NonZeroUsize::get);
-        solve::estimate_with_threads(design, threads)
+        solve::estimate_with_threads(design, self.thread_count())
+    }
+
+    /// The resource estimate of solving `design` under the irregularity cases `load` counts
+    /// ([`solve::estimate_load`]), with these options.
+    pub fn estimate_load(&self, design: &Design, load: solve::Load) -> solve::Estimate {
+        solve::estimate_load(design, load, self.thread_count())
+    }
+
+    /// The estimate of a group of designs solved on one set-up, without copying their
+    /// realisations.
+    fn group_estimate(&self, group: &[Design]) -> solve::Estimate {
+        let loads: Vec<solve::Load> = group.iter().map(solve::Load::of).collect();
+        self.estimate_load(&group[0], solve::Load::merge(&loads))
     }
 
     /// Checks every design against the memory limit before any of them is solved, so that a
@@ -273,7 +299,7 @@ impl RunOptions<'_> {
         let solver = Solver::Periodic;
         let costs: Vec<f64> = designs
             .iter()
-            .map(|g| self.estimate(&merged(g)).peak_bytes)
+            .map(|g| self.group_estimate(g).peak_bytes)
             .collect();
         let seconds = std::sync::Mutex::new(vec![0.0; designs.len()]);
         // The task sees the options without the calling thread's progress callback.
@@ -407,17 +433,11 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
     plan.validate()?;
     let count = plan.load_case.count();
     let n = plan.designs.len();
+    // Every design under every load case, and the run as a whole, before anything is copied
+    // or solved.
+    super::budget::preflight(plan, options)?;
     let groups = solve_groups(plan, options);
     let steps: usize = groups.iter().map(Vec::len).sum();
-    // The first speed's solves, before anything is solved (the lowest speed of a load-case
-    // file's list is usually its largest).
-    options.check_budget(
-        groups
-            .first()
-            .into_iter()
-            .flatten()
-            .map(|solve| (origin(plan, solve.design), merged(&solve.designs))),
-    )?;
     if let LoadCase::Cases(c) = &plan.load_case {
         options.emit(Event::Estimate {
             designs: n,
@@ -442,7 +462,15 @@ pub fn run(plan: &Plan, options: &RunOptions<'_>) -> Result<Outcome, PipelineErr
             while let Some(solve) = speed.next_if(|s| s.cases[0] == head) {
                 wave.push(solve);
             }
-            let designs: Vec<Vec<Design>> = wave.iter().map(|s| s.designs.clone()).collect();
+            let designs: Vec<Vec<Design>> = wave
+                .iter()
+                .map(|s| {
+                    s.cases
+                        .iter()
+                        .map(|&k| plan.load_case.design_of(plan, s.design, k))
+                        .collect()
+                })
+                .collect();
             let results = options.solve_steps(first, steps, &designs)?;
             first += wave.len();
             collect_wave(plan, wave, results, &mut cases, &mut failures);
@@ -492,7 +520,7 @@ fn collect_wave(
                 }
             }
             Err(source) => failures.push(SolveFailure {
-                design: group_name(plan, &solve.cases, &solve.designs[0].name),
+                design: group_name(plan, &solve.cases, &plan.designs[solve.design].design.name),
                 source,
             }),
         }
@@ -503,12 +531,12 @@ fn collect_wave(
 type GroupResult = Result<Vec<Vec<Solution>>, SolveError>;
 
 /// One solve of a run: design `design` under the load cases `cases` (one, or every
-/// irregularity case of one speed), on one set-up.
+/// irregularity case of one speed), on one set-up. The designs are built from the plan when
+/// their wave is solved (`LoadCase::design_of`), so a run holds one speed's realisations at a
+/// time.
 struct GroupSolve {
     design: usize,
     cases: Vec<usize>,
-    /// The design under each of `cases`.
-    designs: Vec<Design>,
 }
 
 /// The solves of a run, speed by speed (one group for the plan's own load case). At each
@@ -516,7 +544,8 @@ struct GroupSolve {
 /// ([`solve::share_setup`]: the same grid and damping law, as the presets' cases do), at most
 /// one of them has several realisations, and the solve of all of them fits the memory limit;
 /// else each case has a solve of its own. Within
-/// a speed the solves are ordered by their first load case, then by design.
+/// a speed the solves are ordered by their first load case, then by design. Decided on the
+/// designs' skeletons ([`LoadCase::light_of`]), without copying a realisation.
 fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
     let n = plan.designs.len();
     let per_speed = match &plan.load_case {
@@ -528,34 +557,36 @@ fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
         .step_by(per_speed)
         .map(|k0| {
             let ks: Vec<usize> = (k0..k0 + per_speed).collect();
-            let cases: Vec<Vec<Design>> = ks
-                .iter()
-                .map(|&k| plan.load_case.designs_of_case(plan, k))
-                .collect();
             let mut solves = Vec::new();
             for d in 0..n {
-                let designs: Vec<Design> = cases.iter().map(|c| c[d].clone()).collect();
+                let lights: Vec<(Design, solve::Load)> = ks
+                    .iter()
+                    .map(|&k| plan.load_case.light_of(plan, d, k))
+                    .collect();
                 // At most one case with several realisations: the shared solve then holds
                 // about what one load case's solves held (its realisations, plus one solution
                 // per deterministic case).
-                let random = designs.iter().filter(|d| d.realisation_count() > 1).count();
-                let shared = designs.len() > 1
+                let random = lights.iter().filter(|(_, l)| l.cases > 1).count();
+                let shared = lights.len() > 1
                     && random <= 1
-                    && designs[1..]
+                    && lights[1..]
                         .iter()
-                        .all(|other| solve::share_setup(&designs[0], other))
-                    && options.estimate(&merged(&designs)).check(limit).is_ok();
+                        .all(|other| solve::share_setup(&lights[0].0, &other.0))
+                    && {
+                        let loads: Vec<solve::Load> = lights.iter().map(|l| l.1).collect();
+                        options
+                            .estimate_load(&lights[0].0, solve::Load::merge(&loads))
+                            .fits(limit)
+                    };
                 if shared {
                     solves.push(GroupSolve {
                         design: d,
                         cases: ks.clone(),
-                        designs,
                     });
                 } else {
-                    solves.extend(ks.iter().zip(designs).map(|(&k, design)| GroupSolve {
+                    solves.extend(ks.iter().map(|&k| GroupSolve {
                         design: d,
                         cases: vec![k],
-                        designs: vec![design],
                     }));
                 }
             }
@@ -563,22 +594,6 @@ fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
             solves
         })
         .collect()
-}
-
-/// One design standing for a group of designs on one set-up, for the cost model: the first,
-/// with the irregularity cases of all of them (the set-up once, every case's solution kept).
-fn merged(group: &[Design]) -> Design {
-    let mut out = group[0].clone();
-    if group.len() > 1 {
-        out.realisations = Some(crate::model::Realisations {
-            origin: "the irregularity cases of one speed".into(),
-            cases: group
-                .iter()
-                .flat_map(|d| d.irregularity_cases().iter().cloned())
-                .collect(),
-        });
-    }
-    out
 }
 
 /// The name of a group's solve: the design's, with its load cases (as [`case_name`]; the
@@ -604,12 +619,6 @@ fn case_name(plan: &Plan, k: usize, design: &str) -> String {
             format!("{design} at {}, {case}", fmt::speed(speed))
         }
     }
-}
-
-/// Where design `i` of the plan's load case comes from: its file.
-fn origin(plan: &Plan, i: usize) -> Option<String> {
-    // Every load case solves the planned designs in plan order.
-    plan.designs.get(i).map(|d| d.file.clone())
 }
 
 /// Solves one design as a run does (progress events, thread pool, memory limit), without

@@ -21,7 +21,7 @@ use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
 use super::precond;
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
-use crate::model::Design;
+use crate::model::{Design, Harmonic, Irregularity};
 
 const MIB: f64 = 1024.0 * 1024.0;
 
@@ -107,6 +107,89 @@ fn sum(parts: &[f64]) -> f64 {
     sat(parts.iter().fold(0.0, |a, b| a + b))
 }
 
+/// The irregularity cases of a solve as the cost model counts them: how many are solved on
+/// the one set-up, the highest harmonic order among them, and the dominant harmonic of the
+/// first (the viscous damping law's default reference frequency). The model never copies the
+/// realisations themselves (a spectrum of 10⁵ orders × 1000 realisations holds 10⁸ harmonics):
+/// every trial design of the fixes is a [`skeleton`] of the design with these counts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Load {
+    /// Irregularity cases (realisations) solved on one set-up, at least 1.
+    pub cases: usize,
+    /// Highest harmonic order of any case (0 for a smooth rail).
+    pub max_order: usize,
+    /// The largest-amplitude harmonic of the first case.
+    pub dominant: Option<Harmonic>,
+}
+
+impl Load {
+    /// The counts of `design`'s own irregularity cases ([`Design::irregularity_cases`]).
+    pub fn of(design: &Design) -> Load {
+        Load::of_cases(&design.irregularity, design.irregularity_cases())
+    }
+
+    /// The counts of `cases`, whose first is `first` (the single-case irregularity).
+    pub fn of_cases(first: &Irregularity, cases: &[Irregularity]) -> Load {
+        Load {
+            cases: cases.len().max(1),
+            max_order: super::max_order(cases),
+            dominant: first
+                .harmonics
+                .iter()
+                .filter(|h| h.amplitude > 0.0)
+                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+                .copied(),
+        }
+    }
+
+    /// The cases of several loads solved on one set-up (the first's dominant harmonic).
+    pub fn merge(loads: &[Load]) -> Load {
+        Load {
+            cases: loads.iter().map(|l| l.cases).sum::<usize>().max(1),
+            max_order: loads.iter().map(|l| l.max_order).max().unwrap_or(0),
+            dominant: loads.first().and_then(|l| l.dominant),
+        }
+    }
+
+    /// Two harmonics standing for the cases: the dominant one and a zero-amplitude one of the
+    /// highest order, so that the grid (`K`, its top) and the damping law of a design carrying
+    /// it are those of the design carrying the cases.
+    pub fn proxy(&self) -> Irregularity {
+        let mut harmonics: Vec<Harmonic> = self.dominant.into_iter().collect();
+        if self.max_order > 0 && harmonics.iter().all(|h| h.order as usize != self.max_order) {
+            harmonics.push(Harmonic {
+                order: self.max_order.min(u32::MAX as usize) as u32,
+                amplitude: 0.0,
+                phase: 0.0,
+            });
+        }
+        Irregularity { harmonics }
+    }
+}
+
+/// `design` without its realisations, its irregularity replaced by `load`'s
+/// [`Load::proxy`]: what the cost model (and the planning of a run) copies instead of the
+/// design.
+pub fn skeleton(design: &Design, load: &Load) -> Design {
+    Design {
+        name: design.name.clone(),
+        description: design.description.clone(),
+        kind: design.kind,
+        span: design.span,
+        rail: design.rail,
+        fastener: design.fastener.clone(),
+        slab: design.slab,
+        support: design.support,
+        girder: design.girder,
+        train: design.train.clone(),
+        irregularity: load.proxy(),
+        realisations: None,
+        damping: design.damping,
+        observe: design.observe,
+        solver: design.solver,
+    }
+}
+
 /// One term of the memory estimate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MemoryPart {
@@ -181,6 +264,9 @@ pub struct Estimate {
     pub work: Work,
     /// The settings that drive the cost, largest first (empty when nothing stands out).
     pub drivers: Vec<Driver>,
+    #[serde(skip)]
+    load: Load,
+    /// The design without its realisations ([`skeleton`]).
     #[serde(skip)]
     design_copy: Box<Design>,
 }
@@ -258,13 +344,13 @@ fn separations(design: &Design) -> f64 {
     count.max(1) as f64
 }
 
-fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
+fn dims(design: &Design, load: &Load, nd: f64, threads: usize) -> Dims {
     let law = DampingLaw::new(design);
     let c = design.train.speed;
     let span = design.span;
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
-    let max_order = super::max_order(design.irregularity_cases()) as f64;
+    let max_order = load.max_order as f64;
     let k = count((design.solver.max_frequency / f0).ceil())
         .max(max_order)
         .max(1.0);
@@ -324,7 +410,7 @@ fn dims(design: &Design, nd: f64, threads: usize) -> Dims {
         loads_g,
         threads: threads.max(1) as f64,
         max_iterations: design.solver.max_iterations as f64,
-        cases: design.irregularity_cases().len().max(1) as f64,
+        cases: load.cases.max(1) as f64,
     }
 }
 
@@ -620,8 +706,8 @@ fn peak(m: &Dims) -> (f64, &'static str, Vec<MemoryPart>) {
     (sat(total + BASE_BYTES), name, parts)
 }
 
-fn peak_of(design: &Design, nd: f64, threads: usize) -> f64 {
-    peak(&dims(design, nd, threads)).0
+fn peak_of(design: &Design, load: &Load, nd: f64, threads: usize) -> f64 {
+    peak(&dims(design, load, nd, threads)).0
 }
 
 /// Estimates the resources of solving `design` with the current rayon thread count.
@@ -631,11 +717,34 @@ pub fn estimate(design: &Design) -> Estimate {
 
 /// Estimates the resources of solving `design` on `threads` worker threads.
 pub fn estimate_with_threads(design: &Design, threads: usize) -> Estimate {
+    let load = Load::of(design);
+    estimate_load(&skeleton(design, &load), load, threads)
+}
+
+/// The estimated peak memory of solving `design` under the irregularity cases `load` counts,
+/// bytes: [`estimate_load`]'s `peak_bytes` without its drivers (for checking many load cases).
+pub fn peak_bytes(design: &Design, load: &Load, threads: usize) -> f64 {
     let threads = threads.max(1);
-    let nd = separations(design);
-    let m = dims(design, nd, threads);
+    peak_of(design, load, separations(design), threads)
+}
+
+/// Estimates the resources of solving `design` under the irregularity cases `load` counts
+/// (its own irregularity and realisations are ignored), on `threads` worker threads: the
+/// estimate of a load case, before its realisations are copied into the design.
+pub fn estimate_load(design: &Design, load: Load, threads: usize) -> Estimate {
+    let threads = threads.max(1);
+    let design = if design.realisations.is_some() {
+        skeleton(design, &load)
+    } else {
+        Design {
+            irregularity: load.proxy(),
+            ..design.clone()
+        }
+    };
+    let nd = separations(&design);
+    let m = dims(&design, &load, nd, threads);
     let (peak_bytes, peak_phase, parts) = peak(&m);
-    let drivers = drivers(design, &m, nd, threads, peak_bytes);
+    let drivers = drivers((&design, &load), &m, nd, threads, peak_bytes);
     Estimate {
         design: design.name.clone(),
         frequency_points: m.points,
@@ -645,14 +754,15 @@ pub fn estimate_with_threads(design: &Design, threads: usize) -> Estimate {
         cell_unknowns: m.n,
         band: m.width,
         wheels: design.train.wheels.len(),
-        realisations: design.irregularity_cases().len().max(1),
+        realisations: load.cases.max(1),
         threads,
         peak_bytes,
         parts,
         peak_phase,
         work: work(&m),
         drivers,
-        design_copy: Box::new(design.clone()),
+        load,
+        design_copy: Box::new(design),
     }
 }
 
@@ -667,9 +777,10 @@ enum Knob {
     TrainLength,
     Fasteners,
     BeamSubdivision,
+    Realisations,
 }
 
-const KNOBS: [Knob; 8] = [
+const KNOBS: [Knob; 9] = [
     Knob::Speed,
     Knob::MaxFrequency,
     Knob::WavenumberFactor,
@@ -678,6 +789,7 @@ const KNOBS: [Knob; 8] = [
     Knob::TrainLength,
     Knob::Fasteners,
     Knob::BeamSubdivision,
+    Knob::Realisations,
 ];
 
 /// `design` with `n` fasteners per cell at pitch `L/n` (the slab count kept).
@@ -736,6 +848,8 @@ fn reference(knob: Knob, design: &Design, m: &Dims) -> Option<Design> {
             d.solver.beam_subdivision = 1;
             d
         }),
+        // The design is unchanged; its load is one case (see `drivers`).
+        Knob::Realisations => (m.cases > 1.0).then_some(d),
     }
 }
 
@@ -755,6 +869,7 @@ fn setting(knob: Knob, m: &Dims, design: &Design) -> &'static str {
         Knob::TrainLength => "train",
         Knob::Fasteners => "fastener.per-slab",
         Knob::BeamSubdivision => "solver.beam-subdivision",
+        Knob::Realisations => "irregularity.spectrum.realisations",
     }
 }
 
@@ -862,6 +977,12 @@ fn why(knob: Knob, design: &Design, m: &Dims) -> String {
             s.beam_subdivision,
             num(m.nodes_g + m.nodes_s)
         ),
+        Knob::Realisations => format!(
+            "{} irregularity realisations (a spectrum's `realisations`, a profile's columns) are \
+             solved on the one set-up, each keeping its solution and its share of the Krylov \
+             bases",
+            num(m.cases)
+        ),
     }
 }
 
@@ -915,13 +1036,13 @@ fn search(from: f64, to: f64, fits: &dyn Fn(f64) -> bool) -> Option<f64> {
 /// change as text.
 fn fix(
     knob: Knob,
-    design: &Design,
+    (design, load): (&Design, &Load),
     m: &Dims,
     nd: f64,
     threads: usize,
     limit: f64,
 ) -> Option<(Design, String)> {
-    let fits = |d: &Design| peak_of(d, nd, threads) <= limit;
+    let fits = |d: &Design| peak_of(d, load, nd, threads) <= limit;
     let checked = |d: Design, text: String| fits(&d).then_some((d, text));
     match knob {
         Knob::Speed => {
@@ -942,12 +1063,7 @@ fn fix(
                 d
             };
             // The irregularity's own frequencies stay below the cut-off (validation).
-            let floor = design
-                .irregularity
-                .harmonics
-                .iter()
-                .map(|h| h.order as f64 * m.f0)
-                .fold(m.f0, f64::max);
+            let floor = (load.max_order as f64 * m.f0).max(m.f0);
             let f = round3(
                 search(design.solver.max_frequency, floor, &|f| fits(&at(f)))?,
                 false,
@@ -975,7 +1091,7 @@ fn fix(
             let r = search(m.ring, RING_MIN as f64, &|r| fits(&at(r)))?.floor();
             let mut auto = design.clone();
             auto.solver.ring_spans = None;
-            let auto_ring = dims(&auto, nd, threads).ring;
+            let auto_ring = dims(&auto, load, nd, threads).ring;
             checked(
                 at(r),
                 format!(
@@ -1031,7 +1147,7 @@ fn fix(
             // The bound on the wheel separations, so the check needs no sort per trial.
             let fits_bound = |d: &Design| {
                 let j = d.train.wheels.len() as f64;
-                peak_of(d, sat(j * (j - 1.0) + 1.0), threads) <= limit
+                peak_of(d, load, sat(j * (j - 1.0) + 1.0), threads) <= limit
             };
             let len = search(train_length(design).max(1.0), 1.0, &|l| fits_bound(&at(l)))?;
             let d = at(len);
@@ -1066,12 +1182,32 @@ fn fix(
             let text = format!("solver.beam-subdivision ≤ {}", d.solver.beam_subdivision);
             checked(d, text)
         }
+        Knob::Realisations => {
+            let with = |n: f64| Load {
+                cases: n.floor().clamp(1.0, usize::MAX as f64) as usize,
+                ..*load
+            };
+            let fits_n = |n: f64| peak_of(design, &with(n), nd, threads) <= limit;
+            let n = search(load.cases as f64, 1.0, &fits_n)?.floor();
+            fits_n(n).then(|| {
+                (
+                    design.clone(),
+                    format!("at most {} realisations per solve", num(n)),
+                )
+            })
+        }
     }
 }
 
 /// The drivers: every knob whose reference value cuts the estimate by [`DRIVER_FACTOR`] or
 /// more, largest cut first.
-fn drivers(design: &Design, m: &Dims, nd: f64, threads: usize, peak_bytes: f64) -> Vec<Driver> {
+fn drivers(
+    (design, load): (&Design, &Load),
+    m: &Dims,
+    nd: f64,
+    threads: usize,
+    peak_bytes: f64,
+) -> Vec<Driver> {
     let mut out: Vec<Driver> = KNOBS
         .iter()
         .filter_map(|&knob| {
@@ -1081,7 +1217,12 @@ fn drivers(design: &Design, m: &Dims, nd: f64, threads: usize, peak_bytes: f64) 
             } else {
                 nd
             };
-            let factor = peak_bytes / peak_of(&r, nd_r, threads);
+            let load_r = if knob == Knob::Realisations {
+                Load { cases: 1, ..*load }
+            } else {
+                *load
+            };
+            let factor = peak_bytes / peak_of(&r, &load_r, nd_r, threads);
             (factor >= DRIVER_FACTOR).then(|| Driver {
                 setting: setting(knob, m, design),
                 factor,
@@ -1113,7 +1254,8 @@ impl Estimate {
         }
         let design = &*self.design_copy;
         let nd = separations(design);
-        let m = dims(design, nd, self.threads);
+        let load = &self.load;
+        let m = dims(design, load, nd, self.threads);
         let limit = max_memory as f64;
         // The main driver always; the others only where changing them alone fits.
         let drivers: Vec<Driver> = self
@@ -1121,7 +1263,7 @@ impl Estimate {
             .iter()
             .enumerate()
             .filter_map(|(i, d)| {
-                let fix = fix(d.knob, design, &m, nd, self.threads, limit).map(|f| f.1);
+                let fix = fix(d.knob, (design, load), &m, nd, self.threads, limit).map(|f| f.1);
                 (i == 0 || fix.is_some()).then(|| Driver { fix, ..d.clone() })
             })
             .collect();
@@ -1536,6 +1678,52 @@ mod tests {
         assert!((stored(&e20) / unit - 19.0).abs() < 1e-9);
     }
 
+    /// The estimate counts realisations without copying them: a design with a thousand
+    /// realisations is estimated as its skeleton with their counts, the same numbers, and when
+    /// they make it too large they are the driver, with a count that fits.
+    #[test]
+    fn realisations_are_estimated_from_counts() {
+        let one = load("presets/rpfs.yaml");
+        let mut d = one.clone();
+        d.realisations = Some(crate::model::Realisations {
+            origin: "test".into(),
+            cases: vec![d.irregularity.clone(); 1000],
+        });
+        let full = estimate_with_threads(&d, 2);
+        let load = Load::of(&d);
+        assert_eq!(load.cases, 1000);
+        let light = estimate_load(&skeleton(&d, &load), load, 2);
+        assert_eq!(full.peak_bytes, light.peak_bytes);
+        assert_eq!(full.work, light.work);
+        assert_eq!(peak_bytes(&skeleton(&d, &load), &load, 2), full.peak_bytes);
+        assert!(light.design_copy.realisations.is_none());
+        let limit = (full.peak_bytes / 2.0) as u64;
+        let err = full.check(limit).unwrap_err();
+        let dr = err
+            .drivers
+            .iter()
+            .find(|x| x.setting == "irregularity.spectrum.realisations")
+            .expect("the realisations drive the cost");
+        let fix = dr.fix.as_ref().expect("fewer realisations fit");
+        let n: f64 = fix
+            .trim_start_matches("at most ")
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(n >= 1.0 && n < 1000.0, "{fix}");
+        let fewer = estimate_load(
+            &skeleton(&d, &load),
+            Load {
+                cases: n as usize,
+                ..load
+            },
+            2,
+        );
+        assert!(fewer.peak_bytes <= limit as f64, "{fix}");
+    }
+
     #[test]
     fn estimate_grows_with_the_problem() {
         let dbb = load("presets/dbb.yaml");
@@ -1620,12 +1808,13 @@ mod tests {
         let limit = 4.0 * GIB;
         for (what, d, _) in heavy() {
             let nd = separations(&d);
-            let m = dims(&d, nd, 2);
+            let load = Load::of(&d);
+            let m = dims(&d, &load, nd, 2);
             let peak = peak(&m).0;
-            let found = drivers(&d, &m, nd, 2, peak);
+            let found = drivers((&d, &load), &m, nd, 2, peak);
             let mut fixed = 0;
             for dr in &found {
-                if let Some((changed, text)) = fix(dr.knob, &d, &m, nd, 2, limit) {
+                if let Some((changed, text)) = fix(dr.knob, (&d, &load), &m, nd, 2, limit) {
                     let e = estimate_with_threads(&changed, 2);
                     assert!(
                         e.peak_bytes <= limit,

@@ -50,14 +50,15 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>, String> {
                 "`{text}`: the range's stop ({b}) is below its start ({a})"
             ));
         }
-        let n = ((b - a) / step + 1e-9).floor() as usize;
-        if n > 1000 {
+        // Counted in f64: a tiny step gives a huge count, not an overflow.
+        let steps = ((b - a) / step + 1e-9).floor();
+        if steps.is_nan() || steps > 1000.0 {
             return Err(format!(
                 "`{text}` gives {} speeds; at most 1001 are allowed",
-                n + 1
+                crate::fmt::significant(steps + 1.0, 3)
             ));
         }
-        (0..=n).map(|i| a + i as f64 * step).collect()
+        (0..=steps as usize).map(|i| a + i as f64 * step).collect()
     } else {
         text.split(',').map(num).collect::<Result<_, _>>()?
     };

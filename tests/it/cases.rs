@@ -409,3 +409,211 @@ fn bad_cases_exit_2_and_write_nothing() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The load-case fixture `name`, validated against the three presets: its problems.
+fn fixture_problems(name: &str) -> Vec<trackcheck::diag::Problem> {
+    let path = format!("tests/fixtures/invalid/cases/{name}.yaml");
+    cases::load_cases(Path::new(&path), &presets())
+        .unwrap_err()
+        .problems
+}
+
+/// One problem gives one diagnostic: a speed or case removed by the structural pass is not
+/// also an empty list, a top-level list says what a load-case file is (no serde text), a
+/// wrong unit inside a case's irregularity gives no "missing", 51 cases are "more than 50".
+#[test]
+fn one_problem_one_diagnostic() {
+    for (name, code) in [
+        ("speeds-only-wrong-unit", "trackcheck::yaml::unit"),
+        ("case-not-a-mapping", "trackcheck::yaml::wrong_type"),
+        ("top-level-list", "trackcheck::yaml::wrong_type"),
+        ("case-band-wrong-unit", "trackcheck::yaml::unit"),
+        ("cases-too-many", "trackcheck::input::cases_name"),
+    ] {
+        let problems = fixture_problems(name);
+        let errors: Vec<_> = problems.iter().filter(|p| p.is_error()).collect();
+        assert_eq!(errors.len(), 1, "{name}: {problems:#?}");
+        assert_eq!(errors[0].code, code, "{name}");
+        let text = format!("{:?}", errors[0]);
+        for leak in ["invalid length", "RawCases", "no case", "no speeds"] {
+            assert!(!text.contains(leak), "{name}: {text}");
+        }
+    }
+    let many = &fixture_problems("cases-too-many")[0];
+    assert!(
+        many.message
+            .contains("51 irregularity cases, more than the 50")
+    );
+    assert!(!many.help.as_ref().unwrap().contains("add `-"));
+}
+
+/// A train that gives `speed:` still has the rest of it validated: the unknown preset beside it
+/// is reported too.
+#[test]
+fn train_with_speed_reports_its_other_problems() {
+    let codes: Vec<String> = fixture_problems("train-speed-and-more")
+        .into_iter()
+        .map(|p| p.code)
+        .collect();
+    for c in [
+        "trackcheck::input::cases_train_speed",
+        "trackcheck::input::unknown_preset",
+    ] {
+        assert!(codes.iter().any(|x| x == c), "{c} missing from {codes:?}");
+    }
+}
+
+/// A load-case file's speeds pass a design's `train.speed` checks, named by their place in the
+/// file: the plausibility warning, the hard range (no `inf Hz`), the same order rule as
+/// `sweep --speed`.
+#[test]
+fn speeds_are_checked_as_train_speeds() {
+    let text = "schema: trackcheck-cases/1\nspeeds: [0.25 km/h]\ncases:\n  - name: s\n    \
+                irregularity:\n      sine: {amplitude: 50 um, wavelength: 0.55238095 m}\n";
+    let loaded = cases::load_cases_str("c.yaml", text, &[preset("sheng2007-ballasted")]).unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert_eq!(loaded.warnings[0].code, "trackcheck::input::implausible");
+    assert!(
+        loaded.warnings[0]
+            .message
+            .starts_with("`speeds[0]` is 0.25 km/h")
+    );
+    let range = fixture_problems("speed-out-of-range");
+    let errors: Vec<_> = range.iter().filter(|p| p.is_error()).collect();
+    assert_eq!(errors.len(), 1, "{range:#?}");
+    assert!(errors[0].message.starts_with("`speeds[1]` out of range"));
+    assert!(!errors[0].message.contains("inf"), "{}", errors[0].message);
+    let text = text.replace("[0.25 km/h]", "[120 km/h, 80 km/h]");
+    let err = cases::load_cases_str("c.yaml", &text, &[preset("sheng2007-ballasted")]).unwrap_err();
+    assert_eq!(err.problems[0].message, "the speeds are not increasing");
+}
+
+/// Realisations are bounded before any is generated, per spectrum and over the file: refused
+/// at once, pointing at the realisations.
+#[test]
+fn realisations_are_bounded_before_generation() {
+    for name in ["spectrum-too-many-harmonics", "cases-too-many-harmonics"] {
+        let clock = std::time::Instant::now();
+        let problems = fixture_problems(name);
+        let large: Vec<_> = problems
+            .iter()
+            .filter(|p| p.code == "trackcheck::input::too_large")
+            .collect();
+        assert_eq!(large.len(), 1, "{name}: {problems:#?}");
+        assert!(
+            large[0].labels[0].label().unwrap().contains("realisations")
+                || large[0].labels[0].label().unwrap().contains("harmonics")
+        );
+        assert!(clock.elapsed().as_secs_f64() < 10.0, "{name}");
+    }
+}
+
+/// `trackcheck check --cases` refusals through the binary, before anything is copied or
+/// solved: over `--max-solves` (naming the file, pointing at the realisations), and over the
+/// memory limit for 10 000 load cases with one diagnostic naming the case and speed and
+/// blaming the realisations; `--max-solves` allows more.
+#[test]
+fn runs_are_bounded_before_solving() {
+    use assert_cmd::cargo::CommandCargoExt as _;
+    let dir = std::env::temp_dir().join(format!("trackcheck-budget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let speeds: Vec<String> = (0..200)
+        .map(|i| format!("{} km/h", 40.0 + 0.5 * i as f64))
+        .collect();
+    let file = |r: usize| {
+        let cases: String = (0..50)
+            .map(|i| {
+                format!(
+                    "  - {{name: c{i}, irregularity: {{spectrum: {{name: german-low, band: \
+                     {{from: 1 m, to: 30 m}}, realisations: {r}, seed: {i}}}}}}}\n"
+                )
+            })
+            .collect();
+        let path = dir.join(format!("many-{r}.yaml"));
+        std::fs::write(
+            &path,
+            format!(
+                "schema: trackcheck-cases/1\nspeeds: [{}]\ncases:\n{cases}",
+                speeds.join(", ")
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let run = |path: &Path, extra: &[&str]| {
+        let clock = std::time::Instant::now();
+        let out = std::process::Command::cargo_bin("trackcheck")
+            .unwrap()
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("NO_COLOR", "1")
+            .args(["check", "presets/rpfs.yaml", "--cases"])
+            .arg(path)
+            .args(extra)
+            .output()
+            .unwrap();
+        let seconds = clock.elapsed().as_secs_f64();
+        (out, seconds)
+    };
+    let many = file(1000);
+    let (out, seconds) = run(&many, &[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(seconds < 10.0, "{seconds} s");
+    assert!(
+        err.contains("trackcheck::pipeline::too_many_solves"),
+        "{err}"
+    );
+    assert!(err.contains("10000000 solves"), "{err}");
+    assert!(err.contains("many-1000.yaml"), "{err}");
+    assert!(err.contains("--max-solves"), "{err}");
+    let (out, seconds) = run(&many, &["--max-solves", "1e8"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(seconds < 20.0, "{seconds} s");
+    assert_eq!(
+        err.matches("trackcheck::pipeline::cases_too_large").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("under case `c0` at 40.0 km/h"), "{err}");
+    assert!(err.contains("realisations of case `c0`"), "{err}");
+    assert!(
+        err.contains("driven by the realisations of case `c0`"),
+        "{err}"
+    );
+    assert!(!err.contains("solve 1"), "{err}");
+    let (out, _) = run(&many, &["--max-solves", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("trackcheck::cli::max_solves"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `sweep --speed` applies a design's speed checks and the load-case files' order rule:
+/// the hard range (no NaN, no 309 digits), a tiny step counted without overflow.
+#[test]
+fn sweep_speeds_are_checked_alike() {
+    use assert_cmd::cargo::CommandCargoExt as _;
+    for (speed, want) in [
+        ("80,80", "the speeds are not increasing"),
+        ("120,80", "the speeds are not increasing"),
+        ("1e-308", "out of range"),
+        ("1e308", "out of range, got 1.0e308 km/h"),
+        ("40:160:1e-300", "gives 1.2e302 speeds"),
+    ] {
+        let out = std::process::Command::cargo_bin("trackcheck")
+            .unwrap()
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("NO_COLOR", "1")
+            .args(["sweep", "presets/rpfs.yaml", "--speed", speed])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{speed}: {err}");
+        assert!(err.contains("trackcheck::cli::speed"), "{speed}: {err}");
+        assert!(err.contains(want), "{speed}: {err}");
+        assert!(
+            !err.contains("NaN") && !err.contains("inf"),
+            "{speed}: {err}"
+        );
+    }
+}

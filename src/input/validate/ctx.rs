@@ -143,10 +143,11 @@ impl Ctx<'_> {
         self.check_pos(q, path)
     }
 
-    /// A quantity that must be `> 0`.
+    /// A quantity that must be `> 0`, and in its hard range if the path has one
+    /// ([`super::ranges::hard`]).
     pub fn check_pos<D: Dimension>(&mut self, q: &Spanned<Quantity<D>>, path: &str) -> Option<f64> {
         let x = q.value.si;
-        if let Some(p) = positive(path, x, D::DIM) {
+        if let Some(p) = positive(path, x, D::DIM).or_else(|| out_of_hard(path, path, x, D::DIM)) {
             self.report(p, q.span);
             return None;
         }
@@ -305,10 +306,48 @@ pub(crate) fn loss_factor(path: &str, x: f64) -> Option<ValueProblem> {
     })
 }
 
+/// The error of a value `x` outside the hard range of `rule` ([`super::ranges::hard`]), named
+/// `path`.
+pub(crate) fn out_of_hard(path: &str, rule: &str, x: f64, dim: Dim) -> Option<ValueProblem> {
+    let h = ranges::hard(rule)?;
+    if h.range.contains(x) {
+        return None;
+    }
+    let got = if dim == Dim::SPEED {
+        fmt::speed(x)
+    } else {
+        fmt::echo(x)
+    };
+    Some(ValueProblem {
+        code: code::SPEED_RANGE,
+        message: format!("`{path}` out of range, got {got}"),
+        label: format!("not {}", h.shown),
+        help: format!("{}, {}: {}", h.what, h.shown, h.why),
+        warning: false,
+    })
+}
+
+/// Two consecutive speeds of a list that do not increase (`sweep --speed 80,80`, a load-case
+/// file's `speeds: [120 km/h, 80 km/h]`): the one rule for every list of speeds.
+pub fn speed_order(prev: f64, next: f64) -> Option<ValueProblem> {
+    (next <= prev).then(|| ValueProblem {
+        code: code::SPEED_RANGE,
+        message: "the speeds are not increasing".into(),
+        label: format!("{} after {}", fmt::speed(next), fmt::speed(prev)),
+        help: "list the speeds from the slowest to the fastest, each once".into(),
+        warning: false,
+    })
+}
+
 /// The plausibility warning of the value at `path` ([`super::ranges::PLAUSIBLE`]), if it lies
 /// outside its usual range.
 pub(crate) fn implausible(path: &str, x: f64) -> Option<ValueProblem> {
-    let p = ranges::plausible(path)?;
+    implausible_as(path, path, x)
+}
+
+/// [`implausible`] with the range of `rule`, the value named `path`.
+fn implausible_as(path: &str, rule: &str, x: f64) -> Option<ValueProblem> {
+    let p = ranges::plausible(rule)?;
     if p.contains(x) {
         return None;
     }
@@ -335,15 +374,21 @@ pub(crate) fn implausible(path: &str, x: f64) -> Option<ValueProblem> {
 /// finite, then the plausibility range, if the path has one. Errors first; an empty list when
 /// the value is fine.
 pub fn check_value(path: &str, dim: Dim, si: f64) -> Vec<ValueProblem> {
-    let error = if path.ends_with("loss-factor") {
+    check_value_as(path, path, dim, si)
+}
+
+/// [`check_value`] with the ranges of the value at `rule`, the value named `path` (a load-case
+/// file's `speeds[2]` is checked as a `train.speed`).
+pub fn check_value_as(path: &str, rule: &str, dim: Dim, si: f64) -> Vec<ValueProblem> {
+    let error = if rule.ends_with("loss-factor") {
         loss_factor(path, si)
     } else if dim != Dim::NONE {
-        positive(path, si, dim)
+        positive(path, si, dim).or_else(|| out_of_hard(path, rule, si, dim))
     } else {
         None
     };
     match error {
         Some(e) => vec![e],
-        None => implausible(path, si).into_iter().collect(),
+        None => implausible_as(path, rule, si).into_iter().collect(),
     }
 }

@@ -76,6 +76,25 @@ pub(crate) const MAX_ITERATIONS: Hard = Hard {
           limit above 100 000 only delays the report of a solve that does not converge",
 };
 
+/// `train.speed`, and every speed put into a design (`sweep --speed`, a load-case file's
+/// `speeds:`, `tune --vary train.speed`). In m/s.
+pub(crate) const SPEED: Hard = Hard {
+    what: "the train speed",
+    range: Range::closed(0.1 / 3.6, 1000.0 / 3.6),
+    shown: "from 0.1 to 1000 km/h",
+    why: "below 0.1 km/h a 30 m span takes 18 minutes to pass and the solver's cut-off takes \
+          hundreds of thousands of harmonics of its passing frequency; no railway runs above \
+          1000 km/h (the record is 603 km/h, a maglev)",
+};
+
+/// The hard range of the value at `path` (list indices ignored), if it has one.
+pub(crate) fn hard(path: &str) -> Option<&'static Hard> {
+    match generic(path).as_str() {
+        "train.speed" => Some(&SPEED),
+        _ => None,
+    }
+}
+
 /// A plausibility range from the literature: a value outside it is accepted with a warning
 /// that cites the range.
 pub(crate) struct Plausible {
@@ -190,6 +209,7 @@ mod tests {
             &RING_SPANS,
             &BEAM_SUBDIVISION,
             &MAX_ITERATIONS,
+            &SPEED,
         ] {
             assert!(doc.contains(h.shown), "{} undocumented", h.shown);
         }

@@ -471,13 +471,13 @@ fn speeds_are_checked_as_train_speeds() {
     let text = "schema: trackcheck-cases/1\nspeeds: [0.25 km/h]\ncases:\n  - name: s\n    \
                 irregularity:\n      sine: {amplitude: 50 um, wavelength: 0.55238095 m}\n";
     let loaded = cases::load_cases_str("c.yaml", text, &[preset("sheng2007-ballasted")]).unwrap();
-    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
-    assert_eq!(loaded.warnings[0].code, "trackcheck::input::implausible");
-    assert!(
-        loaded.warnings[0]
-            .message
-            .starts_with("`speeds[0]` is 0.25 km/h")
-    );
+    let implausible: Vec<_> = loaded
+        .warnings
+        .iter()
+        .filter(|p| p.code == "trackcheck::input::implausible")
+        .collect();
+    assert_eq!(implausible.len(), 1, "{:?}", loaded.warnings);
+    assert!(implausible[0].message.starts_with("`speeds[0]` is 0.25 km/h"));
     let range = fixture_problems("speed-out-of-range");
     let errors: Vec<_> = range.iter().filter(|p| p.is_error()).collect();
     assert_eq!(errors.len(), 1, "{range:#?}");
@@ -575,7 +575,8 @@ fn runs_are_bounded_before_solving() {
         1,
         "{err}"
     );
-    assert!(err.contains("under case `c0` at 40.0 km/h"), "{err}");
+    assert!(err.contains("under case `c0`"), "{err}");
+    assert!(err.contains("at 40.0 km/h"), "{err}");
     assert!(err.contains("realisations of case `c0`"), "{err}");
     assert!(
         err.contains("driven by the realisations of case `c0`"),

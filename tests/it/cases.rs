@@ -470,6 +470,7 @@ fn compare_under_cases_is_byte_identical_on_1_and_2_threads() {
             assert!(String::from_utf8_lossy(&one).contains("n = 3"));
         }
     }
+}
 
 /// The load-case fixture `name`, validated against the three presets: its problems.
 fn fixture_problems(name: &str) -> Vec<trackcheck::diag::Problem> {

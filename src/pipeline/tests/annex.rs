@@ -170,7 +170,8 @@ fn a_failed_write_leaves_nothing() {
 /// format or annex file: design B is named with every Markdown special, and the files have
 /// ESC, BEL and a right-to-left override in their names (paths are not validated, they are
 /// shown escaped). No output holds a control character but line breaks (and tabs, CR where
-/// the format allows them); Markdown shows the name as text, with each special escaped.
+/// the format allows them) or a character that reorders or hides text (but the byte-order
+/// mark opening a CSV file); Markdown shows the name as text, with each special escaped.
 #[test]
 fn hostile_names_and_paths_stay_text_in_every_output() {
     const NAME: &str = "a|b **bold** <u>u</u> [link](http://x) `code` _em_ ~~del~~ \\| end";
@@ -181,6 +182,8 @@ fn hostile_names_and_paths_stay_text_in_every_output() {
     plan.options.annex_figures = true;
     let outcome = judge(&plan, sols).unwrap();
     let clean = |what: &str, text: &str| {
+        // A CSV file starts with a byte-order mark for spreadsheets: the tool's, not text.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let bad: Vec<char> = text
             .chars()
             .filter(|&c| crate::fmt::escape::is_hidden(c) && !matches!(c, '\n' | '\t' | '\r'))

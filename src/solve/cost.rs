@@ -1826,7 +1826,7 @@ mod tests {
                 }
             }
             assert!(fixed > 0, "{what}: no fix among {found:?}");
-            let first = fix(found[0].knob, &d, &m, nd, 2, limit);
+            let first = fix(found[0].knob, (&d, &load), &m, nd, 2, limit);
             assert!(first.is_some(), "{what}: the main driver has no fix");
         }
     }

@@ -477,7 +477,11 @@ fn speeds_are_checked_as_train_speeds() {
         .filter(|p| p.code == "trackcheck::input::implausible")
         .collect();
     assert_eq!(implausible.len(), 1, "{:?}", loaded.warnings);
-    assert!(implausible[0].message.starts_with("`speeds[0]` is 0.25 km/h"));
+    assert!(
+        implausible[0]
+            .message
+            .starts_with("`speeds[0]` is 0.25 km/h")
+    );
     let range = fixture_problems("speed-out-of-range");
     let errors: Vec<_> = range.iter().filter(|p| p.is_error()).collect();
     assert_eq!(errors.len(), 1, "{range:#?}");

@@ -1712,7 +1712,7 @@ mod tests {
             .unwrap()
             .parse()
             .unwrap();
-        assert!(n >= 1.0 && n < 1000.0, "{fix}");
+        assert!((1.0..1000.0).contains(&n), "{fix}");
         let fewer = estimate_load(
             &skeleton(&d, &load),
             Load {

@@ -236,7 +236,7 @@ fn control_characters_never_reach_the_terminal() {
 
 /// Values from the command line pass the design file's checks, pointed at the argument:
 /// negative and zero stiffness, a zero-width tolerance; an absurd speed is refused at once by
-/// the resource model. Nothing is solved.
+/// the hard range of `train.speed`. Nothing is solved.
 #[test]
 fn study_arguments_pass_the_same_validation() {
     let cases: [(&[&str], &str, &str); 5] = [

@@ -279,8 +279,11 @@ mod tests {
         let (xt, yt) = (ticks(&doc, true), ticks(&doc, false));
         let (fx, fy) = (reader(&xt), reader(&yt));
         let close = |a: f64, b: f64| (a - b).abs() < 0.5;
+        // The markers of the series (the legend draws one of its own).
         let pts: Vec<(f64, f64)> = doc
             .descendants()
+            .filter(|n| n.attribute("class") == Some("series"))
+            .flat_map(|g| g.descendants())
             .filter(|n| n.attribute("class") == Some("marker"))
             .map(|c| (fx(num(&c, "data-x")), fy(num(&c, "data-y"))))
             .collect();

@@ -31,7 +31,10 @@ pub fn figure_id(id: &str) -> String {
 /// design has a utilisation at any speed (the rule was never judged, or its scale has no
 /// utilisation).
 pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Figure> {
-    if series.iter().all(|s| s.utilisation.iter().all(Option::is_none)) {
+    if series
+        .iter()
+        .all(|s| s.utilisation.iter().all(Option::is_none))
+    {
         return value_figure(rule, speeds_kmh, series);
     }
     let mut c = Chart {

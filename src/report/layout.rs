@@ -451,7 +451,11 @@ fn realisation_statistics(report: &Report) -> Option<Section> {
                 m.id.to_string(),
                 c.design.clone(),
                 s.of.realisations.to_string(),
-                format!("{} ({})", if low { &min.text } else { &max.text }, s.of.statistic),
+                format!(
+                    "{} ({})",
+                    if low { &min.text } else { &max.text },
+                    s.of.statistic
+                ),
                 mean.text.clone(),
                 sd.text.clone(),
                 spread.text.clone(),

@@ -483,7 +483,11 @@ mod tests {
             offset: 6,
             len: text.len() - 7,
         };
-        let p = Problem::error(crate::input::code::TEXT, "value `a\u{1b}[31mb`")
+        const HIDDEN: Code = Code {
+            id: "test-only",
+            description: "A code of this test.",
+        };
+        let p = Problem::error(HIDDEN, "value `a\u{1b}[31mb`")
             .at(&sources, span, "here \u{7}")
             .help("see\n\u{202e}x");
         let out = render(&p, false, 80);

@@ -51,24 +51,7 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
         }],
         ..Chart::default()
     };
-    for (d, s) in series.iter().enumerate() {
-        let color = PALETTE[d % PALETTE.len()];
-        let points: Vec<(f64, f64)> = speeds_kmh
-            .iter()
-            .zip(&s.utilisation)
-            .filter_map(|(&v, u)| u.map(|u| (v, u)))
-            .collect();
-        if points.is_empty() {
-            continue;
-        }
-        let over: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > 1.0).collect();
-        c.add_series(
-            s.design.clone(),
-            color,
-            points,
-            (format!("{}: above the limit", s.design), over),
-        );
-    }
+    add_curves(&mut c, speeds_kmh, series, |s| &s.utilisation, |u| u, |u| u > 1.0, "above");
     if c.curves.is_empty() {
         return None;
     }
@@ -115,28 +98,9 @@ fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Fi
         }],
         ..Chart::default()
     };
-    for (d, s) in series.iter().enumerate() {
-        let points: Vec<(f64, f64)> = speeds_kmh
-            .iter()
-            .zip(&s.value)
-            .filter_map(|(&v, x)| x.map(|x| (v, shown(x))))
-            .collect();
-        if points.is_empty() {
-            continue;
-        }
-        let lim = shown(limit);
-        let beyond: Vec<(f64, f64)> = points
-            .iter()
-            .copied()
-            .filter(|p| if upper { p.1 > lim } else { p.1 < lim })
-            .collect();
-        c.add_series(
-            s.design.clone(),
-            PALETTE[d % PALETTE.len()],
-            points,
-            (format!("{}: beyond the limit", s.design), beyond),
-        );
-    }
+    let lim = shown(limit);
+    let beyond = |x: f64| if upper { x > lim } else { x < lim };
+    add_curves(&mut c, speeds_kmh, series, |s| &s.value, shown, beyond, "beyond");
     if c.curves.is_empty() {
         return None;
     }
@@ -153,6 +117,37 @@ fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Fi
         ),
         chart: c,
     })
+}
+
+/// One curve per design of `series` on `c` (colours by design order): the values `pick` gives
+/// at each speed, shown as `show` gives them, with a cross where `fails` holds on the shown value
+/// (its legend entry reads "<design>: `where` the limit").
+fn add_curves(
+    c: &mut Chart,
+    speeds_kmh: &[f64],
+    series: &[Series],
+    pick: impl Fn(&Series) -> &[Option<f64>],
+    show: impl Fn(f64) -> f64,
+    fails: impl Fn(f64) -> bool,
+    place: &str,
+) {
+    for (d, s) in series.iter().enumerate() {
+        let points: Vec<(f64, f64)> = speeds_kmh
+            .iter()
+            .zip(pick(s))
+            .filter_map(|(&v, x)| x.map(|x| (v, show(x))))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        let marked: Vec<(f64, f64)> = points.iter().copied().filter(|p| fails(p.1)).collect();
+        c.add_series(
+            s.design.clone(),
+            PALETTE[d % PALETTE.len()],
+            points,
+            (format!("{}: {place} the limit", s.design), marked),
+        );
+    }
 }
 
 #[cfg(test)]

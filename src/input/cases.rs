@@ -205,8 +205,8 @@ impl Cases {
         let n = self.irregularities.len();
         let (s, c) = (k / n, k % n);
         // Not `design.clone()`: its own realisations are replaced, so they are not copied.
-        let none = crate::solve::Load::of_cases(&Irregularity::default(), &[]);
-        let mut out = crate::solve::skeleton(design, &none);
+        let none = crate::model::Load::of_cases(&Irregularity::default(), &[]);
+        let mut out = crate::model::skeleton(design, &none);
         if let Some(t) = &self.train {
             out.train = t.clone();
         }
@@ -219,11 +219,11 @@ impl Cases {
 
     /// The counts of the irregularity cases of load case `k` on design `d`, for the cost
     /// model (without copying them).
-    pub fn load(&self, d: usize, k: usize) -> crate::solve::Load {
+    pub fn load(&self, d: usize, k: usize) -> crate::model::Load {
         let case = &self.irregularities[k % self.irregularities.len()].per_design[d];
         match &case.realisations {
-            Some(r) => crate::solve::Load::of_cases(&case.irregularity, &r.cases),
-            None => crate::solve::Load::of_cases(
+            Some(r) => crate::model::Load::of_cases(&case.irregularity, &r.cases),
+            None => crate::model::Load::of_cases(
                 &case.irregularity,
                 std::slice::from_ref(&case.irregularity),
             ),

@@ -13,7 +13,8 @@ use super::{PipelineError, RunOptions, code};
 use crate::diag::{Problem, Problems, SourceMap, Span};
 use crate::fmt;
 use crate::input::cases::Cases;
-use crate::solve::{self, Load, TooLarge};
+use crate::model::Load;
+use crate::solve::{self, TooLarge};
 use crate::yaml::Node;
 
 /// Default of `--max-solves`: the most solves a run may take, counting each design under each

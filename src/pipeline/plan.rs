@@ -63,18 +63,18 @@ impl LoadCase {
     }
 
     /// Design `d` of the plan under load case `k` as the cost model and the planning of a run
-    /// see it, without copying its realisations: a [`crate::solve::skeleton`] with the load
+    /// see it, without copying its realisations: a [`crate::model::skeleton`] with the load
     /// case's train and speed, and the counts of its irregularity cases.
-    pub fn light_of(&self, plan: &Plan, d: usize, k: usize) -> (Design, crate::solve::Load) {
+    pub fn light_of(&self, plan: &Plan, d: usize, k: usize) -> (Design, crate::model::Load) {
         let pd = &plan.designs[d].design;
         match self {
             LoadCase::OwnTrain => {
-                let load = crate::solve::Load::of(pd);
-                (crate::solve::skeleton(pd, &load), load)
+                let load = crate::model::Load::of(pd);
+                (crate::model::skeleton(pd, &load), load)
             }
             LoadCase::Cases(c) => {
                 let load = c.load(d, k);
-                let mut out = crate::solve::skeleton(pd, &load);
+                let mut out = crate::model::skeleton(pd, &load);
                 if let Some(t) = &c.train {
                     out.train = t.clone();
                 }

@@ -152,15 +152,15 @@ impl RunOptions<'_> {
 
     /// The resource estimate of solving `design` under the irregularity cases `load` counts
     /// ([`solve::estimate_load`]), with these options.
-    pub fn estimate_load(&self, design: &Design, load: solve::Load) -> solve::Estimate {
+    pub fn estimate_load(&self, design: &Design, load: crate::model::Load) -> solve::Estimate {
         solve::estimate_load(design, load, self.thread_count())
     }
 
     /// The estimate of a group of designs solved on one set-up, without copying their
     /// realisations.
     fn group_estimate(&self, group: &[Design]) -> solve::Estimate {
-        let loads: Vec<solve::Load> = group.iter().map(solve::Load::of).collect();
-        self.estimate_load(&group[0], solve::Load::merge(&loads))
+        let loads: Vec<crate::model::Load> = group.iter().map(crate::model::Load::of).collect();
+        self.estimate_load(&group[0], crate::model::Load::merge(&loads))
     }
 
     /// Checks every design against the memory limit before any of them is solved, so that a
@@ -560,7 +560,7 @@ fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
             let ks: Vec<usize> = (k0..k0 + per_speed).collect();
             let mut solves = Vec::new();
             for d in 0..n {
-                let lights: Vec<(Design, solve::Load)> = ks
+                let lights: Vec<(Design, crate::model::Load)> = ks
                     .iter()
                     .map(|&k| plan.load_case.light_of(plan, d, k))
                     .collect();
@@ -574,9 +574,9 @@ fn solve_groups(plan: &Plan, options: &RunOptions<'_>) -> Vec<Vec<GroupSolve>> {
                         .iter()
                         .all(|other| solve::share_setup(&lights[0].0, &other.0))
                     && {
-                        let loads: Vec<solve::Load> = lights.iter().map(|l| l.1).collect();
+                        let loads: Vec<crate::model::Load> = lights.iter().map(|l| l.1).collect();
                         options
-                            .estimate_load(&lights[0].0, solve::Load::merge(&loads))
+                            .estimate_load(&lights[0].0, crate::model::Load::merge(&loads))
                             .fits(limit)
                     };
                 if shared {

@@ -21,7 +21,7 @@ use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
 use super::precond;
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
-use crate::model::{Design, Harmonic, Irregularity};
+use crate::model::{Design, Irregularity, Load};
 
 const MIB: f64 = 1024.0 * 1024.0;
 
@@ -105,89 +105,6 @@ fn pow2(x: f64) -> f64 {
 /// Sum of sizes, saturating.
 fn sum(parts: &[f64]) -> f64 {
     sat(parts.iter().fold(0.0, |a, b| a + b))
-}
-
-/// The irregularity cases of a solve as the cost model counts them: how many are solved on
-/// the one set-up, the highest harmonic order among them, and the dominant harmonic of the
-/// first (the viscous damping law's default reference frequency). The model never copies the
-/// realisations themselves (a spectrum of 10⁵ orders × 1000 realisations holds 10⁸ harmonics):
-/// every trial design of the fixes is a [`skeleton`] of the design with these counts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Load {
-    /// Irregularity cases (realisations) solved on one set-up, at least 1.
-    pub cases: usize,
-    /// Highest harmonic order of any case (0 for a smooth rail).
-    pub max_order: usize,
-    /// The largest-amplitude harmonic of the first case.
-    pub dominant: Option<Harmonic>,
-}
-
-impl Load {
-    /// The counts of `design`'s own irregularity cases ([`Design::irregularity_cases`]).
-    pub fn of(design: &Design) -> Load {
-        Load::of_cases(&design.irregularity, design.irregularity_cases())
-    }
-
-    /// The counts of `cases`, whose first is `first` (the single-case irregularity).
-    pub fn of_cases(first: &Irregularity, cases: &[Irregularity]) -> Load {
-        Load {
-            cases: cases.len().max(1),
-            max_order: super::max_order(cases),
-            dominant: first
-                .harmonics
-                .iter()
-                .filter(|h| h.amplitude > 0.0)
-                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-                .copied(),
-        }
-    }
-
-    /// The cases of several loads solved on one set-up (the first's dominant harmonic).
-    pub fn merge(loads: &[Load]) -> Load {
-        Load {
-            cases: loads.iter().map(|l| l.cases).sum::<usize>().max(1),
-            max_order: loads.iter().map(|l| l.max_order).max().unwrap_or(0),
-            dominant: loads.first().and_then(|l| l.dominant),
-        }
-    }
-
-    /// Two harmonics standing for the cases: the dominant one and a zero-amplitude one of the
-    /// highest order, so that the grid (`K`, its top) and the damping law of a design carrying
-    /// it are those of the design carrying the cases.
-    pub fn proxy(&self) -> Irregularity {
-        let mut harmonics: Vec<Harmonic> = self.dominant.into_iter().collect();
-        if self.max_order > 0 && harmonics.iter().all(|h| h.order as usize != self.max_order) {
-            harmonics.push(Harmonic {
-                order: self.max_order.min(u32::MAX as usize) as u32,
-                amplitude: 0.0,
-                phase: 0.0,
-            });
-        }
-        Irregularity { harmonics }
-    }
-}
-
-/// `design` without its realisations, its irregularity replaced by `load`'s
-/// [`Load::proxy`]: what the cost model (and the planning of a run) copies instead of the
-/// design.
-pub fn skeleton(design: &Design, load: &Load) -> Design {
-    Design {
-        name: design.name.clone(),
-        description: design.description.clone(),
-        kind: design.kind,
-        span: design.span,
-        rail: design.rail,
-        fastener: design.fastener.clone(),
-        slab: design.slab,
-        support: design.support,
-        girder: design.girder,
-        train: design.train.clone(),
-        irregularity: load.proxy(),
-        realisations: None,
-        damping: design.damping,
-        observe: design.observe,
-        solver: design.solver,
-    }
 }
 
 /// One term of the memory estimate.

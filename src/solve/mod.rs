@@ -431,7 +431,7 @@ impl<'d> Setup<'d> {
         options: &SolveOptions,
     ) -> Result<Vec<Solution>, SolveError> {
         let cases = design.irregularity_cases();
-        let max_order = max_order(cases);
+        let max_order = crate::model::max_order(cases);
         if max_order == self.grid.max_order {
             return self.solve_cases_with(&self.pre, design, cases, options);
         }
@@ -733,22 +733,12 @@ fn group_points(r_n: usize) -> usize {
     (CHUNK / r_n.max(1).next_power_of_two()).max(8)
 }
 
-/// The highest harmonic order of irregularity cases (0 for none).
-fn max_order(cases: &[Irregularity]) -> usize {
-    cases
-        .iter()
-        .flat_map(|c| &c.harmonics)
-        .map(|h| h.order as usize)
-        .max()
-        .unwrap_or(0)
-}
-
 /// The highest harmonic `K` of a design's grid: `max-frequency/f₀` rounded up, or the highest
 /// order of its irregularity cases if that is higher.
 fn harmonics(design: &Design) -> usize {
     let f0 = design.train.speed / design.span;
     ((design.solver.max_frequency / f0).ceil() as usize)
-        .max(max_order(design.irregularity_cases()))
+        .max(crate::model::max_order(design.irregularity_cases()))
         .max(1)
 }
 
@@ -761,7 +751,7 @@ fn beta_max(design: &Design) -> f64 {
 fn grid_top(design: &Design) -> f64 {
     let c = design.train.speed;
     let omega0 = 2.0 * PI * c / design.span;
-    let max_order = max_order(design.irregularity_cases()) as f64;
+    let max_order = crate::model::max_order(design.irregularity_cases()) as f64;
     bands::grid_top(
         harmonics(design) as f64,
         max_order,
@@ -778,7 +768,7 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let span = design.span;
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
-    let max_order = max_order(design.irregularity_cases());
+    let max_order = crate::model::max_order(design.irregularity_cases());
     let k_max = harmonics(design);
     let d = design.fastener_pitch();
     let beta_max = beta_max(design);

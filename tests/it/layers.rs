@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 /// other (each is its own layer; the order among them is the order shown).
 const LAYERS: &[&str] = &[
     "units",
-    "diag",
     "fmt",
+    "diag",
     "yaml",
     "model",
     "irregularity",

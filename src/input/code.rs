@@ -16,9 +16,9 @@ crate::diag::codes! {
     BAND = "trackcheck::input::band",
         "a wavelength band reversed, holding no `L/m`, or a `std-band` holding no realised order";
     SPECTRUM = "trackcheck::input::spectrum",
-        "an unknown spectrum name, or a band reaching outside a PSD table";
+        "an unknown spectrum name, a band reaching outside a PSD table, or a spectrum whose variance in the `std-band` is zero or underflows";
     TABLE = "trackcheck::input::table",
-        "a PSD table with fewer than two points, a non-positive value or a wavenumber that does not increase";
+        "a PSD table with fewer than two points, or points with a non-positive value or a wavenumber that does not increase (every such point)";
     PROFILE_COLUMN = "trackcheck::input::profile_column",
         "a profile file without the named column, or a line with too few fields";
     PROFILE_VALUE = "trackcheck::input::profile_value", "a profile value that is not a finite number";
@@ -26,7 +26,9 @@ crate::diag::codes! {
     PROFILE_UNIT = "trackcheck::input::profile_unit",
         "a profile column unit that is not a length, or levels that look like millimetres written as metres";
     PROFILE_POINTS = "trackcheck::input::profile_points",
-        "a profile with too few samples, samples too far apart for the band, shorter than one cell, or with more than 1000 cell windows";
+        "a profile with too few samples, a gap between samples too wide for the band (each such gap, at its line), shorter than one cell, or with more than 1000 cell windows";
+    AMPLITUDE = "trackcheck::input::amplitude",
+        "an irregularity amplitude, spectrum standard deviation, realised spectrum amplitude or detrended profile level above 1 m or not finite";
     WAVELENGTH_SNAPPED = "trackcheck::input::wavelength_snapped",
         "warning: the wavelength was snapped to `L/n`";
     HARMONIC = "trackcheck::input::harmonic",
@@ -37,7 +39,7 @@ crate::diag::codes! {
     IMPLAUSIBLE = "trackcheck::input::implausible",
         "warning: a value outside the range the literature gives for it (the range and its source are cited)";
     TOO_LARGE = "trackcheck::input::too_large",
-        "more than 10 000 fasteners per cell, more than 400 wheels, or more than 1000 realisations";
+        "more than 10 000 fasteners per cell, more than 400 wheels, more than 1000 realisations, more than 100 000 irregularity orders, a harmonic order above 4 294 967 295, or a seed above 2⁶⁴ − 1";
     CONFLICT = "trackcheck::input::conflict", "two keys that exclude each other";
     VEHICLE = "trackcheck::input::vehicle",
         "a sprung vehicle with zero or negative suspension damping (unstable or never settling), or on wheels that are not a car pattern";
@@ -51,7 +53,8 @@ crate::diag::codes! {
         "a built-in preset is itself invalid (a bug; the test suite rules it out)";
     NOT_A_DESIGN = "trackcheck::input::not_a_design",
         "a train preset file given where a design is expected";
-    IO = "trackcheck::input::io", "the file, or a profile file it names, cannot be read";
+    IO = "trackcheck::input::io",
+        "the file, or a profile file it names, cannot be read, or the profile file is not UTF-8 text (each bad byte, at its line)";
     TEXT = "trackcheck::input::text",
         "an empty design name, or a control character (NUL, BEL, ESC, …) in a name or text field";
     INVALID = "trackcheck::input::invalid",

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use crate::diag::{Problem, SourceMap, Span};
 use crate::fmt;
+use crate::irregularity::MAX_AMPLITUDE_M;
 use crate::irregularity::profile::{self, CsvProblemKind, Profile, ProfileError};
 use crate::irregularity::realise::{self, Band, RealiseError, SpectrumCase, TargetStd};
 use crate::irregularity::spectrum::{self, Spectrum, Table, TableError};
@@ -251,7 +252,7 @@ fn harmonic_list(
             (Some(w), None) => order_of(ctx, w, &format!("{p}.wavelength"), cell, speed),
             (None, Some(o)) => ctx
                 .check_count(o, &format!("{p}.order"))
-                .and_then(|o| u32::try_from(o).ok()),
+                .and_then(|n| harmonic_order(ctx, n, o.span, &format!("{p}.order"), cell)),
         };
         let amplitude = ctx
             .req(
@@ -350,8 +351,59 @@ fn order_of(
     Some(order as u32)
 }
 
+/// A harmonic's `order` (already ≥ 1) as the model's `u32`.
+fn harmonic_order(ctx: &mut Ctx, n: usize, span: Span, path: &str, cell: &Cell) -> Option<u32> {
+    if let Ok(o) = u32::try_from(n) {
+        return Some(o);
+    }
+    ctx.error(
+        code::TOO_LARGE,
+        format!("`{path}` is {n}, more than the largest order, {}", u32::MAX),
+        span,
+        format!("at most {}", u32::MAX),
+        Some(format!(
+            "the order is the number of wavelengths per {}, L/λ: order {n} is λ = {} m on the {} m {}; the solver's cut-off admits far fewer (`c·order/L` ≤ `solver.max-frequency`)",
+            cell.what,
+            fmt::significant(cell.length / n as f64, 3),
+            fmt::echo(cell.length),
+            cell.what
+        )),
+    );
+    None
+}
+
+/// An irregularity amplitude or standard deviation at `path` must not exceed
+/// [`MAX_AMPLITUDE_M`] (and must be finite): an error pointing at the value.
+fn within_bound(ctx: &mut Ctx, a: f64, span: Span, path: &str) -> bool {
+    if a <= MAX_AMPLITUDE_M {
+        return true;
+    }
+    ctx.error(
+        code::AMPLITUDE,
+        if a.is_finite() {
+            format!(
+                "`{path}` is {} m, more than the {} m the model accepts",
+                fmt::echo(a),
+                fmt::echo(MAX_AMPLITUDE_M)
+            )
+        } else {
+            format!("`{path}` must be finite, got {a}")
+        },
+        span,
+        format!("more than {} m", fmt::echo(MAX_AMPLITUDE_M)),
+        Some(
+            "rail irregularity is micrometres to millimetres (the rail head is 0.17 m high, so a metre is no longer a rail under a rolling wheel): check the unit, for example `50 um` or `2 mm` (docs/input-reference.md, Irregularity)"
+                .into(),
+        ),
+    );
+    false
+}
+
 fn nonneg_amplitude(ctx: &mut Ctx, a: f64, span: Span, path: &str) -> Option<f64> {
-    if a >= 0.0 {
+    if a >= 0.0 || a.is_nan() {
+        if !within_bound(ctx, a, span, path) {
+            return None;
+        }
         ctx.plausible(path, a, span);
         return Some(a);
     }
@@ -538,34 +590,53 @@ fn table(ctx: &mut Ctx, t: &Spanned<Vec<Spanned<RawPsdPoint>>>) -> Option<Table>
     }
     match Table::new(&points) {
         Ok(t) => Some(t),
-        Err(e) => {
-            let (at, label, msg) = match e {
-                TableError::TooFew => (
-                    t.span,
-                    "fewer than two points".to_string(),
-                    "a PSD table needs at least two points".to_string(),
-                ),
-                TableError::NotPositive(i) => (
-                    t.value[i].span,
-                    "not positive".into(),
-                    format!("table point {i}: the wavenumber and the PSD must be positive"),
-                ),
-                TableError::NotIncreasing(i) => (
-                    t.value[i].span,
-                    format!("not above point {}", i - 1),
-                    format!("table point {i}: wavenumbers must increase"),
-                ),
-            };
-            ctx.error(
-                code::TABLE,
-                msg,
-                at,
-                label,
-                Some(
-                    "list `{wavenumber, psd}` points by increasing wavenumber; the PSD is one-sided, m²/(rad/m) (write `m^3/rad`, or `m^3/cycle` for m²/(cycle/m)), and is interpolated log–log"
-                        .into(),
-                ),
-            );
+        Err(errors) => {
+            let help = "list `{wavenumber, psd}` points by increasing wavenumber; the PSD is one-sided, m²/(rad/m) (write `m^3/rad`, or `m^3/cycle` for m²/(cycle/m)), and is interpolated log–log";
+            for e in errors {
+                let point = |i: usize| &t.value[i].value;
+                let value_at = |i: usize, psd: bool| {
+                    let p = point(i);
+                    let s = if psd {
+                        p.psd.as_ref().map(|q| q.span)
+                    } else {
+                        p.wavenumber.as_ref().map(|q| q.span)
+                    };
+                    s.unwrap_or(t.value[i].span)
+                };
+                let (at, label, msg) = match e {
+                    TableError::TooFew => (
+                        t.span,
+                        "fewer than two points".to_string(),
+                        "a PSD table needs at least two points".to_string(),
+                    ),
+                    TableError::WavenumberNotPositive(i) => (
+                        value_at(i, false),
+                        "not positive".into(),
+                        format!(
+                            "table point {i}: the wavenumber must be positive, got {} rad/m",
+                            fmt::echo(points[i].0)
+                        ),
+                    ),
+                    TableError::PsdNotPositive(i) => (
+                        value_at(i, true),
+                        "not positive".into(),
+                        format!(
+                            "table point {i}: the PSD must be positive, got {} m²/(rad/m)",
+                            fmt::echo(points[i].1)
+                        ),
+                    ),
+                    TableError::NotIncreasing(i) => (
+                        value_at(i, false),
+                        format!("not above point {}", i - 1),
+                        format!(
+                            "table point {i}: wavenumbers must increase ({} rad/m after {} rad/m)",
+                            fmt::echo(points[i].0),
+                            fmt::echo(points[i - 1].0)
+                        ),
+                    ),
+                };
+                ctx.error(code::TABLE, msg, at, label, Some(help.into()));
+            }
             None
         }
     }
@@ -579,6 +650,12 @@ fn spectrum(
 ) -> Option<Section> {
     let v = &s.value;
     let at = s.key_or_value();
+    let psd_at = v
+        .table
+        .as_ref()
+        .map(|t| t.key_or_value())
+        .or(v.name.as_ref().map(|n| n.span))
+        .unwrap_or(at);
     let psd = match (&v.name, &v.table) {
         (Some(n), None) => match Spectrum::by_name(&n.value) {
             Some(sp) => Some(sp),
@@ -670,12 +747,17 @@ fn spectrum(
         Some(q) => match u64::try_from(q.value.0) {
             Ok(s) => Some(s),
             Err(_) => {
+                let negative = q.value.0 < 0;
                 ctx.error(
-                    code::NON_POSITIVE,
-                    format!("`irregularity.spectrum.seed` must not be negative, got {}", q.value.0),
+                    if negative { code::NON_POSITIVE } else { code::TOO_LARGE },
+                    if negative {
+                        format!("`irregularity.spectrum.seed` must not be negative, got {}", q.value.0)
+                    } else {
+                        format!("`irregularity.spectrum.seed` is {}, more than {}", q.value.0, u64::MAX)
+                    },
                     q.span,
-                    "must be ≥ 0".into(),
-                    Some("any whole number ≥ 0; the same seed gives the same realisations on every machine".into()),
+                    if negative { "must be ≥ 0".into() } else { format!("at most {}", u64::MAX) },
+                    Some(format!("a seed is a whole number from 0 to {} (2⁶⁴ − 1); the same seed gives the same realisations on every machine", u64::MAX)),
                 );
                 None
             }
@@ -683,7 +765,10 @@ fn spectrum(
     };
     let std = match &v.std {
         None => Some(None),
-        Some(q) => ctx.check_pos(q, "irregularity.spectrum.std").map(Some),
+        Some(q) => ctx
+            .check_pos(q, "irregularity.spectrum.std")
+            .filter(|&x| within_bound(ctx, x, q.span, "irregularity.spectrum.std"))
+            .map(Some),
     };
     let std_band = match (&v.std_band, &v.std) {
         (None, _) => Some(None),
@@ -750,6 +835,56 @@ fn spectrum(
                     orders.start(),
                     orders.end()
                 )),
+            );
+            None
+        }
+        Err(RealiseError::StdBandZero { variance }) => {
+            let sb = std_band.as_ref().unwrap_or(&b);
+            ctx.error(
+                code::SPECTRUM,
+                format!(
+                    "the spectrum is zero, or underflows, in `irregularity.spectrum.std-band`: its variance there is {} m²",
+                    if variance == 0.0 { "0".to_string() } else { format!("{variance:e}") }
+                ),
+                psd_at,
+                "no variance to scale".into(),
+                Some(format!(
+                    "scaling to `std` needs a spectrum whose variance in {} m … {} m is a normal number (above about 1e-308 m²): give the PSD in its real size (a table in m²/(rad/m), for example `1.0e-6 m^3/rad`), or remove `std`",
+                    fmt::echo(sb.band.shortest),
+                    fmt::echo(sb.band.longest)
+                )),
+            );
+            if let Some(q) = &v.std {
+                ctx.also_last(q.span, "the standard deviation to scale to".into());
+            }
+            None
+        }
+        Err(RealiseError::AmplitudeTooLarge { order, amplitude }) => {
+            let (at, label) = match &v.std {
+                Some(q) => (q.span, "scaled to this".to_string()),
+                None => (psd_at, "this spectrum".to_string()),
+            };
+            ctx.error(
+                code::AMPLITUDE,
+                if amplitude.is_finite() {
+                    format!(
+                        "the spectrum gives order {order} (λ = {} m) an amplitude of {} m, more than the {} m the model accepts",
+                        fmt::significant(cell.length / order as f64, 4),
+                        fmt::significant(amplitude, 3),
+                        fmt::echo(MAX_AMPLITUDE_M)
+                    )
+                } else {
+                    format!(
+                        "the spectrum gives order {order} (λ = {} m) an amplitude that is not finite ({amplitude})",
+                        fmt::significant(cell.length / order as f64, 4)
+                    )
+                },
+                at,
+                label,
+                Some(
+                    "an order's amplitude is √(2·S·ΔΩ), ΔΩ = 2π/L: a PSD of longitudinal level is of order 1e-6 m²/(rad/m) at λ = 10 m; check the table's unit (`m^3/rad`, `m^3/cycle`), or the `std` and `std-band`"
+                        .into(),
+                ),
             );
             None
         }
@@ -839,7 +974,7 @@ fn profile(
         .unwrap_or(Path::new(""))
         .join(&file.value);
     let shown = path.display().to_string();
-    let text = match std::fs::read_to_string(&path) {
+    let bytes = match std::fs::read(&path) {
         Ok(t) => t,
         Err(e) => {
             ctx.error(
@@ -853,6 +988,13 @@ fn profile(
         }
     };
     let mut sources: SourceMap = ctx.sources.clone();
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            not_utf8(ctx, &mut sources, &shown, e.as_bytes());
+            return None;
+        }
+    };
     let id = sources.add(&shown, &text);
     let parsed = match Profile::parse(&text, &xn, &zn) {
         Ok(p) => p,
@@ -879,34 +1021,37 @@ fn profile(
             return None;
         }
     };
+    let given_band = orders.is_some();
     let orders = match orders {
         Some(r) => r,
         None => {
-            let nyq = profile::nyquist_order(&parsed, cell.length);
-            let top = match cutoff {
-                Some(c) => {
-                    (nyq as u64).min(realise::max_order(cell.length, c.speed, c.max_frequency))
-                }
-                None => nyq as u64,
-            };
-            if top < 1 {
-                let whole = Span {
-                    src: id,
-                    offset: 0,
-                    len: text.len().min(1),
-                };
-                ctx.problems.push(
-                    Problem::error(
-                        code::PROFILE_POINTS,
-                        format!(
-                            "the samples are {} m apart: not even one wavelength of the {} m {} fits twice",
-                            fmt::echo(parsed.spacing()),
-                            fmt::echo(cell.length),
-                            cell.what
-                        ),
-                    )
-                    .at(&sources, whole, "this file")
-                    .help("sample the profile at most L/2 apart (track recording cars give 0.25 m)"),
+            // Every order the widest gap resolves and the solver admits; at least order 1, so
+            // that a profile too sparse even for it is reported at its gaps by `windows`, and
+            // a cut-off below it by the check of the excitation frequencies.
+            let nyq = u64::from(profile::nyquist_order(&parsed, cell.length));
+            let solver = cutoff.map(|c| realise::max_order(cell.length, c.speed, c.max_frequency));
+            let top = solver.map_or(nyq, |s| nyq.min(s)).max(1);
+            let limit = profile::highest_order();
+            if top > u64::from(limit) {
+                ctx.error(
+                    code::TOO_LARGE,
+                    format!(
+                        "without a `band`, the profile {shown} gives orders 1 … {top} (down to λ = {} m), more than the {limit} a realisation holds",
+                        fmt::significant(cell.length / top as f64, 3)
+                    ),
+                    at,
+                    "no `band`: every order the samples resolve".into(),
+                    Some(format!(
+                        "give `irregularity.profile.band` with `from` at least {} m (the {} m {} over {limit}), for example `band: {{from: 1 m, to: {} m}}`; the samples resolve order {nyq}{}",
+                        fmt::significant(cell.length / f64::from(limit), 3),
+                        fmt::echo(cell.length),
+                        cell.what,
+                        fmt::echo(cell.length),
+                        match solver {
+                            Some(s) => format!(" and the solver admits order {s} at this speed"),
+                            None => String::new(),
+                        }
+                    )),
                 );
                 return None;
             }
@@ -925,42 +1070,192 @@ fn profile(
             Some(Section::random(origin, cases))
         }
         Err(e) => {
+            let span_of = |i: usize| {
+                let (offset, len) = parsed.spans[i];
+                Span {
+                    src: id,
+                    offset,
+                    len,
+                }
+            };
             let last = parsed.x.len() - 1;
-            let (offset, len) = parsed.spans[last];
-            let span = Span {
-                src: id,
-                offset,
-                len,
-            };
-            let (label, help) = match &e {
-                ProfileError::TooShort { .. } => (
-                    format!("the profile ends here, at line {}", parsed.lines[last]),
-                    format!(
-                        "a profile must cover at least one {} ({} m); each further {} m gives one more realisation",
-                        cell.what,
-                        fmt::echo(cell.length),
-                        fmt::echo(cell.length)
-                    ),
-                ),
-                ProfileError::TooSparse { needed, .. } => (
-                    format!("{} samples", parsed.x.len()),
-                    format!(
-                        "start `irregularity.profile.band` at a longer wavelength, or sample the profile at most {} m apart",
-                        fmt::significant(*needed, 3)
-                    ),
-                ),
-                ProfileError::TooManyWindows { .. } => (
-                    "the profile ends here".into(),
-                    "cut the file to the stretch of track to check".into(),
-                ),
-            };
-            ctx.problems.push(
-                Problem::error(code::PROFILE_POINTS, format!("{shown}: {}", message(&e)))
-                    .at(&sources, span, label)
-                    .help(help),
-            );
+            match &e {
+                ProfileError::TooSparse {
+                    order,
+                    wavelength,
+                    needed,
+                    gaps,
+                    more,
+                } => {
+                    let widest = gaps.iter().map(|g| g.width).fold(0.0, f64::max);
+                    let mut help = if 2.0 * widest <= cell.length {
+                        format!(
+                            "fill the gap (resample the measurement), cut the profile there, or {} `irregularity.profile.band` at {} m or longer",
+                            if given_band { "start" } else { "give" },
+                            fmt::significant(2.0 * widest, 3)
+                        )
+                    } else {
+                        format!(
+                            "a gap wider than half the {} ({} m) leaves no wavelength resolved: fill the gap (resample the measurement), or cut the profile there",
+                            cell.what,
+                            fmt::echo(cell.length / 2.0)
+                        )
+                    };
+                    if *more > 0 {
+                        help.push_str(&format!(" ({more} more gaps too wide not shown)"));
+                    }
+                    for g in gaps {
+                        let (a, b) = (parsed.x[g.index - 1], parsed.x[g.index]);
+                        ctx.problems.push(
+                            Problem::error(
+                                code::PROFILE_POINTS,
+                                format!(
+                                    "{shown}: line {}: the samples at x = {} m and {} m are {} m apart; λ = {} m (order {order}) needs them at most {} m apart",
+                                    parsed.lines[g.index],
+                                    fmt::significant(a, 6),
+                                    fmt::significant(b, 6),
+                                    fmt::significant(g.width, 3),
+                                    fmt::significant(*wavelength, 4),
+                                    fmt::significant(*needed, 3)
+                                ),
+                            )
+                            .at(&sources, span_of(g.index), format!(
+                                "{} m after line {}",
+                                fmt::significant(g.width, 3),
+                                parsed.lines[g.index - 1]
+                            ))
+                            .help(help.clone()),
+                        );
+                    }
+                }
+                ProfileError::LevelTooLarge { windows, more } => {
+                    for (n, w) in windows.iter().enumerate() {
+                        let from = parsed.x[0] + w.window as f64 * cell.length;
+                        let mut help = format!(
+                            "a longitudinal level deviates by millimetres, and the model accepts at most {} m (docs/input-reference.md, Irregularity): check the level column's unit (`{zn} [mm]` for millimetres) and the values near this line",
+                            fmt::echo(MAX_AMPLITUDE_M)
+                        );
+                        if *more > 0 && n + 1 == windows.len() {
+                            help.push_str(&format!(" ({more} more windows not shown)"));
+                        }
+                        ctx.problems.push(
+                            Problem::error(
+                                code::AMPLITUDE,
+                                if w.level.is_finite() {
+                                    format!(
+                                        "{shown}: line {}: the level deviates by {} m in window {} (x = {} m … {} m), more than {} m",
+                                        parsed.lines[w.sample],
+                                        fmt::significant(w.level, 3),
+                                        w.window + 1,
+                                        fmt::significant(from, 6),
+                                        fmt::significant(from + cell.length, 6),
+                                        fmt::echo(MAX_AMPLITUDE_M)
+                                    )
+                                } else {
+                                    format!(
+                                        "{shown}: line {}: the levels of window {} (x = {} m … {} m) overflow: their interpolation is not finite",
+                                        parsed.lines[w.sample],
+                                        w.window + 1,
+                                        fmt::significant(from, 6),
+                                        fmt::significant(from + cell.length, 6)
+                                    )
+                                },
+                            )
+                            .at(&sources, span_of(w.sample), "once the window's grade and mean are removed")
+                            .help(help),
+                        );
+                    }
+                }
+                _ => {
+                    let (label, help) = match &e {
+                        ProfileError::TooShort { .. } => (
+                            format!("the profile ends here, at line {}", parsed.lines[last]),
+                            format!(
+                                "a profile must cover at least one {} ({} m); each further {} m gives one more realisation",
+                                cell.what,
+                                fmt::echo(cell.length),
+                                fmt::echo(cell.length)
+                            ),
+                        ),
+                        ProfileError::TooManyOrders { limit, .. } => (
+                            "the profile ends here".into(),
+                            format!(
+                                "start `irregularity.profile.band` at {} m or longer",
+                                fmt::significant(cell.length / f64::from(*limit), 3)
+                            ),
+                        ),
+                        _ => (
+                            "the profile ends here".into(),
+                            "cut the file to the stretch of track to check".into(),
+                        ),
+                    };
+                    let kind = match e {
+                        ProfileError::TooManyOrders { .. } => code::TOO_LARGE,
+                        _ => code::PROFILE_POINTS,
+                    };
+                    ctx.problems.push(
+                        Problem::error(kind, format!("{shown}: {}", message(&e)))
+                            .at(&sources, span_of(last), label)
+                            .help(help),
+                    );
+                }
+            }
             None
         }
+    }
+}
+
+/// Reports every byte sequence of a profile file that is not UTF-8, at its line (up to a
+/// dozen). The file is shown with each such sequence replaced by U+FFFD.
+fn not_utf8(ctx: &mut Ctx, sources: &mut SourceMap, shown: &str, bytes: &[u8]) {
+    const MAX_SHOWN: usize = 12;
+    let text = String::from_utf8_lossy(bytes).into_owned();
+    let id = sources.add(shown, &text);
+    let (mut offset, mut line, mut count) = (0usize, 1usize, 0usize);
+    for chunk in bytes.utf8_chunks() {
+        let valid = chunk.valid();
+        line += valid.matches('\n').count();
+        offset += valid.len();
+        let bad = chunk.invalid();
+        if bad.is_empty() {
+            continue;
+        }
+        count += 1;
+        if count <= MAX_SHOWN {
+            let hex: Vec<String> = bad.iter().map(|b| format!("0x{b:02X}")).collect();
+            ctx.problems.push(
+                Problem::error(
+                    code::IO,
+                    format!(
+                        "the profile file {shown} is not UTF-8 text: line {line} holds the byte{} {}",
+                        if bad.len() == 1 { "" } else { "s" },
+                        hex.join(" ")
+                    ),
+                )
+                .at(
+                    sources,
+                    Span {
+                        src: id,
+                        offset,
+                        len: char::REPLACEMENT_CHARACTER.len_utf8(),
+                    },
+                    "not UTF-8",
+                )
+                .help(
+                    "save the file as UTF-8 (a Latin-1 or Windows-1252 `µ` in a unit or `é` in a comment is the usual cause; write `um` for micrometres)",
+                ),
+            );
+        }
+        offset += char::REPLACEMENT_CHARACTER.len_utf8();
+    }
+    if count > MAX_SHOWN
+        && let Some(p) = ctx.problems.pop()
+    {
+        let more = count - MAX_SHOWN;
+        let help = p.help.clone().unwrap_or_default();
+        ctx.problems.push(p.help(format!(
+            "{help} ({more} more bytes that are not UTF-8 not shown)"
+        )));
     }
 }
 
@@ -971,20 +1266,13 @@ fn message(e: &ProfileError) -> String {
             fmt::echo(*length),
             fmt::echo(*cell)
         ),
-        ProfileError::TooSparse {
-            spacing,
-            order,
-            wavelength,
-            needed,
-        } => format!(
-            "the samples are {} m apart on average; λ = {} m (order {order}) needs them at most {} m apart",
-            fmt::significant(*spacing, 3),
-            fmt::significant(*wavelength, 4),
-            fmt::significant(*needed, 3)
-        ),
         ProfileError::TooManyWindows { windows } => format!(
             "the profile gives {windows} cell windows, more than {}",
             profile::MAX_WINDOWS
         ),
+        ProfileError::TooManyOrders { order, limit } => {
+            format!("order {order} asked for; a profile window gives at most order {limit}")
+        }
+        e => e.to_string(),
     }
 }

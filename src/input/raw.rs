@@ -78,6 +78,57 @@ impl<'de> Deserialize<'de> for Count {
     }
 }
 
+/// A seed of random phases: a whole number, 0 … 2⁶⁴ − 1 once validated (held wider so that a
+/// negative or too large seed is reported at validation with the range).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Seed(pub i128);
+
+impl schemars::JsonSchema for Seed {
+    fn inline_schema() -> bool {
+        true
+    }
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "seed".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "a whole number from 0 to 18446744073709551615",
+            "type": "integer",
+            "minimum": 0,
+            "maximum": u64::MAX
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for Seed {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Seed;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a whole number from 0 to 18446744073709551615")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Seed, E> {
+                Ok(Seed(v.into()))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Seed, E> {
+                Ok(Seed(v.into()))
+            }
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<Seed, E> {
+                Ok(Seed(v))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Seed, E> {
+                if v.fract() == 0.0 && v.abs() < 1e30 {
+                    Ok(Seed(v as i128))
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Float(v), &self))
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// `ring-spans: auto` or a whole number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AutoOr {
@@ -383,7 +434,7 @@ pub struct RawSpectrum {
     /// Number of realisations.
     pub realisations: S<Count>,
     /// Seed of the phases.
-    pub seed: S<Count>,
+    pub seed: S<Seed>,
     /// Target standard deviation, m.
     pub std: Q<dim::Length>,
     /// Band of the target standard deviation (default `band`).

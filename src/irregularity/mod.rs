@@ -19,3 +19,15 @@ pub mod profile;
 pub mod realise;
 pub mod rng;
 pub mod spectrum;
+
+/// The largest irregularity amplitude, standard deviation or (detrended) profile level the
+/// model accepts, m; anything above it, or not finite, is an error at validation.
+///
+/// One metre is not a track-quality limit but a bound of the model: the rail head is about
+/// 0.17 m high and a wheel about 0.9 m across, so a vertical deviation of a metre is no longer a
+/// rail on its fastenings under a rolling wheel, and the linear wheel/rail contact cannot stand
+/// for it. Measured longitudinal level lies two to three orders of magnitude below it (the
+/// roughest shipped spectrum, FRA class 1, has σ = 8.5 mm in 3–25 m), so the bound rejects only
+/// values in the wrong unit or numbers that overflow the solve, and values between the
+/// plausibility range (10 mm, a warning) and it are solved as written.
+pub const MAX_AMPLITUDE_M: f64 = 1.0;

@@ -4,12 +4,14 @@
 //! **File.** The first line that is neither empty nor a `#` comment is the header: comma-separated
 //! column names, each optionally followed by its unit in brackets or parentheses
 //! (`x [m], z [mm]`); without a unit a column is in metres. Every later non-empty, non-comment
-//! line is one sample. `x` must increase strictly; every value must be a finite number.
+//! line is one sample. `x` must increase strictly; every value must be a finite number. A
+//! leading byte-order mark is skipped.
 //!
 //! **Processing.** The profile is cut into consecutive windows of one cell length `L`, starting
 //! at its first sample; each window is one realisation (the part after the last whole window is
 //! not used). In each window the profile is interpolated onto `M` equally spaced points (at
-//! least two per input sample spacing and four per shortest kept wavelength) by cubic Hermite
+//! least two per mean sample spacing, up to 2²² points, and four per shortest kept wavelength,
+//! which bounds the kept orders to 100 000) by cubic Hermite
 //! interpolation with Catmull–Rom slopes. Its end-to-end ramp (the straight line through the
 //! level at the window's start and one cell later) and its mean are removed: a periodic model
 //! carries no grade or offset, and this takes a grade out exactly and leaves the window periodic,
@@ -18,9 +20,12 @@
 //! gives the harmonics: order `m` has amplitude `2|Z_m|` and phase `arg Z_m`, with `x` measured
 //! from the window's start, which becomes the left end of the girder. The orders kept are those
 //! of the requested band, or else every order from 1 up to the measurement's Nyquist limit
-//! `L/(2Δx)` (`Δx` the mean sample spacing) and the solver's limit. The interpolation attenuates
-//! wavelengths close to `2Δx` (by 6 % at `4Δx`, 0.2 % at `10Δx`): give a band, or sample finer,
-//! when those matter.
+//! `L/(2Δx)` and the solver's limit; `Δx` is the widest gap between samples the windows use,
+//! and a band whose shortest wavelength is under `2Δx` is an error that names each gap too
+//! wide. The interpolation attenuates wavelengths close to `2Δx` (by 6 % at `4Δx`, 0.2 % at
+//! `10Δx`): give a band, or sample finer, when those matter. A window whose level, once its
+//! ramp and mean are removed, deviates by more than [`super::MAX_AMPLITUDE_M`] (or overflows)
+//! is an error.
 
 use std::f64::consts::PI;
 use std::ops::RangeInclusive;
@@ -99,8 +104,13 @@ struct Column {
 }
 
 /// Lines of `text` with their 1-based number and byte offset, comments and blanks skipped.
+/// A leading UTF-8 byte-order mark (trackcheck's own CSVs start with one) is skipped; offsets
+/// stay those of the whole text.
 fn content_lines(text: &str) -> impl Iterator<Item = (usize, usize, &str)> {
-    let mut offset = 0;
+    let (mut offset, text) = match text.strip_prefix('\u{feff}') {
+        Some(rest) => ('\u{feff}'.len_utf8(), rest),
+        None => (0, text),
+    };
     text.split_inclusive('\n')
         .enumerate()
         .map(move |(i, raw)| {
@@ -393,12 +403,52 @@ impl Profile {
     pub fn length(&self) -> f64 {
         self.x[self.x.len() - 1] - self.x[0]
     }
+
+    /// How many samples the whole windows of `cell` use: up to the first at or past the end of
+    /// the last window (the interpolation there needs it), all of them when the profile is
+    /// shorter than a cell.
+    fn used(&self, cell: f64) -> usize {
+        let count = window_count(self, cell).max(1);
+        let end = self.x[0] + count as f64 * cell;
+        (self.x.partition_point(|&x| x < end) + 1).min(self.x.len())
+    }
+
+    /// The widest gap between neighbouring samples the windows use: its width, m, and the
+    /// index of the sample after it.
+    pub fn largest_gap(&self, cell: f64) -> (f64, usize) {
+        (1..self.used(cell))
+            .map(|i| (self.x[i] - self.x[i - 1], i))
+            .fold((0.0, 1), |a, b| if b.0 > a.0 { b } else { a })
+    }
 }
 
 fn f64_short(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0');
     s.strip_suffix('.').unwrap_or(s).to_string()
+}
+
+/// Relative tolerance of the sampling check: a spacing within it of `λ/2` resolves `λ`.
+const GAP_TOLERANCE: f64 = 1e-9;
+
+/// A gap between two neighbouring samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gap {
+    /// Index of the sample after the gap (the one before is `index - 1`).
+    pub index: usize,
+    /// Its width, m.
+    pub width: f64,
+}
+
+/// A window whose level deviates too far after its grade and offset are removed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LevelExcess {
+    /// Index of the window, from 0.
+    pub window: usize,
+    /// Index of the sample nearest the largest deviation.
+    pub sample: usize,
+    /// The deviation, m (not finite when the levels overflow).
+    pub level: f64,
 }
 
 /// Why a parsed profile cannot be turned into cell harmonics.
@@ -412,19 +462,22 @@ pub enum ProfileError {
         /// Cell length, m.
         cell: f64,
     },
-    /// Samples too far apart for the shortest wavelength asked for.
+    /// Samples too far apart, somewhere in the windows, for the shortest wavelength asked for.
     #[error(
-        "the samples are {spacing} m apart on average; order {order} (λ = {wavelength} m) needs at most {needed} m"
+        "{} gap(s) between samples are wider than the {needed} m order {order} (λ = {wavelength} m) needs",
+        gaps.len() + more
     )]
     TooSparse {
-        /// Mean spacing, m.
-        spacing: f64,
         /// Highest order asked for.
         order: u32,
         /// Its wavelength, m.
         wavelength: f64,
         /// Largest admissible spacing, m.
         needed: f64,
+        /// The gaps wider than `needed`, widest first (at most a dozen).
+        gaps: Vec<Gap>,
+        /// Further such gaps not listed.
+        more: usize,
     },
     /// More windows than [`MAX_WINDOWS`].
     #[error("the profile gives {windows} cell windows, more than {MAX_WINDOWS}")]
@@ -432,13 +485,49 @@ pub enum ProfileError {
         /// Windows.
         windows: usize,
     },
+    /// A higher order than one realisation may hold or the resampled window resolves.
+    #[error("order {order} asked for; a profile window gives at most order {limit}")]
+    TooManyOrders {
+        /// Highest order asked for.
+        order: u32,
+        /// The highest order a window gives.
+        limit: u32,
+    },
+    /// Windows whose level, detrended, deviates by more than [`super::MAX_AMPLITUDE_M`] or is
+    /// not finite.
+    #[error("{} window(s) deviate by more than {} m", windows.len() + more, super::MAX_AMPLITUDE_M)]
+    LevelTooLarge {
+        /// The windows, in order (at most a dozen).
+        windows: Vec<LevelExcess>,
+        /// Further such windows not listed.
+        more: usize,
+    },
 }
 
-/// The orders a profile supports on its own: 1 up to its Nyquist limit `L/(2Δx)`.
+/// Whole cell windows in the profile.
+fn window_count(profile: &Profile, cell: f64) -> usize {
+    (profile.length() / cell * (1.0 + 1e-9)).floor() as usize
+}
+
+/// The orders a profile supports on its own: 1 up to its Nyquist limit `L/(2Δx)`, with `Δx` the
+/// widest gap between samples the windows use.
 pub fn nyquist_order(profile: &Profile, cell: f64) -> u32 {
-    (cell / (2.0 * profile.spacing()))
+    let (gap, _) = profile.largest_gap(cell);
+    (cell / (2.0 * gap) * (1.0 + GAP_TOLERANCE))
         .floor()
         .min(u32::MAX as f64) as u32
+}
+
+/// The highest order a window of at most `max_resampled` points gives: four points per shortest
+/// wavelength, and at most [`super::realise::MAX_ORDERS`].
+fn max_order(max_resampled: usize) -> u32 {
+    (max_resampled.saturating_sub(4) / 4).min(super::realise::MAX_ORDERS) as u32
+}
+
+/// The highest order [`windows`] gives (a bound on memory: one realisation holds at most
+/// [`super::realise::MAX_ORDERS`] orders, and a window is resampled on at most 2²² points).
+pub fn highest_order() -> u32 {
+    max_order(MAX_RESAMPLED)
 }
 
 /// One realisation per whole cell-length window of the profile, with the orders `orders`.
@@ -447,30 +536,58 @@ pub fn windows(
     cell: f64,
     orders: RangeInclusive<u32>,
 ) -> Result<Vec<Irregularity>, ProfileError> {
+    windows_with(profile, cell, orders, MAX_RESAMPLED)
+}
+
+/// [`windows`] with at most `max_resampled` points per resampled window.
+fn windows_with(
+    profile: &Profile,
+    cell: f64,
+    orders: RangeInclusive<u32>,
+    max_resampled: usize,
+) -> Result<Vec<Irregularity>, ProfileError> {
     let length = profile.length();
-    let count = (length / cell * (1.0 + 1e-9)).floor() as usize;
+    let count = window_count(profile, cell);
     if count == 0 {
         return Err(ProfileError::TooShort { length, cell });
     }
     if count > MAX_WINDOWS {
         return Err(ProfileError::TooManyWindows { windows: count });
     }
-    let dx = profile.spacing();
     let top = *orders.end();
-    if top > nyquist_order(profile, cell) {
+    let limit = max_order(max_resampled);
+    if top > limit {
+        return Err(ProfileError::TooManyOrders { order: top, limit });
+    }
+    let needed = cell / (2.0 * top as f64);
+    let mut gaps: Vec<Gap> = (1..profile.used(cell))
+        .map(|i| Gap {
+            index: i,
+            width: profile.x[i] - profile.x[i - 1],
+        })
+        .filter(|g| g.width > needed * (1.0 + GAP_TOLERANCE))
+        .collect();
+    if !gaps.is_empty() {
+        gaps.sort_by(|a, b| b.width.total_cmp(&a.width));
+        let more = gaps.len().saturating_sub(MAX_PROBLEMS);
+        gaps.truncate(MAX_PROBLEMS);
+        gaps.sort_by_key(|g| g.index);
         return Err(ProfileError::TooSparse {
-            spacing: dx,
             order: top,
             wavelength: cell / top as f64,
-            needed: cell / (2.0 * top as f64),
+            needed,
+            gaps,
+            more,
         });
     }
+    let dx = profile.spacing();
     let want = ((2.0 * cell / dx).ceil() as usize).max(4 * top as usize + 4);
-    let m = want.next_power_of_two().min(MAX_RESAMPLED);
+    let m = want.next_power_of_two().min(max_resampled);
     let fft = rustfft::FftPlanner::new().plan_fft_forward(m);
     let h = cell / m as f64;
     let x0 = profile.x[0];
     let mut out = Vec::with_capacity(count);
+    let mut excess = Vec::new();
     let mut seg = 0usize; // profile.x[seg] ≤ x < profile.x[seg + 1]
     for w in 0..count {
         let start = x0 + w as f64 * cell;
@@ -484,7 +601,43 @@ pub fn windows(
                 hermite(profile, seg, x)
             })
             .collect();
+        // Where the raw level peaks: the place to point at when the detrended level overflows.
+        let peak = z
+            .iter()
+            .enumerate()
+            .fold((0, 0.0f64), |(ja, a), (jb, &b)| {
+                if a.is_nan() || b.abs() <= a.abs() {
+                    (ja, a)
+                } else {
+                    (jb, b)
+                }
+            })
+            .0;
         detrend(&mut z);
+        // The largest deviation; a NaN (levels that overflow) counts as the largest.
+        let (j, level) = z
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0f64), |(ja, a), (jb, b)| {
+                if a.is_nan() || b.abs() <= a.abs() {
+                    (ja, a)
+                } else {
+                    (jb, b)
+                }
+            });
+        if level.is_nan() || level.abs() > super::MAX_AMPLITUDE_M {
+            let at = if level.is_finite() { j } else { peak };
+            excess.push(LevelExcess {
+                window: w,
+                sample: nearest_sample(profile, start + at as f64 * h),
+                level,
+            });
+            continue;
+        }
+        if !excess.is_empty() {
+            continue;
+        }
         z.truncate(m);
         let mut buf: Vec<c64> = z.iter().map(|&v| c64::new(v, 0.0)).collect();
         fft.process(&mut buf);
@@ -503,7 +656,25 @@ pub fn windows(
                 .collect(),
         });
     }
+    if !excess.is_empty() {
+        let more = excess.len().saturating_sub(MAX_PROBLEMS);
+        excess.truncate(MAX_PROBLEMS);
+        return Err(ProfileError::LevelTooLarge {
+            windows: excess,
+            more,
+        });
+    }
     Ok(out)
+}
+
+/// The index of the sample nearest `x`.
+fn nearest_sample(p: &Profile, x: f64) -> usize {
+    let i = p.x.partition_point(|&v| v < x).min(p.x.len() - 1);
+    if i > 0 && (x - p.x[i - 1]) < (p.x[i] - x) {
+        i - 1
+    } else {
+        i
+    }
 }
 
 /// The cubic Hermite interpolant of the samples on segment `i` at `x`, with the slopes the
@@ -663,5 +834,105 @@ mod tests {
             Err(ProfileError::TooSparse { order: 20, .. })
         ));
         assert_eq!(windows(&p, L, 1..=17).unwrap().len(), 1);
+    }
+
+    /// Orders past what the resampled window resolves are an error, not an index past the
+    /// transform (with a 64-point cap, orders up to 15; the profile's own Nyquist order is 69).
+    #[test]
+    fn orders_capped_by_the_window() {
+        let p = Profile::parse(&csv(0.25, 1.2, "", 1.0), "x", "z").unwrap();
+        assert_eq!(nyquist_order(&p, L), 69);
+        assert_eq!(
+            windows_with(&p, L, 1..=69, 64),
+            Err(ProfileError::TooManyOrders {
+                order: 69,
+                limit: 15
+            })
+        );
+        let ws = windows_with(&p, L, 1..=15, 64).unwrap();
+        let h = ws[0].harmonics.iter().find(|h| h.order == 3).unwrap();
+        assert!((h.amplitude / 2e-3 - 1.0).abs() < 2e-2, "{h:?}");
+        assert_eq!(highest_order(), 100_000);
+    }
+
+    /// A BOM before the header is skipped, and offsets still index the whole text.
+    #[test]
+    fn byte_order_mark() {
+        let text = "\u{feff}x [m], z [mm]\n0, 0\n1, 1\n2, nan\n3, 0\n4, 0\n";
+        let e = Profile::parse(text, "x", "z").unwrap_err();
+        assert_eq!((e[0].kind, e[0].line), (CsvProblemKind::NotANumber, 4));
+        assert_eq!(&text[e[0].offset..e[0].offset + e[0].len], "nan");
+        let p = Profile::parse(&format!("\u{feff}{}", csv(0.25, 1.2, "", 1.0)), "x", "z");
+        assert_eq!(p.unwrap().x.len(), 168);
+    }
+
+    /// The widest gap, not the mean spacing, bounds the orders: a dense profile with one wide
+    /// gap is refused at that gap for a band that needs finer sampling.
+    #[test]
+    fn widest_gap() {
+        let mut text = String::from("x, z\n");
+        for i in 0..=400 {
+            let x = if i < 200 {
+                i as f64 * 0.1
+            } else {
+                10.0 + i as f64 * 0.1
+            };
+            text.push_str(&format!("{x:.4}, {:.6}\n", 1e-3 * (x * 0.7).sin()));
+        }
+        let p = Profile::parse(&text, "x", "z").unwrap();
+        // Mean spacing 0.125 m, widest gap 10.1 m (lines 201 to 202).
+        assert!(p.spacing() < 0.2);
+        assert_eq!(nyquist_order(&p, L), 1);
+        match windows(&p, L, 1..=20) {
+            Err(ProfileError::TooSparse { gaps, more: 0, .. }) => {
+                assert_eq!(gaps.len(), 1);
+                assert_eq!(p.lines[gaps[0].index], 202);
+                assert!((gaps[0].width - 10.1).abs() < 1e-9);
+            }
+            other => panic!("{other:?}"),
+        }
+        // A gap after the last whole window's end does not count.
+        let mut text = String::from("x, z\n");
+        for i in 0..=200 {
+            text.push_str(&format!("{:.4}, 0\n", i as f64 * 0.2));
+        }
+        text.push_str("50, 0\n");
+        let p = Profile::parse(&text, "x", "z").unwrap();
+        assert_eq!(nyquist_order(&p, L), 87);
+        assert_eq!(windows(&p, L, 1..=87).unwrap().len(), 1);
+    }
+
+    /// A level that deviates by more than a metre once detrended, or overflows, is refused at
+    /// the sample nearest the deviation, for every window; a grade alone is not.
+    #[test]
+    fn level_bound() {
+        let mut text = String::from("x, z [m]\n");
+        for i in 0..=300 {
+            let x = i as f64 * 0.25;
+            let z = match i {
+                40 => 1.5,
+                200 => 1e308,
+                201 => -1e308,
+                _ => 0.01 * x,
+            };
+            text.push_str(&format!("{x}, {z:e}\n"));
+        }
+        let p = Profile::parse(&text, "x", "z").unwrap();
+        match windows(&p, L, 1..=20) {
+            Err(ProfileError::LevelTooLarge { windows, more: 0 }) => {
+                assert_eq!(windows.len(), 2, "{windows:?}");
+                assert_eq!((windows[0].window, windows[0].sample), (0, 40));
+                assert!(windows[0].level > 1.2, "{windows:?}");
+                assert_eq!(windows[1].window, 1);
+                assert!(windows[1].sample.abs_diff(200) <= 1, "{windows:?}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // A 1 % grade over 87 m is 0.87 m of level, taken out exactly.
+        let text: String = std::iter::once("x, z [m]\n".to_string())
+            .chain((0..=300).map(|i| format!("{}, {}\n", i as f64 * 0.25, 0.01 * i as f64 * 0.25)))
+            .collect();
+        let p = Profile::parse(&text, "x", "z").unwrap();
+        assert!(windows(&p, L, 1..=20).is_ok());
     }
 }

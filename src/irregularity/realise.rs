@@ -102,6 +102,27 @@ pub enum RealiseError {
     /// The scaling band holds none of the realised orders.
     #[error("the standard-deviation band holds none of the realised orders")]
     StdBandEmpty,
+    /// The spectrum is zero in the scaling band, or so small that its variance underflows
+    /// (is not a normal double), so no factor scales it to the target.
+    #[error(
+        "the spectrum's variance in the standard-deviation band is {variance} m², zero or underflowing"
+    )]
+    StdBandZero {
+        /// The variance of the realised orders in the band, m².
+        variance: f64,
+    },
+    /// An order's amplitude (after any scaling) is above [`super::MAX_AMPLITUDE_M`] or not
+    /// finite: the largest such one.
+    #[error(
+        "order {order} has an amplitude of {amplitude} m, more than {} m",
+        super::MAX_AMPLITUDE_M
+    )]
+    AmplitudeTooLarge {
+        /// The order.
+        order: u32,
+        /// Its amplitude, m (not finite when the PSD overflows).
+        amplitude: f64,
+    },
     /// The realised wavenumbers reach outside a user table.
     #[error(
         "the band needs the PSD from {need_lo} to {need_hi} rad/m; the table covers {have_lo} to {have_hi} rad/m"
@@ -199,18 +220,39 @@ pub fn realise(case: &SpectrumCase, cell: f64) -> Result<Vec<Irregularity>, Real
             l >= t.band.shortest * (1.0 - EDGE_TOLERANCE)
                 && l <= t.band.longest * (1.0 + EDGE_TOLERANCE)
         };
+        if !amplitudes.iter().any(|(m, _)| in_band(*m)) {
+            return Err(RealiseError::StdBandEmpty);
+        }
         let var: f64 = amplitudes
             .iter()
             .filter(|(m, _)| in_band(*m))
             .map(|(_, a)| 0.5 * a * a)
             .sum();
-        if var <= 0.0 {
-            return Err(RealiseError::StdBandEmpty);
+        if var.is_finite() {
+            if !var.is_normal() {
+                return Err(RealiseError::StdBandZero { variance: var });
+            }
+            let scale = t.std / var.sqrt();
+            for (_, a) in &mut amplitudes {
+                *a *= scale;
+            }
         }
-        let scale = t.std / var.sqrt();
-        for (_, a) in &mut amplitudes {
-            *a *= scale;
-        }
+    }
+    // The largest amplitude, a NaN or infinity first.
+    let worst = amplitudes
+        .iter()
+        .copied()
+        .find(|(_, a)| a.is_nan())
+        .or_else(|| {
+            amplitudes
+                .iter()
+                .copied()
+                .max_by(|x, y| x.1.total_cmp(&y.1))
+        });
+    if let Some((order, amplitude)) =
+        worst.filter(|(_, a)| a.is_nan() || *a > super::MAX_AMPLITUDE_M)
+    {
+        return Err(RealiseError::AmplitudeTooLarge { order, amplitude });
     }
     Ok((0..case.realisations)
         .map(|r| Irregularity {
@@ -360,5 +402,65 @@ mod tests {
             },
         });
         assert_eq!(realise(&case, 34.8), Err(RealiseError::StdBandEmpty));
+    }
+
+    fn flat(psd: f64) -> Spectrum {
+        Spectrum::Table(super::super::spectrum::Table::new(&[(0.1, psd), (10.0, psd)]).unwrap())
+    }
+
+    /// A spectrum whose variance in the std-band underflows is named as such, not as a band
+    /// that holds no order.
+    #[test]
+    fn std_band_underflow() {
+        let mut case = german(D1, 1, 3);
+        case.spectrum = flat(5e-324);
+        case.target_std = Some(TargetStd {
+            std: 1e-3,
+            band: D1,
+        });
+        assert!(matches!(
+            realise(&case, 34.8),
+            Err(RealiseError::StdBandZero { variance }) if variance == 0.0
+        ));
+    }
+
+    /// An amplitude above a metre, or an infinite one, is refused at the largest order
+    /// concerned.
+    #[test]
+    fn amplitude_bound() {
+        let mut case = german(D1, 1, 3);
+        case.spectrum = flat(1e308);
+        assert!(matches!(
+            realise(&case, 34.8),
+            Err(RealiseError::AmplitudeTooLarge { amplitude, .. }) if amplitude.is_infinite()
+        ));
+        // 1 m²/(rad/m) at ΔΩ = 0.18 rad/m: amplitudes of 0.6 m pass; ×4 (1.2 m) do not.
+        case.spectrum = flat(1.0);
+        assert!(realise(&case, 34.8).is_ok());
+        case.spectrum = flat(4.0);
+        assert!(matches!(
+            realise(&case, 34.8),
+            Err(RealiseError::AmplitudeTooLarge { amplitude, .. }) if amplitude > 1.0
+        ));
+        // Scaled: σ = 0.5 m in 1–1.2 m, where the spectrum is far below its long wavelengths.
+        let mut case = german(
+            Band {
+                shortest: 1.0,
+                longest: 30.0,
+            },
+            1,
+            3,
+        );
+        case.target_std = Some(TargetStd {
+            std: 0.5,
+            band: Band {
+                shortest: 1.0,
+                longest: 1.2,
+            },
+        });
+        assert!(matches!(
+            realise(&case, 34.8),
+            Err(RealiseError::AmplitudeTooLarge { .. })
+        ));
     }
 }

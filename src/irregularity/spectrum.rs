@@ -96,25 +96,34 @@ pub struct Table {
 pub enum TableError {
     /// Fewer than two points.
     TooFew,
-    /// A wavenumber or PSD value that is not finite and positive.
-    NotPositive(usize),
+    /// A wavenumber that is not finite and positive.
+    WavenumberNotPositive(usize),
+    /// A PSD value that is not finite and positive.
+    PsdNotPositive(usize),
     /// A wavenumber not greater than the one before it.
     NotIncreasing(usize),
 }
 
 impl Table {
-    /// A table from `(Ω, S)` points in rad/m and m²/(rad/m).
-    pub fn new(points: &[(f64, f64)]) -> Result<Table, TableError> {
+    /// A table from `(Ω, S)` points in rad/m and m²/(rad/m); every problem of the points, in
+    /// order, when it is not usable.
+    pub fn new(points: &[(f64, f64)]) -> Result<Table, Vec<TableError>> {
         if points.len() < 2 {
-            return Err(TableError::TooFew);
+            return Err(vec![TableError::TooFew]);
         }
+        let mut errors = Vec::new();
         for (i, &(k, s)) in points.iter().enumerate() {
-            if !(k.is_finite() && k > 0.0 && s.is_finite() && s > 0.0) {
-                return Err(TableError::NotPositive(i));
+            if !(k.is_finite() && k > 0.0) {
+                errors.push(TableError::WavenumberNotPositive(i));
+            } else if i > 0 && k <= points[i - 1].0 {
+                errors.push(TableError::NotIncreasing(i));
             }
-            if i > 0 && k <= points[i - 1].0 {
-                return Err(TableError::NotIncreasing(i));
+            if !(s.is_finite() && s > 0.0) {
+                errors.push(TableError::PsdNotPositive(i));
             }
+        }
+        if !errors.is_empty() {
+            return Err(errors);
         }
         Ok(Table {
             k: points.iter().map(|p| p.0).collect(),
@@ -342,14 +351,38 @@ mod tests {
         let t = Table::new(&[(1.0, 1.0), (10.0, 0.1)]).unwrap();
         let v = Spectrum::Table(t).variance(1.0, 10.0);
         assert!((v - 10f64.ln()).abs() < 1e-12);
-        assert_eq!(Table::new(&[(1.0, 1.0)]), Err(TableError::TooFew));
+        assert_eq!(Table::new(&[(1.0, 1.0)]), Err(vec![TableError::TooFew]));
         assert_eq!(
             Table::new(&[(1.0, 1.0), (1.0, 2.0)]),
-            Err(TableError::NotIncreasing(1))
+            Err(vec![TableError::NotIncreasing(1)])
         );
         assert_eq!(
             Table::new(&[(1.0, 1.0), (2.0, 0.0)]),
-            Err(TableError::NotPositive(1))
+            Err(vec![TableError::PsdNotPositive(1)])
+        );
+    }
+
+    /// Every bad point is reported, not only the first: a zero PSD, a wavenumber that does not
+    /// increase, a repeated wavenumber with a negative PSD, a negative wavenumber.
+    #[test]
+    fn table_reports_every_point() {
+        use TableError::*;
+        let e = Table::new(&[
+            (0.1, 1e-4),
+            (0.5, 0.0),
+            (0.3, 1e-6),
+            (0.3, -1.0),
+            (-1.0, 1.0),
+        ]);
+        assert_eq!(
+            e,
+            Err(vec![
+                PsdNotPositive(1),
+                NotIncreasing(2),
+                NotIncreasing(3),
+                PsdNotPositive(3),
+                WavenumberNotPositive(4)
+            ])
         );
     }
 

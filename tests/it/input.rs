@@ -200,7 +200,7 @@ fn wavelength_snapped_with_warning() {
 
 /// A value outside its plausibility range validates with one warning that names the range and
 /// its source; the ends of the range do not warn (issue 15: a fastener stiffness of 0.5 N/m, a
-/// 7 m amplitude, a train at 0.5 m/s).
+/// 0.7 m amplitude, a train at 0.5 m/s). Above the hard bound of 1 m an amplitude is an error.
 #[test]
 fn implausible_values_warn() {
     for (yaml, path, range) in [
@@ -216,7 +216,7 @@ fn implausible_values_warn() {
         ),
         ("train:\n  speed: 0.5 m/s", "train.speed", "5–400 km/h"),
         (
-            "irregularity:\n  sine: {amplitude: 7 m, wavelength: 0.552381 m}",
+            "irregularity:\n  sine: {amplitude: 0.7 m, wavelength: 0.552381 m}",
             "irregularity.sine.amplitude",
             "at most 10 mm",
         ),
@@ -234,6 +234,16 @@ fn implausible_values_warn() {
         assert!(w.message.contains(range), "{}", w.message);
         assert!(w.help.as_deref().unwrap().contains("issue 15"));
     }
+    let text = "extends: rpfs\nirregularity:\n  sine: {amplitude: 7 m, wavelength: 0.552381 m}\n";
+    let e = trackcheck::input::load_design_str("p.yaml", text).unwrap_err();
+    assert_eq!(e.error_count(), 1);
+    let p = e
+        .problems
+        .iter()
+        .find(|p| p.code == "trackcheck::input::amplitude")
+        .unwrap();
+    assert!(p.message.contains("more than the 1.0 m"), "{}", p.message);
+    assert_eq!(&text[p.labels[0].offset()..][..3], "7 m");
     for yaml in [
         "fastener:\n  stiffness: 5 kN/mm",
         "fastener:\n  stiffness: 500 kN/mm",

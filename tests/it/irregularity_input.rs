@@ -77,3 +77,70 @@ fn profile_design() {
         assert!(rest < 5e-6, "{rest}");
     }
 }
+
+/// A profile CSV saved with a byte-order mark (as trackcheck writes its own CSVs) reads as
+/// the same profile.
+#[test]
+fn profile_with_byte_order_mark() {
+    let plain = load("profile.yaml");
+    let bom = load("profile-bom.yaml");
+    let cases = |d: &Design| d.realisations.as_ref().unwrap().cases.clone();
+    assert_eq!(cases(&bom), cases(&plain));
+    assert_eq!(cases(&bom).len(), 3);
+}
+
+/// The whole u64 range of seeds is accepted: the largest gives its own phases.
+#[test]
+fn largest_seed() {
+    let d = load("spectrum-max-seed.yaml");
+    let r = d.realisations.as_ref().unwrap();
+    assert!(
+        r.origin.contains("seed 18446744073709551615"),
+        "{}",
+        r.origin
+    );
+    assert_eq!(r.cases.len(), 2);
+    assert_ne!(r.cases[0].harmonics[0].phase, r.cases[1].harmonics[0].phase);
+}
+
+/// Without a band, a profile dense enough (and a train slow enough) to keep more orders than a
+/// realisation holds is refused with a pointed diagnostic, before any transform is sized: the
+/// small analogue of 9 million samples on a span, which indexed past the resampled window.
+#[test]
+fn profile_orders_past_the_window() {
+    let dir = std::env::temp_dir().join(format!("trackcheck-dense-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // 210 001 samples over 34.8 m: Nyquist order 105 000 > 100 000.
+    let n = 210_000;
+    let mut csv = String::with_capacity(n * 24);
+    csv.push_str("x [m], z [mm]\n");
+    for i in 0..=n {
+        csv.push_str(&format!("{:.9}, 0.1\n", i as f64 * 34.8 / n as f64));
+    }
+    std::fs::write(dir.join("dense.csv"), csv).unwrap();
+    let design = dir.join("dense.yaml");
+    std::fs::write(
+        &design,
+        "extends: rpfs\ntrain: {speed: 0.005 km/h}\nirregularity: {profile: {file: dense.csv}}\n",
+    )
+    .unwrap();
+    let err = load_design(&design).unwrap_err();
+    let p = err
+        .problems
+        .iter()
+        .find(|p| p.code == "trackcheck::input::too_large")
+        .unwrap_or_else(|| panic!("{:?}", err.problems));
+    assert!(
+        p.message
+            .contains("more than the 100000 a realisation holds"),
+        "{}",
+        p.message
+    );
+    assert!(
+        p.help
+            .as_deref()
+            .unwrap()
+            .contains("irregularity.profile.band")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

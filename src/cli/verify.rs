@@ -207,7 +207,7 @@ fn check_time_domain_budget(
     if e.peak_bytes <= limit as f64 {
         return Ok(e);
     }
-    let bytes = crate::solve::bytes;
+    let bytes = crate::fmt::bytes;
     let (flag, drives) = if e.history_bytes > e.model_bytes {
         (
             "--steps-per-cycle",

@@ -203,7 +203,7 @@ fn size_text(b: u64) -> String {
     if b >= MIB && b.is_multiple_of(MIB) {
         return format!("{} MiB", b / MIB);
     }
-    crate::solve::bytes(b as f64)
+    crate::fmt::bytes(b as f64)
 }
 
 /// What a file that is not a regular file is.

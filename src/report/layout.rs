@@ -246,7 +246,7 @@ fn ranking(report: &Report, bullets: bool) -> Section {
         paragraphs: vec![format!(
             "Per rule: the measured value (relative rules: the reduction against the reference{}); \
              ✗ fails, ! warns, n/a: the rule does not apply, skipped: measured but not judged \
-             (a relative rule without its reference; `-v` says why).",
+             (the design gives no limit or no reference; `-v` says why).",
             if il {
                 "; insertion-loss rules: the insertion loss of the worst band of the rule's range"
             } else {

@@ -21,7 +21,8 @@ use super::damping::DampingLaw;
 use super::lower::{N_OBS, PROFILE};
 use super::precond;
 use super::{BATCH, CHUNK, RESTART, RING_DECAY_DB, RING_MARGIN_M, RING_MIN};
-use crate::model::{Design, Irregularity, Load};
+use crate::fmt::{bytes, sig3};
+use crate::model::{Design, Load, skeleton};
 
 const MIB: f64 = 1024.0 * 1024.0;
 
@@ -790,19 +791,6 @@ fn setting(knob: Knob, m: &Dims, design: &Design) -> &'static str {
     }
 }
 
-/// Three significant figures in plain notation (`0.0144`, `6.57`, `566`, `1780`); the solver
-/// layer formats its own messages (the report's formatting sits above it).
-fn sig3(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return if x == 0.0 { "0".into() } else { format!("{x}") };
-    }
-    let mag = x.abs().log10().floor() as i32;
-    let scale = 10f64.powi(2 - mag);
-    let r = (x * scale).round() / scale;
-    let decimals = (2 - mag).clamp(0, 6) as usize;
-    format!("{r:.decimals$}")
-}
-
 /// A count or value for a message: whole numbers as they are, three significant figures
 /// otherwise, exponent notation beyond 10⁷.
 fn num(x: f64) -> String {
@@ -1284,28 +1272,6 @@ impl miette::Diagnostic for TooLarge {
         );
         Some(Box::new(h))
     }
-}
-
-/// Bytes in engineers' binary units: `512 B`, `3.2 KiB`, `566 MiB`, `96.3 GiB`, `1.2e25 bytes`.
-pub fn bytes(b: f64) -> String {
-    if !b.is_finite() {
-        return "an unbounded amount".into();
-    }
-    const UNITS: [&str; 7] = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
-    let mut v = b.max(0.0);
-    for (i, u) in UNITS.iter().enumerate() {
-        if v < 1024.0 || i == UNITS.len() - 1 {
-            if v >= 1024.0 {
-                return format!("{b:.2e} bytes");
-            }
-            if i == 0 {
-                return format!("{} B", v.round());
-            }
-            return format!("{} {u}", sig3(v));
-        }
-        v /= 1024.0;
-    }
-    unreachable!("the loop returns at the last unit")
 }
 
 /// Physical memory of the machine (or of the control group the process runs in, if smaller),

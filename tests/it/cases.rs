@@ -496,7 +496,10 @@ fn one_problem_one_diagnostic() {
         let errors: Vec<_> = problems.iter().filter(|p| p.is_error()).collect();
         assert_eq!(errors.len(), 1, "{name}: {problems:#?}");
         assert_eq!(errors[0].code, code, "{name}");
-        let text = format!("{:?}", errors[0]);
+        // What the diagnostic says (not the file it quotes, whose comments name the leaks).
+        let e = errors[0];
+        let labels: Vec<_> = e.labels.iter().filter_map(|l| l.label()).collect();
+        let text = format!("{} {:?} {labels:?}", e.message, e.help);
         for leak in ["invalid length", "RawCases", "no case", "no speeds"] {
             assert!(!text.contains(leak), "{name}: {text}");
         }

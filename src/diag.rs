@@ -9,7 +9,10 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{Diagnostic, LabeledSpan, NamedSource, Severity, SourceCode, SourceSpan};
+use miette::{
+    Diagnostic, LabeledSpan, MietteError, MietteSpanContents, NamedSource, Severity, SourceCode,
+    SourceSpan, SpanContents,
+};
 
 /// Index of a source file in a [`SourceMap`].
 pub type SrcId = u16;
@@ -60,16 +63,148 @@ impl SourceMap {
         &self.files[id as usize].1
     }
 
-    /// The miette source of a file, for a diagnostic's `source_code`.
-    pub fn named_source(&self, id: SrcId) -> NamedSource<Arc<str>> {
+    /// The miette source of a file, for a diagnostic's `source_code` (long lines shown as a
+    /// window around the label, see [`Snippet`]): its name as a path is shown
+    /// ([`crate::fmt::escape::path`]) and its text with each control character (but line breaks
+    /// and tabs) and each character that reorders or hides text replaced by as many `?` as it
+    /// has bytes, so that the excerpt sends nothing to the terminal and every span still points
+    /// at the same bytes.
+    pub fn named_source(&self, id: SrcId) -> Snippet {
         let (name, text) = &self.files[id as usize];
-        NamedSource::new(name.clone(), text.clone()).with_language("yaml")
+        let hidden = |c: char| crate::fmt::escape::is_hidden(c) && !matches!(c, '\n' | '\r' | '\t');
+        let text = if text.chars().any(hidden) {
+            let shown: String = text
+                .chars()
+                .flat_map(|c| {
+                    let n = if hidden(c) { c.len_utf8() } else { 0 };
+                    std::iter::repeat_n('?', n).chain((n == 0).then_some(c))
+                })
+                .collect();
+            Arc::from(shown)
+        } else {
+            text.clone()
+        };
+        Snippet {
+            source: NamedSource::new(crate::fmt::escape::path(name), text.clone())
+                .with_language("yaml"),
+            text,
+        }
     }
 
     /// The text a span covers (empty if the span is out of range).
     pub fn slice(&self, span: Span) -> &str {
         let text = self.text(span.src);
         text.get(span.offset..span.offset + span.len).unwrap_or("")
+    }
+}
+
+/// A line longer than this (bytes) is shown in a diagnostic's snippet as a window of about
+/// 160 bytes around the label, not whole (a 200 KB line of a flow sequence, a CSV line).
+pub const LONG_LINE: usize = 240;
+
+/// On a line longer than [`LONG_LINE`] a label covers at most this many bytes.
+pub const LONG_LABEL: usize = 40;
+
+/// Bytes of a long line shown before and after the label.
+const WINDOW_BEFORE: usize = 60;
+const WINDOW_AFTER: usize = 100;
+
+/// The start and end (the `\n` or the end of the text) of the line holding `offset`.
+fn line_bounds(text: &str, offset: usize) -> (usize, usize) {
+    let start = text.as_bytes()[..offset]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let end = text.as_bytes()[offset..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(text.len(), |i| offset + i);
+    (start, end)
+}
+
+fn floor_boundary(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+fn ceil_boundary(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i += 1;
+    }
+    i
+}
+
+/// `span`, cut to [`LONG_LABEL`] bytes on its first line when it starts on, or runs over, a
+/// line longer than [`LONG_LINE`].
+fn clamp_on_long_line(text: &str, span: Span) -> Span {
+    let off = span.offset.min(text.len());
+    if span.len <= LONG_LABEL {
+        return span;
+    }
+    let (start, end) = line_bounds(text, off);
+    let covered = text
+        .get(off..(off + span.len).min(text.len()))
+        .unwrap_or("");
+    if end - start <= LONG_LINE && !covered.split('\n').any(|l| l.len() > LONG_LINE) {
+        return span;
+    }
+    let e = floor_boundary(text, (off + LONG_LABEL).min(end).max(off));
+    Span {
+        len: e - off,
+        ..span
+    }
+}
+
+/// A diagnostic's source file: miette's named source, except that a snippet touching a line
+/// longer than [`LONG_LINE`] shows only a window of that line around the label (its line and
+/// column numbers stay those of the file).
+#[derive(Debug, Clone)]
+pub struct Snippet {
+    source: NamedSource<Arc<str>>,
+    text: Arc<str>,
+}
+
+impl SourceCode for Snippet {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let contents = self
+            .source
+            .read_span(span, context_lines_before, context_lines_after)?;
+        if !contents
+            .data()
+            .split(|&b| b == b'\n')
+            .any(|l| l.len() > LONG_LINE)
+        {
+            return Ok(contents);
+        }
+        let text: &str = &self.text;
+        let off = span.offset().min(text.len());
+        let (start, end) = line_bounds(text, off);
+        let a = floor_boundary(text, off.saturating_sub(WINDOW_BEFORE).max(start));
+        let b = ceil_boundary(
+            text,
+            (off + span.len().min(LONG_LABEL) + WINDOW_AFTER)
+                .min(end)
+                .max(a),
+        );
+        let line = text.as_bytes()[..a].iter().filter(|&&c| c == b'\n').count();
+        Ok(Box::new(
+            MietteSpanContents::new_named(
+                self.source.name().to_string(),
+                &text.as_bytes()[a..b],
+                SourceSpan::new(a.into(), b - a),
+                line,
+                a - start,
+                line + 1,
+            )
+            .with_language("yaml"),
+        ))
     }
 }
 
@@ -88,7 +223,7 @@ pub struct Problem {
     /// How to fix it.
     pub help: Option<String>,
     /// The file the labels point into.
-    pub source: Option<NamedSource<Arc<str>>>,
+    pub source: Option<Snippet>,
     /// The file of the primary label, to decide whether further labels fit.
     pub src: Option<SrcId>,
     /// Primary byte offset, for sorting.
@@ -97,11 +232,16 @@ pub struct Problem {
 
 impl Problem {
     /// A new error with a registered code (see [`Code`]) and a message, pointing nowhere yet.
+    ///
+    /// The message, labels and help are shown on the terminal as written but for control
+    /// characters (but line breaks) and characters that reorder or hide text, which are
+    /// escaped ([`crate::fmt::escape::visible_lines`]): a value quoted back from an input file cannot send
+    /// escape sequences.
     pub fn error(code: Code, message: impl Into<String>) -> Problem {
         Problem {
             severity: Severity::Error,
             code: code.id.to_string(),
-            message: message.into(),
+            message: visible(message.into()),
             labels: Vec::new(),
             help: None,
             source: None,
@@ -124,22 +264,28 @@ impl Problem {
     }
 
     /// Points the problem at `span` with a label (the primary label; sets the source file).
+    /// On a line longer than [`LONG_LINE`] bytes the label covers at most [`LONG_LABEL`] bytes
+    /// of it (the snippet shows a window of the line, not all of it).
     pub fn at(mut self, sources: &SourceMap, span: Span, label: impl Into<String>) -> Problem {
+        let span = clamp_on_long_line(sources.text(span.src), span);
         self.source = Some(sources.named_source(span.src));
         self.src = Some(span.src);
         self.offset = span.offset;
         self.labels.insert(
             0,
-            LabeledSpan::new_primary_with_span(Some(label.into()), span.source_span()),
+            LabeledSpan::new_primary_with_span(Some(visible(label.into())), span.source_span()),
         );
         self
     }
 
     /// Adds a secondary label, if `span` is in the same file as the primary label.
     pub fn also(mut self, span: Span, label: impl Into<String>) -> Problem {
-        if self.src == Some(span.src) {
+        if self.src == Some(span.src)
+            && let Some(source) = &self.source
+        {
+            let span = clamp_on_long_line(&source.text, span);
             self.labels.push(LabeledSpan::new_with_span(
-                Some(label.into()),
+                Some(visible(label.into())),
                 span.source_span(),
             ));
         }
@@ -148,8 +294,16 @@ impl Problem {
 
     /// Sets the help line.
     pub fn help(mut self, help: impl Into<String>) -> Problem {
-        self.help = Some(help.into());
+        self.help = Some(visible(help.into()));
         self
+    }
+}
+
+/// `s` as a diagnostic shows it ([`crate::fmt::escape::visible_lines`]).
+fn visible(s: String) -> String {
+    match crate::fmt::escape::visible_lines(&s) {
+        std::borrow::Cow::Borrowed(_) => s,
+        std::borrow::Cow::Owned(v) => v,
     }
 }
 
@@ -216,7 +370,12 @@ pub fn summary(problems: &[Problem]) -> String {
 
 impl fmt::Display for Problems {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.name, summary(&self.problems))
+        write!(
+            f,
+            "{}: {}",
+            crate::fmt::escape::path(&self.name),
+            summary(&self.problems)
+        )
     }
 }
 
@@ -306,3 +465,40 @@ macro_rules! codes {
     };
 }
 pub(crate) use codes;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagnostic sends no control character to the terminal: the file name, the quoted
+    /// value and the excerpt of the file are escaped (the excerpt byte for byte, so the label
+    /// still points at the value).
+    #[test]
+    fn rendered_diagnostics_hold_no_control_characters() {
+        let mut sources = SourceMap::new();
+        let text = "name: \"a\u{1b}[31mb\u{202e}c\"\n";
+        let id = sources.add("p\u{1b}]0;T\u{7}.yaml", text);
+        let span = Span {
+            src: id,
+            offset: 6,
+            len: text.len() - 7,
+        };
+        const HIDDEN: Code = Code {
+            id: "test-only",
+            description: "A code of this test.",
+        };
+        let p = Problem::error(HIDDEN, "value `a\u{1b}[31mb`")
+            .at(&sources, span, "here \u{7}")
+            .help("see\n\u{202e}x");
+        let out = render(&p, false, 80);
+        assert!(
+            !out.chars()
+                .any(|c| crate::fmt::escape::is_hidden(c) && c != '\n'),
+            "{out:?}"
+        );
+        assert!(out.contains(r"p\u{1b}]0;T\u{7}.yaml"), "{out}");
+        assert!(out.contains(r"value `a\u{1b}[31mb`"), "{out}");
+        assert!(out.contains("name: \"a?[31mb???c\""), "{out}");
+        assert_eq!(p.help.as_deref(), Some("see\n\\u{202e}x"));
+    }
+}

@@ -55,9 +55,11 @@ pub struct CheckArgs {
 /// Runs `trackcheck check`.
 pub fn run(args: &CheckArgs, ui: &Ui) -> Result<ExitStatus> {
     let limit = args.report.memory.limit()?;
-    let rules = pipeline::load_rules(&args.report.rules)?;
+    let max_solves = args.report.solves.limit()?;
     let mut files = vec![args.design.clone()];
     files.extend(args.baseline.clone());
+    args.report.check_outputs(&files, &[])?;
+    let rules = pipeline::load_rules(&args.report.rules)?;
     let loaded = pipeline::load_designs(&files)?;
     ui.warnings(&loaded.warnings);
     let mut designs = loaded.designs.into_iter();
@@ -70,6 +72,6 @@ pub fn run(args: &CheckArgs, ui: &Ui) -> Result<ExitStatus> {
     plan.options = args.report.plan_options();
     plan.options.baseline_choice = choice;
     args.report.load_cases(&mut plan, ui)?;
-    let outcome = ui.with_limits(limit, |o| pipeline::run(&plan, o))?;
+    let outcome = ui.with_run_limits(limit, max_solves, |o| pipeline::run(&plan, o))?;
     super::emit::outcome(ui, &outcome, &args.report)
 }

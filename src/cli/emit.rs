@@ -69,6 +69,10 @@ pub struct ReportArgs {
     #[command(flatten)]
     pub memory: super::MemoryArgs,
 
+    /// Solve limit (the whole run is checked before the first solve).
+    #[command(flatten)]
+    pub solves: super::SolvesArgs,
+
     /// Solve every design under the load cases of FILE (`schema: trackcheck-cases/1`: speeds,
     /// irregularity cases, optionally a train) instead of its own speed and irregularity; each
     /// rule is judged on its worst case, which the report names (docs/input-reference.md,
@@ -102,6 +106,26 @@ impl ReportArgs {
             plan.load_case = crate::pipeline::LoadCase::Cases(loaded.cases);
         }
         Ok(())
+    }
+
+    /// Refuses outputs (`--output`, `--report`, and `extra`, such as `--figure`) that are
+    /// inputs of the run: `designs`, the rule files, the load-case file and the profile files
+    /// they name.
+    pub fn check_outputs(
+        &self,
+        designs: &[std::path::PathBuf],
+        extra: &[super::clobber::Output<'_>],
+    ) -> super::Result<()> {
+        use super::clobber::{self, Output};
+        let inputs = clobber::inputs(designs.iter().chain(&self.rules).chain(&self.cases));
+        let mut outputs: Vec<Output<'_>> = extra.to_vec();
+        outputs.extend(self.output.as_deref().map(|p| Output::File("--output", p)));
+        outputs.extend(
+            self.report_dir
+                .as_deref()
+                .map(|p| Output::Dir("--report", p)),
+        );
+        clobber::check(&inputs, &outputs)
     }
 
     /// The plan options these arguments ask for.
@@ -161,7 +185,7 @@ pub fn outcome(ui: &Ui, outcome: &Outcome, args: &ReportArgs) -> Result<ExitStat
             .map_err(Failure::new)?;
         ui.note(&format!(
             "wrote {} ({} files)",
-            dir.join("index.html").display(),
+            crate::fmt::escape::path(dir.join("index.html")),
             files.len()
         ));
     }

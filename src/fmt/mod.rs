@@ -137,7 +137,12 @@ pub fn frequency(hz: f64) -> String {
 
 /// A speed given in m/s, shown in km/h: `120 km/h`.
 pub fn speed(m_per_s: f64) -> String {
-    format!("{} km/h", number(m_per_s * 3.6))
+    let kmh = m_per_s * 3.6;
+    if kmh != 0.0 && kmh.is_finite() && !(1e-3..1e7).contains(&kmh.abs()) {
+        // An absurd speed in a diagnostic: short, not 309 digits or `0`.
+        return format!("{} km/h", significant(kmh, 3));
+    }
+    format!("{} km/h", number(kmh))
 }
 
 /// A fixed number of decimals, with no negative zero.
@@ -287,6 +292,41 @@ pub fn slug(s: &str) -> String {
     } else {
         out.to_string()
     }
+}
+
+/// Bytes in engineers' binary units: `512 B`, `3.2 KiB`, `566 MiB`, `96.3 GiB`, `1.2e25 bytes`.
+pub fn bytes(b: f64) -> String {
+    if !b.is_finite() {
+        return "an unbounded amount".into();
+    }
+    const UNITS: [&str; 7] = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let mut v = b.max(0.0);
+    for (i, u) in UNITS.iter().enumerate() {
+        if v < 1024.0 || i == UNITS.len() - 1 {
+            if v >= 1024.0 {
+                return format!("{b:.2e} bytes");
+            }
+            if i == 0 {
+                return format!("{} B", v.round());
+            }
+            return format!("{} {u}", sig3(v));
+        }
+        v /= 1024.0;
+    }
+    unreachable!("the loop returns at the last unit")
+}
+
+/// Three significant figures in plain notation (`0.0144`, `6.57`, `566`, `1780`), as the
+/// solver's messages and [`bytes`] give them.
+pub fn sig3(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { format!("{x}") };
+    }
+    let mag = x.abs().log10().floor() as i32;
+    let scale = 10f64.powi(2 - mag);
+    let r = (x * scale).round() / scale;
+    let decimals = (2 - mag).clamp(0, 6) as usize;
+    format!("{r:.decimals$}")
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ pub mod code;
 mod irregularity;
 pub mod preset;
 pub mod raw;
+pub mod read;
 mod validate;
 pub mod vehicle;
 
@@ -28,12 +29,14 @@ use crate::model::Design;
 use crate::yaml::{self, Node, NodeKind};
 
 pub use code::CODES;
+pub use read::{InputKind, ReadError, read_input};
 pub use validate::GEOMETRY_TOLERANCE;
-pub use validate::{ValueProblem, check_value};
+pub use validate::{ValueProblem, check_value, check_value_as, speed_order};
 
 use preset::{Preset, PresetKind};
 use raw::{RawDesign, RawTrainPreset};
 use validate::Ctx;
+pub(crate) use validate::text;
 
 /// Groups of keys of which a design sets only one; when a design sets one, the preset's
 /// alternatives are dropped before merging (`(mapping path, keys)`).
@@ -97,7 +100,12 @@ impl InvalidDesign {
 
 impl fmt::Display for InvalidDesign {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path, crate::diag::summary(&self.problems))
+        write!(
+            f,
+            "{}: {}",
+            crate::fmt::escape::path(&self.path),
+            crate::diag::summary(&self.problems)
+        )
     }
 }
 
@@ -116,12 +124,15 @@ impl Diagnostic for InvalidDesign {
 }
 
 fn read(path: &Path) -> Result<String, InvalidDesign> {
-    std::fs::read_to_string(path).map_err(|e| InvalidDesign {
-        path: path.display().to_string(),
-        problems: vec![
-            Problem::error(code::IO, format!("cannot read {}: {e}", path.display()))
-                .help("check the path; design files are YAML (see `trackcheck init --help`)"),
-        ],
+    let shown = crate::fmt::escape::path(path);
+    read_input(path, InputKind::Design).map_err(|e| InvalidDesign {
+        problems: vec![e.problem(
+            code::IO,
+            &shown,
+            InputKind::Design,
+            "check the path; design files are YAML (see `trackcheck init --help`)",
+        )],
+        path: shown,
     })
 }
 
@@ -307,6 +318,9 @@ fn design_from_tree(
         removed: &r.removed,
         top: top(id),
     };
+    if raw.name.is_none() {
+        text::file_name(&mut ctx, &design_name, name, "design");
+    }
     let design = validate::design(&mut ctx, &raw, design_name);
     let problems = ctx.problems;
     (design, problems, sources)

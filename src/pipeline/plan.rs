@@ -53,6 +53,37 @@ impl LoadCase {
             .collect()
     }
 
+    /// Design `d` of the plan under load case `k`.
+    pub fn design_of(&self, plan: &Plan, d: usize, k: usize) -> Design {
+        let pd = &plan.designs[d];
+        match self {
+            LoadCase::OwnTrain => pd.design.clone(),
+            LoadCase::Cases(c) => c.apply(&pd.design, d, k),
+        }
+    }
+
+    /// Design `d` of the plan under load case `k` as the cost model and the planning of a run
+    /// see it, without copying its realisations: a [`crate::model::skeleton`] with the load
+    /// case's train and speed, and the counts of its irregularity cases.
+    pub fn light_of(&self, plan: &Plan, d: usize, k: usize) -> (Design, crate::model::Load) {
+        let pd = &plan.designs[d].design;
+        match self {
+            LoadCase::OwnTrain => {
+                let load = crate::model::Load::of(pd);
+                (crate::model::skeleton(pd, &load), load)
+            }
+            LoadCase::Cases(c) => {
+                let load = c.load(d, k);
+                let mut out = crate::model::skeleton(pd, &load);
+                if let Some(t) = &c.train {
+                    out.train = t.clone();
+                }
+                out.train.speed = c.label(k).0;
+                (out, load)
+            }
+        }
+    }
+
     /// The plan's designs under load case `k`, plan order.
     pub fn designs_of_case(&self, plan: &Plan, k: usize) -> Vec<Design> {
         match self {
@@ -192,7 +223,9 @@ impl Plan {
             {
                 return bad(format!(
                     "design `{}` of {} has the same name as the design of {}",
-                    d.design.name, d.file, first.file
+                    d.design.name,
+                    crate::fmt::escape::path(&d.file),
+                    crate::fmt::escape::path(&first.file)
                 ));
             }
         }

@@ -12,7 +12,8 @@ use super::emit::{Document, Records, write_tagged_json};
 pub const SCHEMA: &str = "trackcheck-estimate/1";
 use super::layout::{Grid, Section};
 use crate::fmt;
-use crate::solve::{Estimate, bytes};
+use crate::fmt::bytes;
+use crate::solve::Estimate;
 
 /// A dry run: the estimate of one design and the memory limit.
 #[derive(Debug, Clone, Serialize, schemars::JsonSchema)]

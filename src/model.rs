@@ -215,10 +215,17 @@ pub struct SolverSettings {
     /// Ring size `n_B` (spans in the equivalent ring; the ω grid step is `Ω₀/n_B`).
     /// `None`: chosen from the slowest modal decay of the lower structure (default).
     pub ring_spans: Option<usize>,
-    /// Highest wheel/rail force harmonic, Hz (default 200).
+    /// The analysis band, Hz (default 200): the wheel/rail force harmonics are kept at least up
+    /// to it, and band levels and spectra end at it.
     pub max_frequency: f64,
-    /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp` (default 3).
-    pub wavenumber_factor: f64,
+    /// Fastener-passing harmonics the wheel/rail force keeps whatever the speed (default 5): the
+    /// grid's highest harmonic is at least `(m + ½)·N` (`N` fasteners per cell), the `m`-th
+    /// harmonic of the fastener-passing ripple and half a harmonic beyond (method.md §4).
+    pub passing_harmonics: usize,
+    /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp`; `None`
+    /// (default): `⌊K/N⌋ + 1`, at least 3, strictly above every fastener-passing harmonic of
+    /// the grid ([`SolverSettings::wavenumber_factor_for`]).
+    pub wavenumber_factor: Option<f64>,
     /// Extra subdivision of every beam element of the lower structure (default 1: nodes only at
     /// fasteners, supports, bearings and ends; the exact dynamic stiffness needs no more).
     pub beam_subdivision: usize,
@@ -233,11 +240,31 @@ impl Default for SolverSettings {
         SolverSettings {
             ring_spans: None,
             max_frequency: 200.0,
-            wavenumber_factor: 3.0,
+            passing_harmonics: 5,
+            wavenumber_factor: None,
             beam_subdivision: 1,
             tolerance: 1e-7,
             max_iterations: 300,
         }
+    }
+}
+
+impl SolverSettings {
+    /// The highest force harmonic these settings ask of a grid with span frequency `f0` (Hz)
+    /// and `n` fasteners per cell, before the irregularity's own orders:
+    /// `max(⌈f_max/f₀⌉, ⌈(m + ½)·N⌉)`, in floating point (the cost model saturates it).
+    pub fn force_harmonics(&self, f0: f64, n: usize) -> f64 {
+        let passing = ((self.passing_harmonics as f64 + 0.5) * n as f64).ceil();
+        (self.max_frequency / f0).ceil().max(passing)
+    }
+
+    /// The wavenumber factor of a grid whose highest harmonic is `k` on `n` fasteners per cell:
+    /// the one set, else `⌊K/N⌋ + 1` and at least 3. The fastener-passing harmonic `k = jN` is
+    /// carried by the wavenumbers up to `j·2π/d`, so a cut-off on or below it truncates it
+    /// (method.md §4, "Fastener-passing harmonics and the cut-offs").
+    pub fn wavenumber_factor_for(&self, k: f64, n: usize) -> f64 {
+        self.wavenumber_factor
+            .unwrap_or_else(|| ((k / n.max(1) as f64).floor() + 1.0).max(3.0))
     }
 }
 

@@ -68,6 +68,7 @@ fn estimate_bounds_the_measured_peak_memory() {
     std::fs::create_dir_all(&tmp).unwrap();
     let mut rows = Vec::new();
     let mut bad = Vec::new();
+    let mut masked = Vec::new();
     for case in cases() {
         let dry = trackcheck()
             .args([
@@ -91,6 +92,10 @@ fn estimate_bounds_the_measured_peak_memory() {
         let e = json(&dry.stdout)["estimate"].clone();
         let estimate = e["peak_bytes"].as_f64().unwrap();
         let out_path = tmp.join("summary.json");
+        // The child is spawned by vfork: its `ru_maxrss` is at least this process's resident
+        // size when it execs, which other tests of this binary running at the same time can
+        // raise above a small solve's peak. Such a row says nothing about the estimate.
+        let parent = own_rss();
         let started = Instant::now();
         let (code, rss) = run_measured(
             trackcheck()
@@ -129,7 +134,12 @@ fn estimate_bounds_the_measured_peak_memory() {
             rss / 1e6,
             e["peak_phase"].as_str().unwrap()
         ));
-        if !(1.0..=2.0).contains(&ratio) {
+        if rss <= 1.1 * parent {
+            if let Some(r) = rows.last_mut() {
+                r.push_str(" (masked: this process holds the measured size)");
+            }
+            masked.push(name);
+        } else if !(1.0..=2.0).contains(&ratio) {
             bad.push(name);
         }
     }
@@ -151,6 +161,24 @@ fn estimate_bounds_the_measured_peak_memory() {
         "estimate/measured outside [1, 2] for {bad:?}:\n{}",
         rows.join("\n")
     );
+    assert!(
+        masked.len() <= 4,
+        "{} of {} measurements masked by this process's own size ({masked:?})",
+        masked.len(),
+        rows.len()
+    );
+}
+
+/// This process's resident size, bytes (`VmRSS` of /proc/self/status; 0 where unreadable).
+#[cfg(target_os = "linux")]
+fn own_rss() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmRSS:"))?.to_string();
+            line.split_whitespace().nth(1)?.parse::<f64>().ok()
+        })
+        .map_or(0.0, |kib| kib * 1024.0)
 }
 
 /// The heavy designs of issue 15 are refused at once with the default limit (exit 2, the
@@ -256,8 +284,9 @@ fn dry_run_prints_the_estimate() {
         String::from_utf8_lossy(&out.stderr)
     );
     for want in [
-        " frequency points, 209 harmonics, ring of 15 spans",
-        "209 harmonics",
+        // K = ⌈5.5·60⌉ = 330: the fastener-passing floor, above ⌈200 Hz/f₀⌉ = 209 at 120 km/h.
+        " frequency points, 330 harmonics, ring of 15 spans",
+        "330 harmonics",
         "ring of 15 spans",
         "at most",
         "4.00 GiB (fits)",

@@ -543,7 +543,9 @@ pub struct RawSolver {
     pub ring_spans: S<AutoOr>,
     /// Hz.
     pub max_frequency: Q<dim::Frequency>,
-    /// Multiple of 2π/d_rp.
+    /// Fastener-passing harmonics kept whatever the speed.
+    pub passing_harmonics: S<Count>,
+    /// Multiple of 2π/d_rp, or absent for the automatic factor.
     pub wavenumber_factor: S<f64>,
     /// Element subdivision.
     pub beam_subdivision: S<Count>,

@@ -145,6 +145,7 @@ pub(crate) fn irregularity_on_cell(
                 span: at,
                 key: None,
             }),
+            passing_harmonics: None,
             wavenumber_factor: None,
             beam_subdivision: None,
             tolerance: None,

@@ -269,11 +269,12 @@ fn dims(design: &Design, load: &Load, nd: f64, threads: usize) -> Dims {
     let f0 = c / span;
     let omega0 = 2.0 * PI * f0;
     let max_order = load.max_order as f64;
-    let k = count((design.solver.max_frequency / f0).ceil())
+    let nf = design.fasteners_per_cell();
+    let k = count(design.solver.force_harmonics(f0, nf))
         .max(max_order)
         .max(1.0);
-    let n = design.fasteners_per_cell() as f64;
-    let beta_max = super::beta_max(design);
+    let n = nf as f64;
+    let beta_max = design.solver.wavenumber_factor_for(k, nf) * 2.0 * PI / design.fastener_pitch();
     let plan = super::bands::Plan::new(design, &law, omega0);
     let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;
@@ -742,9 +743,16 @@ fn reference(knob: Knob, design: &Design, m: &Dims) -> Option<Design> {
             d.solver.max_frequency = 200.0;
             d
         }),
-        Knob::WavenumberFactor => (design.solver.wavenumber_factor > 3.0).then(|| {
-            d.solver.wavenumber_factor = 3.0;
-            d
+        // The reference is the automatic factor: a factor set above it drives the cost.
+        Knob::WavenumberFactor => design.solver.wavenumber_factor.and_then(|w| {
+            let auto = crate::model::SolverSettings {
+                wavenumber_factor: None,
+                ..design.solver
+            };
+            (w > super::wavenumber_factor(&Design { solver: auto, ..d.clone() })).then(|| {
+                d.solver.wavenumber_factor = None;
+                d
+            })
         }),
         Knob::RingSpans => design.solver.ring_spans.map(|_| {
             d.solver.ring_spans = None;
@@ -833,7 +841,7 @@ fn why(knob: Knob, design: &Design, m: &Dims) -> String {
         Knob::WavenumberFactor => format!(
             "solver.wavenumber-factor {} couples a band of {} harmonics at every frequency and \
              extends the grid to {} frequency points",
-            num(s.wavenumber_factor),
+            num(super::wavenumber_factor(design)),
             num(m.width),
             num(m.n_omega)
         ),
@@ -978,11 +986,11 @@ fn fix(
         Knob::WavenumberFactor => {
             let at = |w: f64| {
                 let mut d = design.clone();
-                d.solver.wavenumber_factor = w;
+                d.solver.wavenumber_factor = Some(w);
                 d
             };
             let w = round3(
-                search(design.solver.wavenumber_factor, 1.0, &|w| fits(&at(w)))?,
+                search(super::wavenumber_factor(design), 1.0, &|w| fits(&at(w)))?,
                 false,
             );
             checked(at(w), format!("solver.wavenumber-factor ≤ {}", num(w)))
@@ -1438,11 +1446,11 @@ mod tests {
             ),
             (
                 "wavenumber-factor 1e308",
-                with(&|d| d.solver.wavenumber_factor = 1e308),
+                with(&|d| d.solver.wavenumber_factor = Some(1e308)),
             ),
             (
                 "wavenumber-factor 1e-308",
-                with(&|d| d.solver.wavenumber_factor = 1e-308),
+                with(&|d| d.solver.wavenumber_factor = Some(1e-308)),
             ),
             (
                 "ring-spans usize::MAX",
@@ -1615,6 +1623,8 @@ mod tests {
         for f in [100.0, 200.0, 400.0, 800.0] {
             let mut d = dbb.clone();
             d.solver.max_frequency = f;
+            // Without the fastener-passing floor, which holds K at 5.5·N below 300 Hz here.
+            d.solver.passing_harmonics = 0;
             let p = peak(&d);
             assert!(p > last, "max-frequency {f}");
             last = p;

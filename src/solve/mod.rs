@@ -733,18 +733,31 @@ fn group_points(r_n: usize) -> usize {
     (CHUNK / r_n.max(1).next_power_of_two()).max(8)
 }
 
-/// The highest harmonic `K` of a design's grid: `max-frequency/f₀` rounded up, or the highest
-/// order of its irregularity cases if that is higher.
+/// The highest harmonic `K` of a design's grid: `max-frequency/f₀` rounded up, or the
+/// fastener-passing floor `(m + ½)·N`, or the highest order of its irregularity cases, whichever
+/// is highest.
 fn harmonics(design: &Design) -> usize {
     let f0 = design.train.speed / design.span;
-    ((design.solver.max_frequency / f0).ceil() as usize)
+    (design
+        .solver
+        .force_harmonics(f0, design.fasteners_per_cell()) as usize)
         .max(crate::model::max_order(design.irregularity_cases()))
         .max(1)
 }
 
+/// The wavenumber factor a design is solved with ([`SolverSettings::wavenumber_factor_for`]
+/// of its grid's `K`).
+///
+/// [`SolverSettings::wavenumber_factor_for`]: crate::model::SolverSettings::wavenumber_factor_for
+pub fn wavenumber_factor(design: &Design) -> f64 {
+    design
+        .solver
+        .wavenumber_factor_for(harmonics(design) as f64, design.fasteners_per_cell())
+}
+
 /// The wavenumber cut-off `β_max` of a design.
 fn beta_max(design: &Design) -> f64 {
-    design.solver.wavenumber_factor * 2.0 * PI / design.fastener_pitch()
+    wavenumber_factor(design) * 2.0 * PI / design.fastener_pitch()
 }
 
 /// The top of a design's ω grid ([`bands::grid_top`]).
@@ -2039,8 +2052,13 @@ mod tests {
                 design.name
             );
         }
-        let deep = extremes_with_top(&sheng, Some(0.0));
-        let full = extremes_with_top(&sheng, Some(1.0));
+        // At the settings of the measurement (K from `max-frequency` alone, `w` = 3): with the
+        // fastener-passing floor, K is past the weak harmonics a deep cut would take.
+        let mut old = sheng.clone();
+        old.solver.passing_harmonics = 0;
+        old.solver.wavenumber_factor = Some(3.0);
+        let deep = extremes_with_top(&old, Some(0.0));
+        let full = extremes_with_top(&old, Some(1.0));
         let (change, what) = largest_change(&deep, &full);
         assert!(
             change > 1e-2,

@@ -578,7 +578,8 @@ fn documented_solver_defaults() {
             .to_string()
     };
     assert_eq!(row("max-frequency"), format!("{}", d.max_frequency));
-    assert_eq!(row("wavenumber-factor"), format!("{}", d.wavenumber_factor));
+    assert_eq!(row("passing-harmonics"), format!("{}", d.passing_harmonics));
+    assert!(d.wavenumber_factor.is_none() && row("wavenumber-factor").starts_with("`auto`"));
     assert_eq!(row("beam-subdivision"), format!("{}", d.beam_subdivision));
     assert_eq!(row("tolerance"), format!("{:e}", d.tolerance));
     assert_eq!(row("max-iterations"), format!("{}", d.max_iterations));

@@ -260,11 +260,16 @@ fn convergence_at_defaults() {
             ),
             (
                 "2×K",
-                Box::new(|d: &mut Design| d.solver.max_frequency *= 2.0),
+                Box::new(|d: &mut Design| {
+                    d.solver.max_frequency *= 2.0;
+                    d.solver.passing_harmonics = 2 * d.solver.passing_harmonics + 1;
+                }),
             ),
             (
                 "2×β_max",
-                Box::new(|d: &mut Design| d.solver.wavenumber_factor *= 2.0),
+                Box::new(|d: &mut Design| {
+                    d.solver.wavenumber_factor = Some(2.0 * trackcheck::solve::wavenumber_factor(d))
+                }),
             ),
             (
                 "2×elements",

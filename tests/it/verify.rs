@@ -220,7 +220,6 @@ fn dbb_fra6_single_wheel_resolved() {
 /// against 0.021124 (time domain), +2.1 %. The periodic solver is the one that is
 /// under-resolved (method.md §4, "Fastener-passing harmonics and the cut-offs").
 #[test]
-#[ignore = "open: the periodic solver's default cut-offs truncate the fastener-passing harmonics (method.md §4)"]
 fn dbb_fra6_single_wheel() {
     check_design("dbb fra-6", &dbb_fra6(""), true);
 }

@@ -40,6 +40,16 @@ pub(crate) const WAVENUMBER_FACTOR: Hard = Hard {
           integrand, falling as |β|⁻⁴, adds nothing",
 };
 
+/// `solver.passing-harmonics`.
+pub(crate) const PASSING_HARMONICS: Hard = Hard {
+    what: "a count of fastener-passing harmonics",
+    range: Range::closed(0.0, 20.0),
+    shown: "from 0 to 20",
+    why: "the ripple of the fastener passing falls by a factor of about 2.5 per harmonic \
+          (method.md §4: 527, 137, 56, 22 and 10 N on DBB), so its 20th harmonic is below any \
+          resolution asked of the wheel force; 0 leaves the harmonics to `max-frequency` alone",
+};
+
 /// `solver.tolerance`.
 pub(crate) const TOLERANCE: Hard = Hard {
     what: "a relative residual",
@@ -205,6 +215,7 @@ mod tests {
         for h in [
             &MAX_FREQUENCY,
             &WAVENUMBER_FACTOR,
+            &PASSING_HARMONICS,
             &TOLERANCE,
             &RING_SPANS,
             &BEAM_SUBDIVISION,

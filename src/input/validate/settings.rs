@@ -100,11 +100,23 @@ pub(super) fn solver(ctx: &mut Ctx, raw: &S<RawSolver>) -> Option<SolverSettings
     let v = &s.value;
     let ring_spans = ring_spans(ctx, &v.ring_spans);
     let max_frequency = max_frequency(ctx, &v.max_frequency, d.max_frequency);
-    let wavenumber_factor = number(
+    // Absent: automatic (`SolverSettings::wavenumber_factor_for`); the default passed to
+    // `number` is never used.
+    let wavenumber_factor = match &v.wavenumber_factor {
+        None => Ok(None),
+        Some(_) => number(
+            ctx,
+            &v.wavenumber_factor,
+            ("solver.wavenumber-factor", &ranges::WAVENUMBER_FACTOR),
+            3.0,
+        )
+        .map(Some),
+    };
+    let passing_harmonics = count(
         ctx,
-        &v.wavenumber_factor,
-        ("solver.wavenumber-factor", &ranges::WAVENUMBER_FACTOR),
-        d.wavenumber_factor,
+        &v.passing_harmonics,
+        ("solver.passing-harmonics", &ranges::PASSING_HARMONICS),
+        d.passing_harmonics,
     );
     let tolerance = number(
         ctx,
@@ -127,6 +139,7 @@ pub(super) fn solver(ctx: &mut Ctx, raw: &S<RawSolver>) -> Option<SolverSettings
     Some(SolverSettings {
         ring_spans: ring_spans.ok()?,
         max_frequency: max_frequency.ok()?,
+        passing_harmonics: passing_harmonics.ok()?,
         wavenumber_factor: wavenumber_factor.ok()?,
         beam_subdivision: beam_subdivision.ok()?,
         tolerance: tolerance.ok()?,

@@ -65,6 +65,8 @@ pub struct SolveSummary {
 
 /// `realisation 1 of 20 of german-low, 1–30 m, seed 1` for a design with a random
 /// irregularity, of which a single solve solves the first; `None` for a deterministic one.
+/// The one wording of the `Irregularity` field of `solve` and of `verify`
+/// ([`super::verify::Verification`]).
 pub fn first_realisation(design: &Design) -> Option<String> {
     design.realisations.as_ref().map(|r| {
         format!(

@@ -53,6 +53,11 @@ pub struct Verification {
     pub judged: usize,
     /// Ids of the judged metrics that differ by more than the tolerance.
     pub failed: Vec<&'static str>,
+    /// For a random irregularity (a spectrum's realisations or a profile's cell windows): the
+    /// one both solvers solved, `realisation 1 of 20 of german-low, 1–30 m, seed 1`, in the
+    /// words of `solve` (`report::solve::first_realisation`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub realisation: Option<String>,
 }
 
 /// The viscous reference frequencies as [`Value`]s in Hz, by component.
@@ -219,6 +224,7 @@ impl Verification {
             rows,
             judged,
             failed,
+            realisation: super::solve::first_realisation(design),
         }
     }
 
@@ -246,7 +252,12 @@ impl Verification {
         let r = &self.references;
         let pi = &self.periodic;
         let ti = &self.time_domain;
-        vec![
+        let irregularity = self
+            .realisation
+            .iter()
+            .map(|r| ("Irregularity".to_string(), r.clone()));
+        irregularity
+            .chain([
             (
                 "Damping".into(),
                 format!(
@@ -295,7 +306,8 @@ impl Verification {
                     ti.bandwidth
                 ),
             ),
-        ]
+        ])
+            .collect()
     }
 }
 

@@ -304,18 +304,14 @@ pub(crate) fn setup_point(
         phase *= step;
     }
     tables.fft_fwd.process(&mut lambda);
-    let resp = lower.response(omega).ok_or(SolveError::Singular {
-        what: "lower-structure",
-        freq_hz,
-    })?;
+    let resp = lower
+        .response(omega)
+        .ok_or_else(|| SolveError::singular("lower-structure", freq_hz, design))?;
     dft_basis(&resp.r, beta_star, step, grid, tables, sc);
     sc.shift.clear();
     sc.shift.extend(lambda.iter().map(|l| 1.0 / kf + l));
     let a_tilde = cell_matrix(sc, &tables.sym_phase).map_err(|e| match e {
-        CellMatrixError::NonFinite => SolveError::Singular {
-            what: "cell",
-            freq_hz,
-        },
+        CellMatrixError::NonFinite => SolveError::singular("cell", freq_hz, design),
         CellMatrixError::Asymmetric(asymmetry) => SolveError::Asymmetric {
             what: "cell matrix",
             freq_hz,

@@ -49,9 +49,12 @@ impl WheelCompliance {
                 let recs = (1..=k_max)
                     .map(|k| {
                         let w = k as f64 * omega0;
-                        model.receptance(w).ok_or(SolveError::Singular {
-                            what: "vehicle",
-                            freq_hz: w / (2.0 * std::f64::consts::PI),
+                        model.receptance(w).ok_or_else(|| {
+                            SolveError::singular(
+                                "vehicle",
+                                w / (2.0 * std::f64::consts::PI),
+                                design,
+                            )
                         })
                     })
                     .collect::<Result<Vec<_>, _>>()?;

@@ -326,3 +326,37 @@ fn non_convergence_counts_the_iterations_allowed() {
     assert!(words.join(" ").contains("after 3 iterations"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A bearing stiffness of 1e300 N/m (audit-det item 8) validates with an `implausible`
+/// warning and then makes the lower-structure system numerically singular. Every loss factor of
+/// the design is non-zero, so the help names the stiffness ratio and the extreme value, not
+/// the loss factors.
+#[test]
+fn singular_help_names_the_stiffness_ratio() {
+    let o = tc()
+        .env("COLUMNS", "1000")
+        .args([
+            "solve",
+            "tests/fixtures/invalid/bearing-stiffness-implausible.yaml",
+        ])
+        .output()
+        .unwrap();
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = err.split_whitespace().collect::<Vec<_>>().join(" ");
+    for s in [
+        "trackcheck::input::implausible",
+        "trackcheck::solve::singular",
+        "every loss factor is non-zero",
+        "the stiffnesses span a ratio of",
+        "to girder.bearing.stiffness 1.0e300 N/m",
+        "ratios beyond about 1.0e12",
+    ] {
+        assert!(err.contains(s), "missing {s:?} in\n{err}");
+    }
+    assert!(
+        !err.contains("give every component a non-zero loss factor"),
+        "{err}"
+    );
+    assert!(!err.contains("undamped resonance falls"), "{err}");
+}

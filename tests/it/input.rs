@@ -256,6 +256,37 @@ fn implausible_values_warn() {
     }
 }
 
+/// The bearing stiffness's deliberately wide range (10–1e7 kN/mm, confidence low): outside,
+/// one warning that names the range and says how sure it is; at the ends, none (the presets'
+/// 1e13 N/m bearings are at the top end).
+#[test]
+fn bearing_stiffness_range() {
+    for (yaml, message) in [
+        (
+            "girder: {bearing: {stiffness: 2000 N/mm}}",
+            "`girder.bearing.stiffness` is 2.0 kN/mm",
+        ),
+        (
+            "girder: {bearing: {stiffness: 1.1e13 N/m}}",
+            "outside the usual range (10–1e7 kN/mm per bearing)",
+        ),
+    ] {
+        let l = load("p.yaml", &format!("extends: rpfs\n{yaml}\n"));
+        assert_eq!(l.warnings.len(), 1, "{yaml}: {:?}", l.warnings);
+        let w = &l.warnings[0];
+        assert_eq!(w.code, "trackcheck::input::implausible");
+        assert!(w.message.contains(message), "{}", w.message);
+        assert!(w.help.as_deref().unwrap().contains("confidence low"));
+    }
+    for yaml in [
+        "girder: {bearing: {stiffness: 10 kN/mm}}",
+        "girder: {bearing: {stiffness: 1e13 N/m}}",
+    ] {
+        let l = load("p.yaml", &format!("extends: rpfs\n{yaml}\n"));
+        assert!(l.warnings.is_empty(), "{yaml}: {:?}", l.warnings);
+    }
+}
+
 /// `validate --deny-warnings` fails (exit 1, like `check --deny-warnings`; 2 stays for errors)
 /// on a plausibility warning; without the flag the file is valid (exit 0).
 #[test]
@@ -515,18 +546,33 @@ fn invalid_fixtures() {
             .unwrap_or_else(|| panic!("{} lacks `# expect: CODE`", path.display()))
             .trim()
             .to_string();
-        let err = match input::check_file(&path) {
-            Ok(_) => panic!("{} validated", path.display()),
-            Err(e) => e,
+        let rendered = match input::check_file(&path) {
+            // A warning fixture (a valid file whose `expect` is a warning): its warnings.
+            Ok(checked) => {
+                assert!(
+                    checked.warnings.iter().any(|w| w.code == expected),
+                    "{} validated without {expected}: {:?}",
+                    path.display(),
+                    checked.warnings.iter().map(|w| &w.code).collect::<Vec<_>>()
+                );
+                checked
+                    .warnings
+                    .iter()
+                    .map(|w| trackcheck::diag::render(w, false, 80))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            }
+            Err(err) => {
+                assert!(err.error_count() >= 1);
+                assert!(
+                    err.problems.iter().any(|p| p.code == expected),
+                    "{}: no {expected} among {:?}",
+                    path.display(),
+                    err.problems.iter().map(|p| &p.code).collect::<Vec<_>>()
+                );
+                trackcheck::diag::render(&err, false, 80)
+            }
         };
-        assert!(err.error_count() >= 1);
-        assert!(
-            err.problems.iter().any(|p| p.code == expected),
-            "{}: no {expected} among {:?}",
-            path.display(),
-            err.problems.iter().map(|p| &p.code).collect::<Vec<_>>()
-        );
-        let rendered = trackcheck::diag::render(&err, false, 80);
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         insta::with_settings!({
             snapshot_path => "snapshots/invalid",

@@ -130,6 +130,18 @@ pub(crate) const PLAUSIBLE: &[Plausible] = &[
                  under a sleeper (hundreds of kN/mm); issue 15",
     },
     Plausible {
+        path: "girder.bearing.stiffness",
+        range: Range::closed(10.0, 1e7),
+        shown: "10–1e7 kN/mm per bearing",
+        unit: ("kN/mm", 1e6),
+        source: "a deliberately wide range, confidence low: no published vertical stiffness of \
+                 railway-bridge bearings was read; a laminated-rubber bearing's measured \
+                 compression stiffness is about 2000 kN/mm (11 800 kip/in, an open calculation \
+                 example), and the shipped presets' 1e13 N/m (1e7 kN/mm) stands for their \
+                 paper's practically rigid bearings; the range reaches more than two decades below \
+                 the one and ends at the other (docs/input-reference.md, Plausibility)",
+    },
+    Plausible {
         path: "train.speed",
         range: Range::closed(5.0, 400.0),
         shown: "5–400 km/h",

@@ -7,6 +7,11 @@
 //! so a symlink, a hard link or a different spelling of the same file is caught. A directory
 //! output (`--report DIR`, which is replaced whole) may not hold an input; `solve --out DIR`
 //! may not have an input among the files it writes.
+//!
+//! Two outputs of one run may not name the same file either (`-o a.json --report ./a.json`),
+//! nor may a file output lie in the directory `--report` replaces. Outputs need not exist yet,
+//! so they are compared by location: the canonical parent directory and the file name (the
+//! canonical path of an output that exists, so a symlink is followed).
 
 use std::path::{Path, PathBuf};
 
@@ -105,8 +110,97 @@ pub fn check_files<'a>(
     check(&inputs(files), &outputs)
 }
 
+/// Where an output would be written, for comparing outputs that need not exist yet: the
+/// canonical path if it exists (a symlink resolved), else the canonical parent joined with the
+/// file name; a parent that does not exist either is made absolute and normalised lexically
+/// (`.` dropped, `..` taken back).
+fn location(path: &Path) -> PathBuf {
+    if let Ok(c) = std::fs::canonicalize(path) {
+        return c;
+    }
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let (parent, name) = match (absolute.parent(), absolute.file_name()) {
+        (Some(p), Some(n)) => (p, n),
+        _ => return lexical(&absolute),
+    };
+    match std::fs::canonicalize(parent) {
+        Ok(p) => p.join(name),
+        Err(_) => lexical(&absolute),
+    }
+}
+
+/// `path` with `.` components dropped and `..` taking back the component before it.
+fn lexical(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The places an output writes: `(flag, path, location, replaced whole)`, one per file of
+/// `solve --out`.
+fn targets(o: &Output<'_>) -> Vec<(&'static str, PathBuf, PathBuf, bool)> {
+    match *o {
+        Output::File(flag, p) => vec![(flag, p.to_path_buf(), location(p), false)],
+        Output::Dir(flag, p) => vec![(flag, p.to_path_buf(), location(p), true)],
+        Output::FilesIn(flag, dir, names) => names
+            .iter()
+            .map(|n| {
+                let p = dir.join(n);
+                let at = location(&p);
+                (flag, p, at, false)
+            })
+            .collect(),
+    }
+}
+
+/// Refuses (`trackcheck::cli::same_output`, pointing at the later flag and naming both) two
+/// outputs that write the same file, or a file output inside the directory `--report`
+/// replaces.
+fn check_distinct(outputs: &[Output<'_>]) -> Result<()> {
+    let all: Vec<_> = outputs.iter().flat_map(targets).collect();
+    for (i, (flag_a, path_a, at_a, dir_a)) in all.iter().enumerate() {
+        for (flag_b, path_b, at_b, dir_b) in &all[i + 1..] {
+            if flag_a == flag_b {
+                continue;
+            }
+            let clash = if at_a == at_b {
+                "name the same file"
+            } else if (*dir_a && at_b.starts_with(at_a)) || (*dir_b && at_a.starts_with(at_b)) {
+                "overlap: the file lies in the directory `--report` replaces"
+            } else {
+                continue;
+            };
+            return Err(Failure::arg_at(
+                code::SAME_OUTPUT,
+                At::Option(flag_b),
+                format!(
+                    "{flag_a} {} and {flag_b} {} {clash}",
+                    path_a.display(),
+                    path_b.display()
+                ),
+                &format!("the same place as {flag_a}"),
+                Some(format!(
+                    "give {flag_a} and {flag_b} different paths (one run writes both, and one \
+                     would overwrite the other); nothing was written"
+                )),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Refuses (`trackcheck::cli::overwrites_input`, pointing at the output flag) when an output
-/// is, or would replace, an input.
+/// is, or would replace, an input; then (`trackcheck::cli::same_output`) when two outputs name
+/// the same file.
 pub fn check(inputs: &[PathBuf], outputs: &[Output<'_>]) -> Result<()> {
     let ids: Vec<(&PathBuf, Identity)> = inputs
         .iter()
@@ -162,7 +256,7 @@ pub fn check(inputs: &[PathBuf], outputs: &[Output<'_>]) -> Result<()> {
             ));
         }
     }
-    Ok(())
+    check_distinct(outputs)
 }
 
 #[cfg(test)]
@@ -197,6 +291,40 @@ mod tests {
             )
             .is_ok()
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Two outputs naming one place, whether or not it exists yet, are refused; distinct ones
+    /// pass.
+    #[test]
+    fn two_outputs_of_one_place_are_refused() {
+        let dir = std::env::temp_dir().join(format!("trackcheck-same-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        let a = dir.join("a.json");
+        let same = dir.join("sub/../a.json");
+        let refused = |outputs: &[Output<'_>]| check(&[], outputs).is_err();
+        assert!(refused(&[
+            Output::File("--output", &a),
+            Output::Dir("--report", &same)
+        ]));
+        assert!(refused(&[
+            Output::File("--output", &a),
+            Output::File("--figure", &dir.join("./a.json"))
+        ]));
+        assert!(refused(&[
+            Output::File("--output", &dir.join("sub/x.md")),
+            Output::Dir("--report", &dir.join("sub"))
+        ]));
+        // A parent that does not exist is compared lexically.
+        assert!(refused(&[
+            Output::File("--output", &dir.join("no/x.md")),
+            Output::File("--figure", &dir.join("no/./x.md"))
+        ]));
+        assert!(!refused(&[
+            Output::File("--output", &a),
+            Output::File("--figure", &dir.join("a.svg")),
+            Output::Dir("--report", &dir.join("annex"))
+        ]));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -174,6 +174,8 @@ pub(crate) mod code {
             "the output file of `init` exists (use `--force`)";
         OVERWRITES_INPUT = "trackcheck::cli::overwrites_input",
             "an output (`--output`, `--figure`, `--report`, `solve --out`) is, or would replace, a file the run reads (both are named; nothing is written)";
+        SAME_OUTPUT = "trackcheck::cli::same_output",
+            "two outputs of one run (`--output`, `--figure`, `--report`, `solve --out`) name the same file, or one lies in the directory `--report` replaces (both are named; nothing is written)";
         WRITE = "trackcheck::cli::write",
             "stdout or an output file cannot be written (a closed pipe is not an error; the annex has its own codes)";
         DENIED_WARNINGS = "trackcheck::cli::denied_warnings",

@@ -233,6 +233,68 @@ fn outputs_never_overwrite_inputs() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Two outputs of one run naming one place (`-o a.json --report ./a.json`, which does not
+/// exist yet; `-o` and `--figure` by two spellings; `-o` inside the directory `--report`
+/// replaces): exit 2 with `trackcheck::cli::same_output` naming both arguments, and nothing is
+/// written.
+#[test]
+fn two_outputs_never_name_one_file() {
+    let dir = temp("same-output");
+    let a = dir.join("a.json");
+    let a2 = format!("{}/./a.json", s(&dir));
+    let err = refused(
+        &["check", SHENG, "-o", s(&a), "--report", &a2],
+        "trackcheck::cli::same_output",
+    );
+    for named in ["--output", s(&a), "--report", &a2, "name the same file"] {
+        assert!(err.contains(named), "no {named:?} in {err}");
+    }
+    let f = dir.join("f.svg");
+    let f2 = format!("{}/sub/../f.svg", s(&dir));
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let err = refused(
+        &["compare", SHENG, SHENG, "-o", s(&f), "--figure", &f2],
+        "trackcheck::cli::same_output",
+    );
+    assert!(
+        err.contains("--figure") && err.contains("--output"),
+        "{err}"
+    );
+    refused(
+        &[
+            "sweep",
+            SHENG,
+            "--speed",
+            "100,120",
+            "-o",
+            &f2,
+            "--figure",
+            s(&f),
+        ],
+        "trackcheck::cli::same_output",
+    );
+    let annex = dir.join("annex");
+    refused(
+        &[
+            "check",
+            SHENG,
+            "--report",
+            s(&annex),
+            "-o",
+            s(&annex.join("x.md")),
+        ],
+        "trackcheck::cli::same_output",
+    );
+    // Nothing was written: the directory holds only the `sub` made above.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(left, ["sub"]);
+    assert_eq!(std::fs::read_dir(dir.join("sub")).unwrap().count(), 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A 250 001-value list on one 500 KB line, an alias bomb and deep nesting on one 200 KB
 /// line: the YAML reader's limits, said as limits with what to do, and snippets of a window of
 /// the line.

@@ -456,6 +456,62 @@ struct BandAt {
     to: Span,
 }
 
+/// Warns (`trackcheck::input::implausible`, at the end concerned) when `b` reaches outside
+/// the wavelengths `spectrum`'s fit is given for ([`Spectrum::fit_wavelengths`]: the FRA
+/// classes' 1.524–304.8 m): there the spectrum is extrapolated.
+fn fit_range(ctx: &mut Ctx, spectrum: &Spectrum, b: &BandAt) {
+    let Some((lo, hi)) = spectrum.fit_wavelengths() else {
+        return;
+    };
+    let name = spectrum.name();
+    // Widened by 1e-9 so that an end written as the range's end, in any unit, is inside.
+    for (outside, end, value, span, limit) in [
+        (
+            b.band.shortest < lo * (1.0 - 1e-9),
+            "from",
+            b.band.shortest,
+            b.from,
+            lo,
+        ),
+        (
+            b.band.longest > hi * (1.0 + 1e-9),
+            "to",
+            b.band.longest,
+            b.to,
+            hi,
+        ),
+    ] {
+        if !outside {
+            continue;
+        }
+        let (side, write) = if end == "from" {
+            ("below", "Start the band at")
+        } else {
+            ("above", "End the band at")
+        };
+        ctx.warn(
+            code::IMPLAUSIBLE,
+            format!(
+                "`irregularity.spectrum.band.{end}` is {} m, outside the wavelengths the {name} \
+                 fit is given for ({}–{} m, 0.5–1000 ft)",
+                fmt::echo(value),
+                fmt::echo(lo),
+                fmt::echo(hi)
+            ),
+            span,
+            format!("{side} {} m", fmt::echo(limit)),
+            format!(
+                "the FRA fits are used over 1.524–304.8 m (0.5–1000 ft: the minimum and maximum \
+                 wavelength of TTB-2D's FRA options; the FRA report itself was not read, \
+                 confidence medium), and {side} it the spectrum is extrapolated. {write} {} m, \
+                 or give a `table:` of a spectrum measured there; the design is used as written \
+                 (`--deny-warnings` makes this an error)",
+                fmt::echo(limit)
+            ),
+        );
+    }
+}
+
 /// A wavelength band `{from, to}`: both positive, `from < to`.
 fn band(ctx: &mut Ctx, b: &Spanned<RawBand>, path: &str) -> Option<BandAt> {
     let at = b.key_or_value();
@@ -755,6 +811,9 @@ fn spectrum(
     let orders = b
         .as_ref()
         .and_then(|b| band_orders(ctx, b, "irregularity.spectrum.band", cell, cutoff));
+    if let (Some(sp), Some(b)) = (&psd, &b) {
+        fit_range(ctx, sp, b);
+    }
     let realisations = match &v.realisations {
         None => Some(1),
         Some(q) => ctx

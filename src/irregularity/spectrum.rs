@@ -23,15 +23,20 @@
 //!   search tool). Beware two traps seen there: TTB-2D's "FRAv2" evaluates this rad/m formula at
 //!   a wavenumber in cycles/m, and TTB-2D's default "FRA" option is a different fit (Frýba
 //!   1996, `A·Ω₂²(n² + Ω₁²)/(n⁴(n² + Ω₂²))` in cycles/m, `A` = 15.53e-8 … 0.98e-8 m³) that is not
-//!   the same spectrum (about 14 × lower at λ = 3 m for class 6); it is not shipped.
+//!   the same spectrum (about 14 × lower at λ = 3 m for class 6); it is not shipped. The fit
+//!   is used over 1.524–304.8 m (0.5–1000 ft, TTB-2D's minimum and maximum wavelength):
+//!   [`FRA_WAVELENGTHS_M`].
 //! - **German low- and high-interference spectra** (the DB spectra of ORE/ERRI B176, as given by
 //!   Guo, Xia, De Roeck and Liu, *Comput. Struct.* 112–113 (2012) 205–216, and Zhai's
-//!   *Vehicle–track coupled dynamics*): `S(Ω) = A_v·Ω_c² / ((Ω² + Ω_r²)·(Ω² + Ω_c²))`,
+//!   *Vehicle–track coupled dynamics*; these attributions are second-hand, from the code
+//!   comments of TTB-2D and the other codes, none of the three was read):
+//!   `S(Ω) = A_v·Ω_c² / ((Ω² + Ω_r²)·(Ω² + Ω_c²))`,
 //!   `Ω_c = 0.8246 rad/m`, `Ω_r = 0.0206 rad/m`, `A_v = 4.032e-7 m²·rad/m` (low interference)
-//!   and `1.080e-6 m²·rad/m` (high interference). **Confidence: medium-high**: the formula and
-//!   all four numbers agree across five independent codes read with the search tool (TTB-2D's
-//!   German option converts them to cycles/m consistently: `A_v/2π`, `Ω/2π`), and the result is
-//!   plausible: σ in 3–25 m of 0.98 mm (low) and 1.61 mm (high).
+//!   and `1.080e-6 m²·rad/m` (high interference). **Confidence: medium-high** for the formula and
+//!   the numbers: they agree across five independent codes read with the search tool (TTB-2D's
+//!   German option converts them to cycles/m consistently: `A_v/2π`, `Ω/2π`, and multiplies
+//!   `A_v` by (0.4/0.9843)², whose 0.9843 mm matches the σ of 0.984 mm in 3–25 m computed here). σ in 3–25 m is
+//!   0.98 mm (low) and 1.61 mm (high); no source giving the σ of real track was read.
 //! - **A user table** of `(Ω, S)` points, interpolated linearly in `log S` against `log Ω`
 //!   (a power law between neighbouring points); it is not extrapolated.
 
@@ -45,6 +50,12 @@ pub const FRA_OMEGA_C: f64 = 0.8245;
 pub const FRA_AV_CM2: [f64; 6] = [1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339];
 /// `Ω_s` of FRA classes 1 … 6, rad/m (cross-level and gauge spectra; recorded, not used).
 pub const FRA_OMEGA_S: [f64; 6] = [0.6046, 0.9308, 0.8520, 1.1312, 0.8209, 0.4380];
+/// The wavelengths (m) the FRA fits are used over: 0.5 ft to 1000 ft, 1.524 m to 304.8 m, the
+/// minimum and maximum wavelength of both FRA options of TTB-2D (`A04_Options.m`, read with the
+/// search tool; the open bridge–vehicle code is reported to use 1.5–300 m, not re-read). The FRA report itself was not
+/// read, so this is the fit's range as reproduced, confidence medium. A band reaching outside
+/// it is accepted with a warning (`trackcheck::input::implausible`).
+pub const FRA_WAVELENGTHS_M: (f64, f64) = (1.524, 304.8);
 /// `Ω_c` of the German spectra, rad/m.
 pub const GERMAN_OMEGA_C: f64 = 0.8246;
 /// `Ω_r` of the German spectra, rad/m.
@@ -188,6 +199,16 @@ impl Spectrum {
                 let class: u8 = name.strip_prefix("fra-")?.parse().ok()?;
                 (1..=6).contains(&class).then_some(Spectrum::Fra { class })
             }
+        }
+    }
+
+    /// The shortest and longest wavelength (m) the spectrum's fit is given for, where the
+    /// sources state one: [`FRA_WAVELENGTHS_M`] for the FRA classes; `None` for the German
+    /// spectra (no range was read for them) and for a table (which is not extrapolated).
+    pub fn fit_wavelengths(&self) -> Option<(f64, f64)> {
+        match self {
+            Spectrum::Fra { .. } => Some(FRA_WAVELENGTHS_M),
+            Spectrum::German { .. } | Spectrum::Table(_) => None,
         }
     }
 

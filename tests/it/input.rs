@@ -287,6 +287,36 @@ fn bearing_stiffness_range() {
     }
 }
 
+/// A `fra-N` band reaching below the 1.524 m (0.5 ft) the FRA fit is used down to warns at
+/// `from`, with the range and its confidence; a band starting at the end, in any unit, does
+/// not, and the German spectra (no range read for them) are not checked.
+#[test]
+fn fra_band_fit_range() {
+    let fra = |band: &str| format!("irregularity:\n  spectrum: {{name: fra-4, band: {band}}}");
+    let l = load(
+        "p.yaml",
+        &format!("extends: rpfs\n{}\n", fra("{from: 1.5 m, to: 25 m}")),
+    );
+    assert_eq!(l.warnings.len(), 1, "{:?}", l.warnings);
+    let w = &l.warnings[0];
+    assert_eq!(w.code, "trackcheck::input::implausible");
+    assert!(
+        w.message
+            .contains("`irregularity.spectrum.band.from` is 1.5 m, outside the wavelengths the fra-4 fit is given for (1.524–304.8 m"),
+        "{}",
+        w.message
+    );
+    assert!(w.help.as_deref().unwrap().contains("confidence medium"));
+    for yaml in [
+        fra("{from: 1.524 m, to: 25 m}"),
+        fra("{from: 1524 mm, to: 25 m}"),
+        "irregularity:\n  spectrum: {name: german-low, band: {from: 1 m, to: 30 m}}".to_string(),
+    ] {
+        let l = load("p.yaml", &format!("extends: rpfs\n{yaml}\n"));
+        assert!(l.warnings.is_empty(), "{yaml}: {:?}", l.warnings);
+    }
+}
+
 /// `validate --deny-warnings` fails (exit 1, like `check --deny-warnings`; 2 stays for errors)
 /// on a plausibility warning; without the flag the file is valid (exit 0).
 #[test]

@@ -51,7 +51,15 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
         }],
         ..Chart::default()
     };
-    add_curves(&mut c, speeds_kmh, series, |s| &s.utilisation, |u| u, |u| u > 1.0, "above");
+    add_curves(
+        &mut c,
+        speeds_kmh,
+        series,
+        |s| &s.utilisation,
+        |u| u,
+        |u| u > 1.0,
+        "above",
+    );
     if c.curves.is_empty() {
         return None;
     }
@@ -100,7 +108,15 @@ fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Fi
     };
     let lim = shown(limit);
     let beyond = |x: f64| if upper { x > lim } else { x < lim };
-    add_curves(&mut c, speeds_kmh, series, |s| &s.value, shown, beyond, "beyond");
+    add_curves(
+        &mut c,
+        speeds_kmh,
+        series,
+        |s| &s.value,
+        shown,
+        beyond,
+        "beyond",
+    );
     if c.curves.is_empty() {
         return None;
     }

@@ -218,13 +218,13 @@ pub struct SolverSettings {
     /// The analysis band, Hz (default 200): the wheel/rail force harmonics are kept at least up
     /// to it, and band levels and spectra end at it.
     pub max_frequency: f64,
-    /// Fastener-passing harmonics the wheel/rail force keeps whatever the speed (default 5): the
+    /// Fastener-passing harmonics the wheel/rail force keeps whatever the speed (default 4): the
     /// grid's highest harmonic is at least `(m + ½)·N` (`N` fasteners per cell), the `m`-th
     /// harmonic of the fastener-passing ripple and half a harmonic beyond (method.md §4).
     pub passing_harmonics: usize,
     /// Wavenumber cut-off as a multiple of the fastener passing wavenumber `2π/d_rp`; `None`
-    /// (default): `⌊K/N⌋ + 1`, at least 3, strictly above every fastener-passing harmonic of
-    /// the grid ([`SolverSettings::wavenumber_factor_for`]).
+    /// (default): half-way above the fastener-passing harmonics of the grid, up to the
+    /// `(m + 2)`-th ([`SolverSettings::wavenumber_factor_for`]).
     pub wavenumber_factor: Option<f64>,
     /// Extra subdivision of every beam element of the lower structure (default 1: nodes only at
     /// fasteners, supports, bearings and ends; the exact dynamic stiffness needs no more).
@@ -240,7 +240,7 @@ impl Default for SolverSettings {
         SolverSettings {
             ring_spans: None,
             max_frequency: 200.0,
-            passing_harmonics: 5,
+            passing_harmonics: 4,
             wavenumber_factor: None,
             beam_subdivision: 1,
             tolerance: 1e-7,
@@ -259,12 +259,17 @@ impl SolverSettings {
     }
 
     /// The wavenumber factor of a grid whose highest harmonic is `k` on `n` fasteners per cell:
-    /// the one set, else `⌊K/N⌋ + 1` and at least 3. The fastener-passing harmonic `k = jN` is
-    /// carried by the wavenumbers up to `j·2π/d`, so a cut-off on or below it truncates it
-    /// (method.md §4, "Fastener-passing harmonics and the cut-offs").
+    /// the one set, else `min(⌊K/N⌋, m + 2) + ½` and at least 3 (`m` the passing harmonics).
+    /// The fastener-passing harmonic `k = jN` is carried by the wavenumbers up to `j·2π/d`, so a
+    /// cut-off on it truncates it; the factor lies half-way between two passing harmonics, above
+    /// every one the grid holds up to the `(m + 2)`-th (method.md §4, "Fastener-passing harmonics
+    /// and the cut-offs").
     pub fn wavenumber_factor_for(&self, k: f64, n: usize) -> f64 {
-        self.wavenumber_factor
-            .unwrap_or_else(|| ((k / n.max(1) as f64).floor() + 1.0).max(3.0))
+        self.wavenumber_factor.unwrap_or_else(|| {
+            let held = (k / n.max(1) as f64).floor();
+            let resolved = held.min(self.passing_harmonics as f64 + 2.0);
+            (resolved + 0.5).max(3.0)
+        })
     }
 }
 

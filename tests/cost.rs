@@ -284,9 +284,9 @@ fn dry_run_prints_the_estimate() {
         String::from_utf8_lossy(&out.stderr)
     );
     for want in [
-        // K = ⌈5.5·60⌉ = 330: the fastener-passing floor, above ⌈200 Hz/f₀⌉ = 209 at 120 km/h.
-        " frequency points, 330 harmonics, ring of 15 spans",
-        "330 harmonics",
+        // K = ⌈4.5·60⌉ = 270: the fastener-passing floor, above ⌈200 Hz/f₀⌉ = 209 at 120 km/h.
+        " frequency points, 270 harmonics, ring of 15 spans",
+        "270 harmonics",
         "ring of 15 spans",
         "at most",
         "4.00 GiB (fits)",

@@ -285,7 +285,8 @@ fn dims(design: &Design, load: &Load, nd: f64, threads: usize) -> Dims {
     let hist = sat(ring * super::bands::samples_per_span(omega0, omega_c));
     let span_w = sat(c * beta_max / omega0);
     let slots = sat(2.0 * k + 1.0);
-    let width = sat(2.0 * span_w.floor() + 1.0).min(slots);
+    // The integers in a window `[x − s, x + s]`: at most `⌊2s⌋ + 1` for any real `s`.
+    let width = sat((2.0 * span_w).floor() + 1.0).min(slots);
     let sub = design.solver.beam_subdivision.max(1) as f64;
     let nodes = |points: f64| sat(sat((points - 1.0).max(0.0) * sub) + 1.0);
     let has_slab = design.has_slab_layer();
@@ -1623,7 +1624,7 @@ mod tests {
         for f in [100.0, 200.0, 400.0, 800.0] {
             let mut d = dbb.clone();
             d.solver.max_frequency = f;
-            // Without the fastener-passing floor, which holds K at 5.5·N below 300 Hz here.
+            // Without the fastener-passing floor, which holds K at 4.5·N below 260 Hz here.
             d.solver.passing_harmonics = 0;
             let p = peak(&d);
             assert!(p > last, "max-frequency {f}");

@@ -228,13 +228,17 @@ fn count(
     }
 }
 
-/// A count `≥ 1` in its hard range.
+/// A count in its hard range (`≥ 1` unless the range holds 0).
 fn count_in(
     ctx: &mut Ctx,
     c: &Spanned<Count>,
     (path, hard): (&str, &Hard),
     default: &str,
 ) -> Result<usize, ()> {
+    // A setting whose range starts at 0 (`passing-harmonics`) takes 0; every other count is ≥ 1.
+    if c.value.0 == 0 && hard.range.contains(0.0) {
+        return Ok(0);
+    }
     let n = ctx.check_count(c, path).ok_or(())?;
     if hard.range.contains(n as f64) {
         return Ok(n);

@@ -60,12 +60,9 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
         |u| u > 1.0,
         "above",
     );
-    if c.curves.is_empty() {
-        return None;
-    }
-    Some(Figure {
-        id: c.id.clone(),
-        caption: format!(
+    finish(
+        c,
+        format!(
             "Utilisation of rule {} ({}, {}) against train speed for every design: at each speed \
              the worst irregularity case of the load-case file; a cross marks a utilisation above \
              1, where the rule fails.",
@@ -73,8 +70,7 @@ pub fn utilisation_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) ->
             rule.title,
             rule.requirement()
         ),
-        chart: c,
-    })
+    )
 }
 
 /// The figure of a rule with an absolute limit of zero (no bearing uplift: the reaction with the
@@ -117,12 +113,9 @@ fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Fi
         beyond,
         "beyond",
     );
-    if c.curves.is_empty() {
-        return None;
-    }
-    Some(Figure {
-        id: c.id.clone(),
-        caption: format!(
+    finish(
+        c,
+        format!(
             "Rule {} ({}, {}) against train speed for every design. Its limit is zero, so it \
              has no utilisation (demand/capacity): the figure shows the measured value of the \
              worst irregularity case at each speed with the limit line; a cross marks a value \
@@ -131,8 +124,7 @@ fn value_figure(rule: &Rule, speeds_kmh: &[f64], series: &[Series]) -> Option<Fi
             rule.title,
             rule.requirement()
         ),
-        chart: c,
-    })
+    )
 }
 
 /// One curve per design of `series` on `c` (colours by design order): the values `pick` gives
@@ -164,6 +156,18 @@ fn add_curves(
             (format!("{}: {place} the limit", s.design), marked),
         );
     }
+}
+
+/// The figure of chart `c` with `caption`, or `None` when no design has a curve on it.
+fn finish(c: Chart, caption: String) -> Option<Figure> {
+    if c.curves.is_empty() {
+        return None;
+    }
+    Some(Figure {
+        id: c.id.clone(),
+        caption,
+        chart: c,
+    })
 }
 
 #[cfg(test)]

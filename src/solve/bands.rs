@@ -243,7 +243,8 @@ impl Plan {
             .filter_map(|m| {
                 // The mode is excited while the train passes and must have decayed before the
                 // train's image arrives: the ring period covers the passage and the decay.
-                let passage = len / design.train.speed;
+                // `+ 0.0`: one wheel has a train length of -0.0, which would print as "-0.00 s".
+                let passage = len / design.train.speed + 0.0;
                 let ring = count(((m.t60 + passage) / period).ceil());
                 (ring > base).then(|| {
                     let top = TOP_FACTOR * 2.0 * PI * m.f + ramp;

@@ -750,7 +750,11 @@ fn reference(knob: Knob, design: &Design, m: &Dims) -> Option<Design> {
                 wavenumber_factor: None,
                 ..design.solver
             };
-            (w > super::wavenumber_factor(&Design { solver: auto, ..d.clone() })).then(|| {
+            (w > super::wavenumber_factor(&Design {
+                solver: auto,
+                ..d.clone()
+            }))
+            .then(|| {
                 d.solver.wavenumber_factor = None;
                 d
             })

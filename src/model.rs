@@ -619,3 +619,50 @@ impl Vehicle {
         GRAVITY * (self.wheelset_mass + self.bogie.mass / 2.0 + self.car_body.mass / 4.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SolverSettings;
+
+    /// The automatic wavenumber factor lies half-way between two fastener-passing harmonics
+    /// (never on one, method.md §4), above every one the grid holds up to the `(m + 2)`-th, and
+    /// a factor that is set is used as given.
+    #[test]
+    fn automatic_wavenumber_factor() {
+        let s = SolverSettings::default();
+        assert_eq!(s.passing_harmonics, 4);
+        // DBB (N = 60) at 40, 80 and 120 km/h: K = 627, 314, 270.
+        assert_eq!(s.wavenumber_factor_for(627.0, 60), 6.5);
+        assert_eq!(s.wavenumber_factor_for(314.0, 60), 5.5);
+        assert_eq!(s.wavenumber_factor_for(270.0, 60), 4.5);
+        // Few harmonics: at least the old 3.
+        assert_eq!(s.wavenumber_factor_for(100.0, 60), 3.0);
+        for n in [1, 7, 56, 60, 112] {
+            for k in 1..2000 {
+                let w = s.wavenumber_factor_for(k as f64, n);
+                let held = (k / n) as f64;
+                assert!(w >= 3.0 && w.fract() == 0.5 || w == 3.0, "{k} {n}: {w}");
+                assert!(w > held.min(6.0), "{k} {n}: {w}");
+            }
+        }
+        let set = SolverSettings {
+            wavenumber_factor: Some(2.25),
+            ..s
+        };
+        assert_eq!(set.wavenumber_factor_for(627.0, 60), 2.25);
+    }
+
+    /// The force harmonics: `max(⌈f_max/f₀⌉, ⌈(m + ½)·N⌉)`; `m = 0` leaves `max-frequency`.
+    #[test]
+    fn force_harmonics_floor() {
+        let s = SolverSettings::default();
+        let f0 = 33.333_333 / 34.8; // DBB at 120 km/h
+        assert_eq!(s.force_harmonics(f0, 60), 270.0);
+        assert_eq!(s.force_harmonics(f0 / 3.0, 60), 627.0);
+        let old = SolverSettings {
+            passing_harmonics: 0,
+            ..s
+        };
+        assert_eq!(old.force_harmonics(f0, 60), 209.0);
+    }
+}

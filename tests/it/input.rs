@@ -713,3 +713,28 @@ fn presets_match_reference_designs() {
         assert_json_close(&a, &b, 1e-7, name);
     }
 }
+
+/// `solver.passing-harmonics` takes 0 to 20 (0 gives the grid of `max-frequency` alone: 209
+/// harmonics for DBB at 120 km/h, against 270 = ⌈4.5·60⌉ by default); outside, an error at the
+/// value.
+#[test]
+fn passing_harmonics_range() {
+    let load = |v: &str| {
+        trackcheck::input::load_design_str(
+            "p.yaml",
+            &format!("extends: dbb\nsolver: {{passing-harmonics: {v}}}\n"),
+        )
+    };
+    let k = |v: &str| trackcheck::solve::estimate(&load(v).unwrap().design).harmonics;
+    assert_eq!(k("0"), 209.0);
+    assert_eq!(k("4"), 270.0);
+    assert_eq!(k("20"), 1230.0);
+    for bad in ["21", "-1", "2.5"] {
+        let e = load(bad).unwrap_err();
+        assert!(
+            e.problems.iter().any(|p| p.is_error()),
+            "{bad}: {:?}",
+            e.problems
+        );
+    }
+}

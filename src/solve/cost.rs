@@ -278,7 +278,12 @@ fn dims(design: &Design, load: &Load, nd: f64, threads: usize) -> Dims {
     let plan = super::bands::Plan::new(design, &law, omega0);
     let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;
-    let omega_max = super::bands::grid_top(k, max_order, omega0, c, beta_max);
+    // The top's harmonic (`solve::top_harmonic`): the fastener-passing floor does not raise it.
+    let k_top = count((design.solver.max_frequency / f0).ceil())
+        .max(max_order)
+        .max(1.0)
+        .min(k);
+    let omega_max = super::bands::grid_top(k_top, max_order, omega0, c, beta_max);
     let n_omega = count((omega_max / d_omega - 0.5).floor()) + 1.0;
     let points = sat(plan.points(omega0, omega_max));
     let omega_c = super::bands::convected_top(k, omega0, c, beta_max);

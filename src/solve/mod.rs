@@ -760,13 +760,26 @@ fn beta_max(design: &Design) -> f64 {
     wavenumber_factor(design) * 2.0 * PI / design.fastener_pitch()
 }
 
+/// The harmonic the grid's top is reckoned from: `⌈max-frequency/f₀⌉`, or the highest
+/// irregularity order if higher, at most `K`. The harmonics above it, up to `K` (the
+/// fastener-passing floor, [`harmonics`]), are the ripple of the fixed fasteners seen by the
+/// moving wheel: harmonic `jN` lives at `ω = jNΩ₀ + cβ` with `β` near `−j·2π/d`, that is at low
+/// grid frequencies, which the grid holds whatever its top (method.md §4).
+fn top_harmonic(design: &Design) -> usize {
+    let f0 = design.train.speed / design.span;
+    ((design.solver.max_frequency / f0).ceil() as usize)
+        .max(crate::model::max_order(design.irregularity_cases()))
+        .max(1)
+        .min(harmonics(design))
+}
+
 /// The top of a design's ω grid ([`bands::grid_top`]).
 fn grid_top(design: &Design) -> f64 {
     let c = design.train.speed;
     let omega0 = 2.0 * PI * c / design.span;
     let max_order = crate::model::max_order(design.irregularity_cases()) as f64;
     bands::grid_top(
-        harmonics(design) as f64,
+        top_harmonic(design) as f64,
         max_order,
         omega0,
         c,
@@ -786,7 +799,13 @@ fn make_grid(design: &Design, law: &DampingLaw) -> (Grid, String) {
     let d = design.fastener_pitch();
     let beta_max = beta_max(design);
     let plan = bands::Plan::new(design, law, omega0);
-    let omega_max = bands::grid_top(k_max as f64, max_order as f64, omega0, c, beta_max);
+    let omega_max = bands::grid_top(
+        top_harmonic(design) as f64,
+        max_order as f64,
+        omega0,
+        c,
+        beta_max,
+    );
     let ring = plan.ring_max() as usize;
     let d_omega = omega0 / ring as f64;
     let n_omega = (omega_max / d_omega - 0.5).floor() as usize + 1;

@@ -223,3 +223,41 @@ fn dbb_fra6_single_wheel_resolved() {
 fn dbb_fra6_single_wheel() {
     check_design("dbb fra-6", &dbb_fra6(""), true);
 }
+
+/// One realisation of FRA class 6 over 3–25 m at 40 km/h on `preset`: the slowest speed of the
+/// README's load cases, where the grid's 200 Hz hold ten fastener-passing harmonics (19 Hz
+/// apart) and the old cut-offs (`w` = 3) left DBB's unloading rate 4.7 % short of the time
+/// domain; at the defaults 1.4 % (DBB), 1.0 % (RPFS), 0.8 % (SSFS), measured 2026-12-25
+/// (method.md §4).
+fn fra6_40(preset: &str) -> Design {
+    let text = format!(
+        "extends: {preset}\nname: {preset}-fra-6-40\ntrain: {{speed: 40 km/h}}\nirregularity:\n  spectrum: {{name: fra-6, band: {{from: 3 m, to: 25 m}}, realisations: 1, seed: 1}}\n"
+    );
+    trackcheck::input::load_design_str(&format!("{preset}-fra-6-40.yaml"), &text)
+        .expect("spectrum design loads")
+        .design
+}
+
+#[test]
+fn fra6_at_40kmh_single_wheel() {
+    for preset in ["dbb", "rpfs", "ssfs"] {
+        check_design(preset, &fra6_40(preset), true);
+    }
+}
+
+/// The same DBB case on the old grid (`passing-harmonics: 0`, `wavenumber-factor: 3`) fails the
+/// 2 % check: the test above can tell the cut-offs apart.
+#[test]
+fn fra6_at_40kmh_old_cutoffs_fail() {
+    let mut d = fra6_40("dbb");
+    d.solver.passing_harmonics = 0;
+    d.solver.wavenumber_factor = Some(3.0);
+    let settings = Settings {
+        lead_wheel_only: true,
+        ..Settings::default()
+    };
+    let v = pipeline::verify_with(&d, &settings, &pipeline::RunOptions::default())
+        .expect("both solves");
+    let failed: Vec<&str> = v.failed().iter().map(|r| r.id).collect();
+    assert_eq!(failed, ["wheel.unloading-rate.max"], "{failed:?}");
+}

@@ -255,7 +255,13 @@ impl SolverSettings {
     /// `max(⌈f_max/f₀⌉, ⌈(m + ½)·N⌉)`, in floating point (the cost model saturates it).
     pub fn force_harmonics(&self, f0: f64, n: usize) -> f64 {
         let passing = ((self.passing_harmonics as f64 + 0.5) * n as f64).ceil();
-        (self.max_frequency / f0).ceil().max(passing)
+        self.band_harmonics(f0).max(passing)
+    }
+
+    /// The harmonics of the analysis band at span frequency `f0` (Hz): `⌈f_max/f₀⌉`, in
+    /// floating point. The grid's top is reckoned from it (method.md §3, "The grid's top").
+    pub fn band_harmonics(&self, f0: f64) -> f64 {
+        (self.max_frequency / f0).ceil()
     }
 
     /// The wavenumber factor of a grid whose highest harmonic is `k` on `n` fasteners per cell:

@@ -279,7 +279,7 @@ fn dims(design: &Design, load: &Load, nd: f64, threads: usize) -> Dims {
     let (ring, ring_reason, ring_by_len) = (plan.ring_max(), plan.reason(), plan.ring_by_len);
     let d_omega = omega0 / ring;
     // The top's harmonic (`solve::top_harmonic`): the fastener-passing floor does not raise it.
-    let k_top = count((design.solver.max_frequency / f0).ceil())
+    let k_top = count(design.solver.band_harmonics(f0))
         .max(max_order)
         .max(1.0)
         .min(k);
@@ -751,18 +751,8 @@ fn reference(knob: Knob, design: &Design, m: &Dims) -> Option<Design> {
         }),
         // The reference is the automatic factor: a factor set above it drives the cost.
         Knob::WavenumberFactor => design.solver.wavenumber_factor.and_then(|w| {
-            let auto = crate::model::SolverSettings {
-                wavenumber_factor: None,
-                ..design.solver
-            };
-            (w > super::wavenumber_factor(&Design {
-                solver: auto,
-                ..d.clone()
-            }))
-            .then(|| {
-                d.solver.wavenumber_factor = None;
-                d
-            })
+            d.solver.wavenumber_factor = None;
+            (w > super::wavenumber_factor(&d)).then_some(d)
         }),
         Knob::RingSpans => design.solver.ring_spans.map(|_| {
             d.solver.ring_spans = None;

@@ -767,7 +767,7 @@ fn beta_max(design: &Design) -> f64 {
 /// grid frequencies, which the grid holds whatever its top (method.md §4).
 fn top_harmonic(design: &Design) -> usize {
     let f0 = design.train.speed / design.span;
-    ((design.solver.max_frequency / f0).ceil() as usize)
+    (design.solver.band_harmonics(f0) as usize)
         .max(crate::model::max_order(design.irregularity_cases()))
         .max(1)
         .min(harmonics(design))
